@@ -1,0 +1,31 @@
+#pragma once
+// What every contact has, whatever its model.
+#include <cstdint>
+
+#include "contact/model_api.hpp"
+
+namespace talus {
+
+inline constexpr std::uint16_t kDefaultRuleBase = 0xff00;  // + type: the type's default
+
+struct ContactCommon {
+  BallId id1 = 0;           // piece 1: a ball
+  std::uint64_t piece2 = 0; // a ball id, or facet_key(wall id, facet)
+  ContactType type = ContactType::BallBall;
+  std::uint16_t rule = 0;   // the assignment rule that created it
+  std::uint32_t pair = 0;   // index into the current pair list of its type
+  bool fresh = true;        // no force computed yet
+  Vec3 normal = Vec3::UnitX();
+  Vec3 point = Vec3::Zero();
+  double gap = 0;
+  Vec3 force = Vec3::Zero();   // on piece 2
+  Vec3 moment = Vec3::Zero();  // pure moment on piece 2
+};
+
+inline std::uint64_t facet_key(WallId wall, std::uint32_t facet) {
+  return (std::uint64_t(wall) << 32) | facet;
+}
+inline WallId key_wall(std::uint64_t k) { return WallId(k >> 32); }
+inline std::uint32_t key_facet(std::uint64_t k) { return std::uint32_t(k & 0xffffffffu); }
+
+}  // namespace talus

@@ -1,0 +1,236 @@
+#pragma once
+// The contacts of one model, stored contiguously (common data and the model's State in
+// parallel arrays) so that the force law runs as a tight loop: one virtual call per
+// model per step, none per contact.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "contact/assignment.hpp"
+#include "contact/contact.hpp"
+#include "contact/field.hpp"
+#include "core/balls.hpp"
+#include "core/wall.hpp"
+#include "detect/pairs.hpp"
+
+namespace talus {
+
+struct ForceContext {
+  const Balls& balls;
+  const std::vector<Wall>& walls;
+  BallBallPairs& bb;
+  BallFacetPairs& bf;
+  double dt;
+};
+
+// Looks up a named attribute of a piece (ball or wall), for property inheritance.
+using PieceLookup = std::function<std::optional<double>(std::string_view)>;
+
+class ContactGroupBase {
+ public:
+  virtual ~ContactGroupBase() = default;
+  virtual std::string_view name() const = 0;
+  virtual const std::vector<FieldInfo>& fields() const = 0;
+  std::size_t size() const { return common.size(); }
+
+  // Creates a contact: declared defaults, then the rule's values, then inheritance for
+  // the properties the rule left alone, then the model's init. Returns its index.
+  virtual std::uint32_t create(const ContactCommon& c, const ContactRule& rule,
+                               const InitContext& ic, const PieceLookup& p1,
+                               const PieceLookup& p2) = 0;
+  // Removes contact i; the last one moves into its place.
+  virtual void remove(std::uint32_t i) = 0;
+  virtual bool persistent(std::uint32_t i) const = 0;
+  virtual void compute(ForceContext& ctx) = 0;
+  // Field access by declaration index (component 0 for scalars).
+  virtual Vec3 get(std::uint32_t i, std::size_t field) const = 0;
+  virtual void set(std::uint32_t i, std::size_t field, const Vec3& v) = 0;
+  virtual void resize(std::size_t n) = 0;
+
+  std::vector<ContactCommon> common;
+  // Per-contact results of the last compute, for energy bookkeeping and events.
+  std::vector<double> e_strain, de_slip, de_dashpot;
+  std::vector<std::uint8_t> slip_changed;
+};
+
+template <class M>
+class ContactGroup final : public ContactGroupBase {
+ public:
+  using State = typename M::State;
+
+  std::string_view name() const override { return M::name; }
+  const std::vector<FieldInfo>& fields() const override {
+    static const std::vector<FieldInfo> info = [] {
+      std::vector<FieldInfo> v;
+      for (const auto& f : M::fields()) v.push_back(f.info);
+      return v;
+    }();
+    return info;
+  }
+
+  std::uint32_t create(const ContactCommon& c, const ContactRule& rule, const InitContext& ic,
+                       const PieceLookup& p1, const PieceLookup& p2) override {
+    const auto& fs = M::fields();
+    State s{};
+    std::vector<bool> given(fs.size(), false);
+    for (std::size_t k = 0; k < fs.size(); ++k)
+      if (fs[k].info.property) write(s, k, Vec3(fs[k].info.def, 0, 0));
+    for (const auto& pv : rule.values) {
+      write(s, pv.field, pv.v);
+      given[pv.field] = true;
+    }
+    for (std::size_t k = 0; k < fs.size(); ++k) {
+      const auto& inf = fs[k].info;
+      if (inf.inherit == Inherit::None || given[k]) continue;
+      auto a = p1(inf.name), b = p2(inf.name);
+      if (!a || !b) continue;
+      double v = 0;
+      switch (inf.inherit) {
+        case Inherit::Series: v = (*a + *b) > 0 ? *a * *b / (*a + *b) : 0; break;
+        case Inherit::Min: v = std::min(*a, *b); break;
+        case Inherit::Mean: v = 0.5 * (*a + *b); break;
+        case Inherit::None: break;
+      }
+      write(s, k, Vec3(v, 0, 0));
+    }
+    M::init(s, ic);
+    state.push_back(s);
+    common.push_back(c);
+    return std::uint32_t(common.size() - 1);
+  }
+
+  void remove(std::uint32_t i) override {
+    common[i] = common.back();
+    common.pop_back();
+    state[i] = state.back();
+    state.pop_back();
+  }
+
+  bool persistent(std::uint32_t i) const override { return M::persistent(state[i]); }
+
+  void compute(ForceContext& x) override;
+
+  Vec3 get(std::uint32_t i, std::size_t k) const override {
+    Vec3 out = Vec3::Zero();
+    std::visit(
+        [&](auto m) {
+          using T = typename member_type<decltype(m)>::type;
+          if constexpr (std::is_same_v<T, Vec3>)
+            out = state[i].*m;
+          else
+            out[0] = double(state[i].*m);
+        },
+        M::fields()[k].member);
+    return out;
+  }
+  void set(std::uint32_t i, std::size_t k, const Vec3& v) override { write(state[i], k, v); }
+  void resize(std::size_t n) override {
+    common.resize(n);
+    state.resize(n);
+  }
+
+  std::vector<State> state;
+
+ private:
+  static void write(State& s, std::size_t k, const Vec3& v) {
+    std::visit(
+        [&](auto m) {
+          using T = typename member_type<decltype(m)>::type;
+          if constexpr (std::is_same_v<T, Vec3>)
+            s.*m = v;
+          else
+            s.*m = T(v[0]);
+        },
+        M::fields()[k].member);
+  }
+};
+
+template <class M>
+void ContactGroup<M>::compute(ForceContext& x) {
+  const std::size_t n = common.size();
+  e_strain.resize(n);
+  de_slip.resize(n);
+  de_dashpot.resize(n);
+  slip_changed.resize(n);
+  const Balls& B = x.balls;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    ContactCommon& cc = common[i];
+    const std::uint32_t p = cc.pair;
+    Kinematics k;
+    PairResults* res;
+    Vec3 v1c, v2c;
+    if (cc.type == ContactType::BallBall) {
+      const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
+      const Vec3 d = B.pos[b] - B.pos[a];
+      const double dist = d.norm();
+      k.n = dist > 0 ? Vec3(d / dist) : cc.normal;
+      k.gap = dist - B.radius[a] - B.radius[b];
+      k.point = B.pos[a] + (B.radius[a] + 0.5 * k.gap) * k.n;
+      v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
+      v2c = B.vel[b] + B.spin[b].cross(k.point - B.pos[b]);
+      k.wrel = B.spin[b] - B.spin[a];
+      k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
+      k.r1 = B.radius[a];
+      k.r2 = B.radius[b];
+      k.mc = B.mass[a] * B.mass[b] / (B.mass[a] + B.mass[b]);
+      res = &x.bb.res;
+    } else {
+      const std::uint32_t s = x.bf.ball[p];
+      const Wall& w = x.walls[x.bf.wall[p]];
+      const Vec3 d = x.bf.closest[p] - B.pos[s];
+      const double dist = d.norm();
+      k.n = dist > 0 ? Vec3(d / dist) : cc.normal;
+      k.gap = dist - B.radius[s];
+      k.point = B.pos[s] + (B.radius[s] + 0.5 * k.gap) * k.n;
+      v1c = B.vel[s] + B.spin[s].cross(k.point - B.pos[s]);
+      v2c = w.velocity_at(k.point);
+      k.wrel = w.spin - B.spin[s];
+      k.wmean = 0.5 * (w.spin + B.spin[s]);
+      k.r1 = B.radius[s];
+      k.r2 = 0;
+      k.mc = B.mass[s];
+      res = &x.bf.res;
+    }
+    k.type = cc.type;
+    k.vrel = v2c - v1c;
+    k.dt = x.dt;
+    k.first = cc.fresh;
+    k.n_old = cc.fresh ? k.n : cc.normal;
+    ForceResult out;
+    M::force(state[i], k, out);
+    cc.fresh = false;
+    cc.normal = k.n;
+    cc.point = k.point;
+    cc.gap = k.gap;
+    cc.force = out.force;
+    cc.moment = out.moment;
+    res->f[p] = out.force;
+    res->m[p] = out.moment;
+    res->point[p] = k.point;
+    res->k_tran[p] = out.k_tran;
+    res->k_rot[p] = out.k_rot;
+    e_strain[i] = out.e_strain;
+    de_slip[i] = out.de_slip;
+    de_dashpot[i] = out.de_dashpot;
+    slip_changed[i] = out.slip_changed;
+  }
+}
+
+// The registry: every contact model, by name, with its declarations.
+struct ModelEntry {
+  std::string_view name;
+  std::string_view doc;
+  std::vector<FieldInfo> fields;
+  std::function<std::unique_ptr<ContactGroupBase>()> make;
+  std::size_t state_bytes, declared_bytes;
+};
+const std::vector<ModelEntry>& contact_models();
+// Index of a model by name; an unknown name is an error with close matches.
+std::uint8_t model_index(std::string_view name);
+// Index of a field of a model by name, or an error with close matches.
+std::size_t field_index(std::uint8_t model, std::string_view field);
+
+}  // namespace talus

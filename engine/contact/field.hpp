@@ -1,0 +1,79 @@
+#pragma once
+// One declaration per contact-model field. A field is either a property (set by the user
+// through assignment rules, with a default and an allowed range) or an internal state
+// variable (read-only: forces, slip flags, accumulated energies). The Lua bindings, the
+// checkpoint layout and the generated reference docs all read these declarations.
+#include <cstdint>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace talus {
+
+enum class FieldKind : std::uint8_t { Real, Int, Vector };
+
+// How a property is inherited from the two pieces when a rule does not set it.
+enum class Inherit : std::uint8_t { None, Series, Min, Mean };
+
+struct FieldInfo {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view doc;
+  FieldKind kind = FieldKind::Real;
+  bool property = true;  // false: internal state, read-only
+  double def = 0, lo = -kInf, hi = kInf;
+  Inherit inherit = Inherit::None;
+};
+
+// The value type of a pointer to member.
+template <class M>
+struct member_type;
+template <class T, class C>
+struct member_type<T C::*> {
+  using type = T;
+};
+
+template <class S>
+struct Field {
+  FieldInfo info;
+  std::variant<double S::*, std::int64_t S::*, Vec3 S::*> member;
+};
+
+// Builders that keep each model's declaration table short and readable.
+template <class S>
+Field<S> prop(double S::*m, std::string_view name, std::string_view unit, double def,
+              double lo, double hi, std::string_view doc, Inherit inh = Inherit::None) {
+  return {{name, unit, doc, FieldKind::Real, true, def, lo, hi, inh}, m};
+}
+template <class S>
+Field<S> prop_int(std::int64_t S::*m, std::string_view name, double def, double lo, double hi,
+                  std::string_view doc) {
+  return {{name, "-", doc, FieldKind::Int, true, def, lo, hi, Inherit::None}, m};
+}
+template <class S>
+Field<S> state(double S::*m, std::string_view name, std::string_view unit,
+               std::string_view doc) {
+  return {{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None}, m};
+}
+template <class S>
+Field<S> state_int(std::int64_t S::*m, std::string_view name, std::string_view doc) {
+  return {{name, "-", doc, FieldKind::Int, false, 0, -kInf, kInf, Inherit::None}, m};
+}
+template <class S>
+Field<S> state_vec(Vec3 S::*m, std::string_view name, std::string_view unit,
+                   std::string_view doc) {
+  return {{name, unit, doc, FieldKind::Vector, false, 0, -kInf, kInf, Inherit::None}, m};
+}
+
+// Bytes the declarations cover; a model whose State has undeclared members fails the
+// registration check, so nothing escapes checkpoints.
+template <class S>
+std::size_t declared_bytes(const std::vector<Field<S>>& fields) {
+  std::size_t n = 0;
+  for (const auto& f : fields) n += f.info.kind == FieldKind::Vector ? sizeof(Vec3) : 8;
+  return n;
+}
+
+}  // namespace talus

@@ -1,0 +1,64 @@
+// Force computation: each model's force law over its contacts, then a gather per ball
+// over its own pair lists in a fixed order (no atomics: same bits for any thread count).
+#include "core/det_sum.hpp"
+#include "core/model.hpp"
+
+namespace talus {
+
+void Model::compute_forces() {
+  ForceContext ctx{balls, walls, bb_, bf_, dt_};
+  for (auto& g : groups_) g->compute(ctx);
+  if (energy_tracking) {
+    for (auto& g : groups_) {
+      energy_.slip += det_sum<double>(g->size(), [&](std::size_t i) { return g->de_slip[i]; });
+      energy_.dashpot += det_sum<double>(g->size(), [&](std::size_t i) { return g->de_dashpot[i]; });
+    }
+  }
+}
+
+void Model::gather() {
+  const std::size_t n = balls.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < n; ++s) {
+    Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+    double kt = 0, kr = 0, load = 0;
+    const Vec3& x = balls.pos[s];
+    auto add = [&](const PairResults& r, std::uint32_t p, bool second) {
+      const Vec3& f = r.f[p];
+      const Vec3 arm = r.point[p] - x;
+      if (second) {
+        F += f;
+        M += arm.cross(f) + r.m[p];
+      } else {
+        F -= f;
+        M -= arm.cross(f) + r.m[p];
+      }
+      kt += r.k_tran[p];
+      kr += r.k_tran[p] * arm.squaredNorm() + r.k_rot[p];
+      load += f.norm();
+    };
+    for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
+      const std::uint32_t e = lists_.bb[k];
+      if (bb_.contact[e >> 1] != kNoContact) add(bb_.res, e >> 1, e & 1);
+    }
+    for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
+      const std::uint32_t p = lists_.bf[k];
+      if (bf_.contact[p] != kNoContact) add(bf_.res, p, false);
+    }
+    balls.force[s] = F;
+    balls.moment[s] = M;
+    balls.k_tran[s] = kt;
+    balls.k_rot[s] = kr;
+    balls.load[s] = load;
+  }
+  for (auto& w : walls) w.force.setZero(), w.moment.setZero();
+  for (std::size_t p = 0; p < bf_.size(); ++p) {
+    if (bf_.contact[p] == kNoContact) continue;
+    Wall& w = walls[bf_.wall[p]];
+    const Vec3& f = bf_.res.f[p];
+    w.force += f;
+    w.moment += (bf_.res.point[p] - w.pivot).cross(f) + bf_.res.m[p];
+  }
+}
+
+}  // namespace talus

@@ -1,0 +1,89 @@
+#include "contact/hertz.hpp"
+
+#include <cmath>
+
+namespace talus {
+
+const std::vector<Field<HertzState>>& HertzModel::fields() {
+  using S = HertzState;
+  static const std::vector<Field<S>> f = {
+      prop(&S::hz_shear, "hz_shear", "Pa", 0, 0, kInf, "shear modulus G of the pieces",
+           Inherit::Mean),
+      prop(&S::hz_poiss, "hz_poiss", "-", 0, -1, 0.5, "Poisson's ratio nu of the pieces",
+           Inherit::Mean),
+      prop(&S::fric, "fric", "-", 0, 0, kInf, "friction coefficient", Inherit::Min),
+      prop(&S::dp_nratio, "dp_nratio", "-", 0, 0, kInf, "normal critical damping ratio"),
+      prop(&S::dp_sratio, "dp_sratio", "-", 0, 0, kInf, "shear critical damping ratio"),
+      prop_int(&S::dp_mode, "dp_mode", 0, 0, 3,
+               "dashpots: 0 full, 1 no-tension normal, 2 no shear dashpot while sliding, 3 both"),
+      state(&S::e_star, "e_star", "Pa", "effective modulus E* (1/E* = sum (1-nu^2)/E)"),
+      state(&S::g_star, "g_star", "Pa", "effective shear modulus G* (1/G* = sum (2-nu)/G)"),
+      state(&S::r_star, "r_star", "m", "effective radius R1 R2/(R1 + R2); a facet: R1"),
+      state(&S::fn, "fn", "N", "normal force, compression positive"),
+      state_vec(&S::fs, "fs", "N", "shear force on piece 2"),
+      state_vec(&S::fd, "fd", "N", "dashpot force on piece 2"),
+      state_int(&S::slip, "slip", "1 while the contact slides"),
+  };
+  return f;
+}
+
+void HertzModel::init(State& s, const InitContext& c) {
+  // Young's modulus from G and nu; a facet is rigid and adds nothing to the compliance.
+  const double E = 2 * s.hz_shear * (1 + s.hz_poiss);
+  const int bodies = c.type == ContactType::BallFacet ? 1 : 2;
+  s.e_star = E > 0 ? E / (bodies * (1 - s.hz_poiss * s.hz_poiss)) : 0;
+  s.g_star = s.hz_shear > 0 ? s.hz_shear / (bodies * (2 - s.hz_poiss)) : 0;
+  s.r_star = c.type == ContactType::BallFacet ? c.r1 : c.r1 * c.r2 / (c.r1 + c.r2);
+}
+
+void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
+  const double delta = -k.gap;
+  if (delta <= 0) {
+    out.slip_changed = s.slip != 0;
+    s.fn = 0;
+    s.fs.setZero();
+    s.fd.setZero();
+    s.slip = 0;
+    return;
+  }
+  const double vn = k.vrel.dot(k.n);
+  const Vec3 vs = k.vrel - vn * k.n;
+  const double a = std::sqrt(s.r_star * delta);      // contact radius
+  const double kn_t = 2 * s.e_star * a;               // dFn/d delta
+  const double ks_t = 8 * s.g_star * a;               // Mindlin
+  s.fn = 4.0 / 3.0 * s.e_star * a * delta;
+  out.k_tran = std::max(kn_t / dashpot_timestep_factor(s.dp_nratio),
+                        ks_t / dashpot_timestep_factor(s.dp_sratio));
+
+  const Vec3 fs_rot = rotate_into_plane(s.fs, k);
+  const Vec3 dus = vs * k.dt;
+  Vec3 fs = fs_rot - ks_t * dus;
+  const double limit = s.fric * s.fn;
+  const double mag = fs.norm();
+  const std::int64_t was = s.slip;
+  s.slip = 0;
+  if (mag > limit) {
+    s.slip = 1;
+    fs = mag > 0 ? Vec3(fs * (limit / mag)) : Vec3::Zero();
+    const Vec3 elastic = ks_t > 0 ? Vec3((fs_rot - fs) / ks_t) : Vec3::Zero();
+    out.de_slip = -0.5 * (fs_rot + fs).dot(dus - elastic);
+  }
+  out.slip_changed = s.slip != was;
+  s.fs = fs;
+
+  double fdn = 0;
+  Vec3 fds = Vec3::Zero();
+  if (s.dp_nratio > 0) {
+    fdn = -2 * s.dp_nratio * std::sqrt(k.mc * kn_t) * vn;
+    if ((s.dp_mode == 1 || s.dp_mode == 3) && s.fn + fdn < 0) fdn = -s.fn;
+  }
+  if (s.dp_sratio > 0 && !((s.dp_mode == 2 || s.dp_mode == 3) && s.slip))
+    fds = -2 * s.dp_sratio * std::sqrt(k.mc * ks_t) * vs;
+  s.fd = fdn * k.n + fds;
+  out.de_dashpot = -s.fd.dot(k.vrel) * k.dt;
+  out.force = (s.fn + fdn) * k.n + s.fs + fds;
+  // Normal strain energy: integral of Fn d delta = (2/5) Fn delta.
+  out.e_strain = 0.4 * s.fn * delta + (ks_t > 0 ? 0.5 * s.fs.squaredNorm() / ks_t : 0);
+}
+
+}  // namespace talus

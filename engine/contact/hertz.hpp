@@ -1,0 +1,32 @@
+#pragma once
+// `hertz`: Hertz-Mindlin. Normal force (4/3) E* sqrt(R*) delta^(3/2), Mindlin shear
+// stiffness 8 G* sqrt(R* delta) with Coulomb friction, optional dashpots on the tangent
+// stiffnesses. Both pieces share hz_shear (G) and hz_poiss (nu); walls are rigid.
+#include "contact/linear.hpp"
+
+namespace talus {
+
+struct HertzState {
+  double hz_shear = 0, hz_poiss = 0, fric = 0;
+  double dp_nratio = 0, dp_sratio = 0;
+  std::int64_t dp_mode = 0;
+  // state
+  double e_star = 0, g_star = 0, r_star = 0;  // effective moduli and radius, set at creation
+  double fn = 0;
+  Vec3 fs = Vec3::Zero();
+  Vec3 fd = Vec3::Zero();
+  std::int64_t slip = 0;
+};
+
+struct HertzModel {
+  using State = HertzState;
+  static constexpr std::string_view name = "hertz";
+  static constexpr std::string_view doc =
+      "Hertz-Mindlin nonlinear elastic contact with Coulomb friction and optional dashpots.";
+  static const std::vector<Field<State>>& fields();
+  static void init(State& s, const InitContext& c);
+  static void force(State& s, const Kinematics& k, ForceResult& out);
+  static bool persistent(const State&) { return false; }
+};
+
+}  // namespace talus

@@ -1,0 +1,59 @@
+#pragma once
+// What the engine hands a contact model's force law each step, and what it gets back.
+#include <cstdint>
+
+#include "core/vec.hpp"
+
+namespace talus {
+
+enum class ContactType : std::uint8_t { BallBall = 0, BallFacet = 1 };
+inline constexpr int kContactTypes = 2;
+
+// Geometry and kinematics of one contact. Piece 1 is a ball; piece 2 a ball or a facet.
+struct Kinematics {
+  Vec3 n;          // unit normal from piece 1 to piece 2
+  Vec3 n_old;      // normal at the previous step (== n on the first step)
+  double gap;      // surface gap, negative when overlapping
+  Vec3 point;      // contact point (middle of the overlap)
+  Vec3 vrel;       // velocity of piece 2 relative to piece 1 at the contact point
+  Vec3 wrel;       // spin of piece 2 minus spin of piece 1
+  Vec3 wmean;      // mean spin of the two pieces (turns the contact frame about n)
+  double dt;
+  double r1, r2;   // radii (r2 = 0 for a facet)
+  double mc;       // effective mass m1 m2/(m1 + m2); a wall counts as infinite mass
+  ContactType type;
+  bool first;      // created this step
+};
+
+// What a force law returns: force and pure moment on piece 2 (minus on piece 1), the
+// stiffnesses the automatic time step needs, and energy increments of this step.
+struct ForceResult {
+  Vec3 force = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+  double k_tran = 0;   // translational timestep stiffness
+  double k_rot = 0;    // rotational timestep stiffness (pure moment springs)
+  double e_strain = 0; // stored strain energy now
+  double de_slip = 0, de_dashpot = 0;  // dissipated this step
+  bool slip_changed = false;
+};
+
+// What init() sees when a contact is created: the pieces' sizes and masses.
+struct InitContext {
+  double r1, r2;   // r2 = 0 for a facet
+  double m1, m2;   // m2 = inf for a wall
+  ContactType type;
+};
+
+// Applies the contact-frame rotation (tilt of the normal, spin about it) to a vector that
+// lives in the contact plane, keeping its length (PFC's shear-force update).
+inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
+  if (k.first || v.squaredNorm() == 0) return v;
+  const double len = v.norm();
+  Vec3 w = v + (k.n_old.cross(k.n)).cross(v);
+  w += (k.wmean.dot(k.n) * k.dt) * k.n.cross(w);
+  w -= w.dot(k.n) * k.n;
+  const double wl = w.norm();
+  return wl > 0 ? Vec3(w * (len / wl)) : Vec3::Zero();
+}
+
+}  // namespace talus

@@ -1,0 +1,50 @@
+// The contact-model registry. Adding a model: write its file, add one line here.
+#include "contact/contact_group.hpp"
+#include "contact/hertz.hpp"
+#include "contact/linear.hpp"
+#include "contact/rrlinear.hpp"
+#include "core/error.hpp"
+#include "core/suggest.hpp"
+
+namespace talus {
+
+namespace {
+template <class M>
+ModelEntry entry() {
+  std::vector<FieldInfo> info;
+  for (const auto& f : M::fields()) info.push_back(f.info);
+  return {M::name, M::doc, info, [] { return std::make_unique<ContactGroup<M>>(); },
+          sizeof(typename M::State), declared_bytes(M::fields())};
+}
+}  // namespace
+
+const std::vector<ModelEntry>& contact_models() {
+  static const std::vector<ModelEntry> models = {
+      entry<LinearModel>(),
+      entry<HertzModel>(),
+      entry<RRLinearModel>(),
+  };
+  return models;
+}
+
+std::uint8_t model_index(std::string_view name) {
+  const auto& ms = contact_models();
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    if (ms[i].name == name) return std::uint8_t(i);
+    names.emplace_back(ms[i].name);
+  }
+  throw_unknown("contact model", name, "", names);
+}
+
+std::size_t field_index(std::uint8_t model, std::string_view field) {
+  const auto& fs = contact_models()[model].fields;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < fs.size(); ++i) {
+    if (fs[i].name == field) return i;
+    names.emplace_back(fs[i].name);
+  }
+  throw_unknown("property", field, contact_models()[model].name, names);
+}
+
+}  // namespace talus

@@ -1,0 +1,26 @@
+#pragma once
+// `rrlinear`: the linear model plus rolling resistance, a bending-moment spring
+// kr = ks Rbar^2 limited to mu_r Rbar Fn (physics.md, "rolling resistance").
+#include "contact/linear.hpp"
+
+namespace talus {
+
+struct RRLinearState : LinearState {
+  double rr_fric = 0;
+  double rr_kr = 0;                  // computed at creation
+  Vec3 rr_moment = Vec3::Zero();     // rolling moment on piece 2
+  std::int64_t rr_slip = 0;
+};
+
+struct RRLinearModel {
+  using State = RRLinearState;
+  static constexpr std::string_view name = "rrlinear";
+  static constexpr std::string_view doc =
+      "Linear model with rolling resistance (bending spring with a plastic limit).";
+  static const std::vector<Field<State>>& fields();
+  static void init(State& s, const InitContext& c);
+  static void force(State& s, const Kinematics& k, ForceResult& out);
+  static bool persistent(const State&) { return false; }
+};
+
+}  // namespace talus

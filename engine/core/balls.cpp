@@ -1,0 +1,124 @@
+#include "core/balls.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace talus {
+
+double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+
+template <class F>
+void Balls::for_each_column(F&& f) {
+  f(id); f(pos); f(vel); f(spin); f(force); f(moment); f(applied_force); f(applied_moment);
+  f(disp); f(radius); f(density); f(mass); f(inertia); f(damp); f(fix); f(flags); f(groups);
+  f(clump); f(k_tran); f(k_rot); f(load);
+  for (auto& [name, col] : attrs_) f(col);
+}
+
+BallId Balls::create(const BallSpec& s, BallId forced_id) {
+  const std::string obj = "ball";
+  require_finite(obj, "position", s.pos);
+  require_positive(obj, "radius", s.radius);
+  require_positive(obj, "density", s.density);
+  require_finite(obj, "velocity", s.vel);
+  require_finite(obj, "spin", s.spin);
+  require_range(obj, "damp", s.damp, 0.0, 1.0);
+  const BallId bid = forced_id ? forced_id : next_id_;
+  if (forced_id) {
+    if (exists(forced_id)) throw Error("ball " + std::to_string(forced_id) + ": id in use");
+    next_id_ = std::max(next_id_, forced_id + 1);
+  } else {
+    ++next_id_;
+  }
+  const double m = s.density * sphere_volume(s.radius);
+  id.push_back(bid);
+  pos.push_back(s.pos);
+  vel.push_back(s.vel);
+  spin.push_back(s.spin);
+  force.push_back(Vec3::Zero());
+  moment.push_back(Vec3::Zero());
+  applied_force.push_back(Vec3::Zero());
+  applied_moment.push_back(Vec3::Zero());
+  disp.push_back(Vec3::Zero());
+  radius.push_back(s.radius);
+  density.push_back(s.density);
+  mass.push_back(m);
+  inertia.push_back(0.4 * m * s.radius * s.radius);
+  damp.push_back(s.damp);
+  fix.push_back(0);
+  flags.push_back(0);
+  groups.push_back(s.groups);
+  clump.push_back(-1);
+  k_tran.push_back(0.0);
+  k_rot.push_back(0.0);
+  load.push_back(0.0);
+  for (auto& [name, col] : attrs_) col.push_back(0.0);
+  if (slot_of_id_.size() <= bid) slot_of_id_.resize(bid + 1, kNoSlot);
+  slot_of_id_[bid] = static_cast<std::uint32_t>(id.size() - 1);
+  return bid;
+}
+
+void Balls::remove(BallId bid) {
+  const std::uint32_t s = slot(bid);
+  const std::uint32_t last = static_cast<std::uint32_t>(size() - 1);
+  for_each_column([&](auto& col) {
+    col[s] = col[last];
+    col.pop_back();
+  });
+  slot_of_id_[bid] = kNoSlot;
+  if (s != last) slot_of_id_[id[s]] = s;
+}
+
+std::optional<std::uint32_t> Balls::find(BallId bid) const {
+  if (bid >= slot_of_id_.size() || slot_of_id_[bid] == kNoSlot) return std::nullopt;
+  return slot_of_id_[bid];
+}
+
+std::uint32_t Balls::slot(BallId bid) const {
+  if (auto s = find(bid)) return *s;
+  throw Error("ball " + std::to_string(bid) + ": no such ball (deleted or never created)");
+}
+
+void Balls::set_radius(std::uint32_t s, double r) {
+  require_positive("ball " + std::to_string(id[s]), "radius", r);
+  radius[s] = r;
+  mass[s] = density[s] * sphere_volume(r);
+  inertia[s] = 0.4 * mass[s] * r * r;
+}
+
+void Balls::set_density(std::uint32_t s, double rho) {
+  require_positive("ball " + std::to_string(id[s]), "density", rho);
+  density[s] = rho;
+  mass[s] = rho * sphere_volume(radius[s]);
+  inertia[s] = 0.4 * mass[s] * radius[s] * radius[s];
+}
+
+void Balls::set_damp(std::uint32_t s, double d) {
+  require_range("ball " + std::to_string(id[s]), "damp", d, 0.0, 1.0);
+  damp[s] = d;
+}
+
+std::vector<double>& Balls::attribute(const std::string& name) {
+  auto it = attrs_.find(name);
+  if (it == attrs_.end()) {
+    if (name.empty()) throw Error("ball: an attribute name must not be empty");
+    it = attrs_.emplace(name, std::vector<double>(size(), 0.0)).first;
+  }
+  return it->second;
+}
+
+const std::vector<double>* Balls::find_attribute(const std::string& name) const {
+  auto it = attrs_.find(name);
+  return it == attrs_.end() ? nullptr : &it->second;
+}
+
+void Balls::permute(const std::vector<std::uint32_t>& order) {
+  for_each_column([&](auto& col) {
+    auto copy = col;
+    for (std::size_t k = 0; k < order.size(); ++k) col[k] = copy[order[k]];
+  });
+  for (std::size_t k = 0; k < id.size(); ++k) slot_of_id_[id[k]] = static_cast<std::uint32_t>(k);
+}
+
+}  // namespace talus

@@ -1,0 +1,91 @@
+#pragma once
+// Balls, stored as a structure of arrays indexed by slot. Ids are stable: deleting a
+// ball or reordering storage changes slots, never ids.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/groups.hpp"
+#include "core/vec.hpp"
+
+namespace talus {
+
+// Fixity bits: velocity components 0..2, spin components 3..5.
+enum FixBits : std::uint8_t {
+  kFixVx = 1, kFixVy = 2, kFixVz = 4, kFixWx = 8, kFixWy = 16, kFixWz = 32,
+  kFixVel = 7, kFixSpin = 56, kFixAll = 63
+};
+
+// Status flags. A ghost is a copy of a ball owned by a neighbouring domain: detection
+// and forces see it, integration skips it (room for MPI decomposition).
+enum BallFlags : std::uint8_t { kGhost = 1 };
+
+struct BallSpec {
+  Vec3 pos = Vec3::Zero();
+  double radius = 0;
+  double density = 2650;
+  Vec3 vel = Vec3::Zero();
+  Vec3 spin = Vec3::Zero();
+  double damp = 0;
+  GroupMask groups = 0;
+};
+
+class Balls {
+ public:
+  static constexpr std::uint32_t kNoSlot = 0xffffffffu;
+
+  std::size_t size() const { return id.size(); }
+
+  // Creates a ball (validated) and returns its id. `forced_id` restores a saved id.
+  BallId create(const BallSpec& spec, BallId forced_id = 0);
+  // Removes the ball; the last ball moves into its slot.
+  void remove(BallId id);
+
+  std::optional<std::uint32_t> find(BallId id) const;
+  // Slot of `id`, or an error naming the id.
+  std::uint32_t slot(BallId id) const;
+  bool exists(BallId id) const { return find(id).has_value(); }
+  BallId next_id() const { return next_id_; }
+  void set_next_id(BallId n) { next_id_ = n; }
+
+  // Setters that validate and keep mass and inertia consistent.
+  void set_radius(std::uint32_t s, double r);
+  void set_density(std::uint32_t s, double rho);
+  void set_damp(std::uint32_t s, double d);
+
+  // Named user attributes, one column per name (created on first set, default 0).
+  std::vector<double>& attribute(const std::string& name);
+  const std::vector<double>* find_attribute(const std::string& name) const;
+  const std::map<std::string, std::vector<double>>& attributes() const { return attrs_; }
+
+  // Applies a permutation: new slot k holds the ball that was at slot order[k].
+  void permute(const std::vector<std::uint32_t>& order);
+
+  // The per-ball arrays.
+  std::vector<BallId> id;
+  std::vector<Vec3> pos, vel, spin;
+  std::vector<Vec3> force, moment;                  // from contacts, this step
+  std::vector<Vec3> applied_force, applied_moment;  // set by the user
+  std::vector<Vec3> disp;                           // displacement since creation
+  std::vector<double> radius, density, mass, inertia, damp;
+  std::vector<std::uint8_t> fix, flags;
+  std::vector<GroupMask> groups;
+  std::vector<std::int32_t> clump;  // -1: a free ball (clumps will own pebbles)
+  // From the last force gather: timestep stiffness sums and the sum of contact force
+  // magnitudes (for the unbalanced-force ratio). Kept with the ball so they follow
+  // reordering and go into checkpoints.
+  std::vector<double> k_tran, k_rot, load;
+
+ private:
+  template <class F>
+  void for_each_column(F&& f);
+  std::vector<std::uint32_t> slot_of_id_;  // indexed by id
+  std::map<std::string, std::vector<double>> attrs_;
+  BallId next_id_ = 1;
+};
+
+double sphere_volume(double r);
+
+}  // namespace talus

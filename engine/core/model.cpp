@@ -1,0 +1,274 @@
+#include "core/model.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/det_sum.hpp"
+#include "core/error.hpp"
+
+namespace talus {
+
+namespace {
+constexpr std::uint32_t kNoWall = 0xffffffffu;
+}
+
+Model::Model(std::uint64_t seed) : rng(seed), seed_(seed) {
+  for (const auto& m : contact_models()) {
+    if (m.state_bytes != m.declared_bytes)
+      throw Error("contact model " + std::string(m.name) +
+                  ": its State has members without a field declaration");
+    groups_.push_back(m.make());
+  }
+}
+
+Model::~Model() = default;
+
+void Model::set_threads(int n) {
+  if (n < 1) throw Error("model: invalid threads " + std::to_string(n) + " (must be >= 1)");
+  omp_set_num_threads(n);
+}
+
+int Model::threads() const { return omp_get_max_threads(); }
+
+// ---------------------------------------------------------------- balls and walls
+
+BallId Model::add_ball(const BallSpec& spec) {
+  const BallId id = balls.create(spec);
+  invalidate();
+  return id;
+}
+
+void Model::delete_ball(BallId id) {
+  balls.slot(id);  // error if it does not exist
+  for (std::uint8_t g = 0; g < groups_.size(); ++g) {
+    auto& G = *groups_[g];
+    for (std::size_t i = G.size(); i-- > 0;) {
+      const ContactCommon& c = G.common[i];
+      if (c.id1 == id || (c.type == ContactType::BallBall && c.piece2 == id))
+        delete_contact(g, std::uint32_t(i));
+    }
+  }
+  balls.remove(id);
+  invalidate();
+}
+
+WallId Model::add_wall(Wall w) {
+  w.id = next_wall_id_++;
+  if (w.name.empty()) w.name = "wall" + std::to_string(w.id);
+  for (const auto& o : walls)
+    if (o.name == w.name) throw Error("wall '" + w.name + "': a wall with this name exists");
+  walls.push_back(std::move(w));
+  wall_travel_.push_back(0.0);
+  wall_slot_.resize(next_wall_id_, kNoWall);
+  wall_slot_[walls.back().id] = std::uint32_t(walls.size() - 1);
+  invalidate();
+  return walls.back().id;
+}
+
+void Model::delete_wall(WallId id) {
+  const std::size_t w = wall_index(id);
+  for (std::uint8_t g = 0; g < groups_.size(); ++g) {
+    auto& G = *groups_[g];
+    for (std::size_t i = G.size(); i-- > 0;) {
+      const ContactCommon& c = G.common[i];
+      if (c.type == ContactType::BallFacet && key_wall(c.piece2) == id)
+        delete_contact(g, std::uint32_t(i));
+    }
+  }
+  walls.erase(walls.begin() + std::ptrdiff_t(w));
+  wall_travel_.erase(wall_travel_.begin() + std::ptrdiff_t(w));
+  std::fill(wall_slot_.begin(), wall_slot_.end(), kNoWall);
+  for (std::size_t k = 0; k < walls.size(); ++k) wall_slot_[walls[k].id] = std::uint32_t(k);
+  invalidate();
+}
+
+std::size_t Model::wall_index(WallId id) const {
+  if (id >= wall_slot_.size() || wall_slot_[id] == kNoWall)
+    throw Error("wall " + std::to_string(id) + ": no such wall");
+  return wall_slot_[id];
+}
+
+Wall& Model::wall(WallId id) { return walls[wall_index(id)]; }
+const Wall& Model::wall(WallId id) const { return walls[wall_index(id)]; }
+
+Wall& Model::wall(const std::string& name) {
+  std::vector<std::string> names;
+  for (auto& w : walls) {
+    if (w.name == name) return w;
+    names.push_back(w.name);
+  }
+  throw Error("unknown wall '" + name + "'");
+}
+
+void Model::set_ball_group(BallId id, const std::string& group, bool member) {
+  const std::uint32_t s = balls.slot(id);
+  const GroupMask m = group_names.mask(group);
+  balls.groups[s] = member ? (balls.groups[s] | m) : (balls.groups[s] & ~m);
+  rules_dirty_ = true;
+}
+
+void Model::set_wall_group(WallId id, const std::string& group, bool member) {
+  Wall& w = wall(id);
+  const GroupMask m = group_names.mask(group);
+  w.groups = member ? (w.groups | m) : (w.groups & ~m);
+  rules_dirty_ = true;
+}
+
+std::size_t Model::contact_count() const {
+  std::size_t n = 0;
+  for (const auto& g : groups_) n += g->size();
+  return n;
+}
+
+std::vector<ContactRef> Model::contacts_of_ball(BallId id) const {
+  std::vector<ContactRef> out;
+  for (std::uint8_t g = 0; g < groups_.size(); ++g)
+    for (std::uint32_t i = 0; i < groups_[g]->size(); ++i) {
+      const ContactCommon& c = groups_[g]->common[i];
+      if (c.id1 == id || (c.type == ContactType::BallBall && c.piece2 == id))
+        out.push_back({g, i});
+    }
+  return out;
+}
+
+// ---------------------------------------------------------------- hooks and events
+
+int Model::add_hook(HookPoint at, std::function<void(Model&)> fn, std::uint64_t every) {
+  if (every == 0) throw Error("hook: invalid every 0 (must be >= 1)");
+  hooks_.push_back({next_hook_, at, every, std::move(fn)});
+  return next_hook_++;
+}
+
+void Model::remove_hook(int handle) {
+  std::erase_if(hooks_, [&](const Hook& h) { return h.handle == handle; });
+}
+
+void Model::run_hooks(HookPoint at) {
+  for (std::size_t i = 0; i < hooks_.size(); ++i) {
+    const Hook h = hooks_[i];  // a hook may add or remove hooks
+    if (h.at == at && step_ % h.every == 0) h.fn(*this);
+  }
+}
+
+void Model::deliver_events() {
+  if (on_contact_events) {
+    for (std::uint8_t g = 0; g < groups_.size(); ++g) {
+      const auto& G = *groups_[g];
+      for (std::size_t i = 0; i < G.size(); ++i)
+        if (G.slip_changed[i])
+          events_.push_back({ContactEvent::SlipChanged, G.common[i].type, G.common[i].id1,
+                             G.common[i].piece2, g});
+    }
+    if (!events_.empty()) on_contact_events(*this, events_);
+  }
+  events_.clear();
+}
+
+// ---------------------------------------------------------------- cycling
+
+void Model::update_forces() {
+  if (rebuild_needed())
+    rebuild();
+  else if (rules_dirty_)
+    match_rules();
+  narrow_phase();
+  compute_forces();
+  gather();
+  forces_valid_ = true;
+}
+
+void Model::one_step() {
+  if (!forces_valid_) update_forces();
+  const double dt = compute_dt();
+  integrate(dt);
+  move_walls(dt);
+  time_ += dt;
+  ++step_;
+  dt_ = dt;
+  run_hooks(HookPoint::BeforeForces);
+  update_forces();
+  run_hooks(HookPoint::AfterForces);
+  deliver_events();
+}
+
+void Model::cycle(std::uint64_t steps) {
+  for (std::uint64_t i = 0; i < steps; ++i) one_step();
+}
+
+SolveResult Model::solve(const SolveLimits& lim) {
+  if (lim.check_every == 0) throw Error("solve: invalid check_every 0 (must be >= 1)");
+  require_positive("solve", "mean_ratio", lim.mean_ratio);
+  require_positive("solve", "max_ratio", lim.max_ratio);
+  SolveResult r;
+  const double t_end = time_ + lim.max_time;
+  while (r.steps < lim.max_steps && time_ < t_end) {
+    const std::uint64_t n = std::min(lim.check_every, lim.max_steps - r.steps);
+    cycle(n);
+    r.steps += n;
+    std::tie(r.mean_ratio, r.max_ratio) = unbalanced_ratios();
+    if (r.mean_ratio <= lim.mean_ratio && r.max_ratio <= lim.max_ratio) {
+      r.converged = true;
+      break;
+    }
+  }
+  return r;
+}
+
+std::pair<double, double> Model::unbalanced_ratios() const {
+  const std::size_t n = balls.size();
+  auto free_ball = [&](std::size_t s) {
+    return !(balls.flags[s] & kGhost) && (balls.fix[s] & kFixVel) != kFixVel;
+  };
+  auto unbalanced = [&](std::size_t s) {
+    return (balls.force[s] + balls.applied_force[s] + balls.mass[s] * gravity).norm();
+  };
+  auto loads = [&](std::size_t s) {
+    return balls.load[s] + balls.mass[s] * gravity.norm() + balls.applied_force[s].norm();
+  };
+  const double su = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? unbalanced(s) : 0.0; });
+  const double sl = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? loads(s) : 0.0; });
+  double mx = 0;
+#pragma omp parallel for reduction(max : mx)
+  for (std::size_t s = 0; s < n; ++s) {
+    if (!free_ball(s)) continue;
+    const double l = loads(s);
+    if (l > 0) mx = std::max(mx, unbalanced(s) / l);
+  }
+  return {sl > 0 ? su / sl : 0.0, mx};
+}
+
+double Model::kinetic_energy() const {
+  return det_sum<double>(balls.size(), [&](std::size_t s) {
+    return 0.5 * (balls.mass[s] * balls.vel[s].squaredNorm() +
+                  balls.inertia[s] * balls.spin[s].squaredNorm());
+  });
+}
+
+double Model::strain_energy() const {
+  double e = 0;
+  for (const auto& g : groups_)
+    e += det_sum<double>(g->size(), [&](std::size_t i) { return g->e_strain[i]; });
+  return e;
+}
+
+void Model::set_state_after_restore(double time, std::uint64_t step, double dt, double skin_used,
+                                    std::uint32_t rebuilds, bool forces_valid, Energy e,
+                                    WallId next_wall, std::uint64_t seed) {
+  time_ = time;
+  step_ = step;
+  dt_ = dt;
+  skin_ = skin_used;
+  rebuilds_ = rebuilds;
+  energy_ = e;
+  seed_ = seed;
+  next_wall_id_ = next_wall;
+  wall_slot_.assign(next_wall_id_, kNoWall);
+  for (std::size_t k = 0; k < walls.size(); ++k) wall_slot_[walls[k].id] = std::uint32_t(k);
+  wall_travel_.resize(walls.size(), 0.0);
+  if (balls.size() > 0) rebuild(true);
+  forces_valid_ = forces_valid;
+}
+
+}  // namespace talus

@@ -1,0 +1,199 @@
+#pragma once
+// The model: balls, walls, contacts and the cycle that advances them in time.
+// Cycle (one step): time step -> velocities and positions -> wall controllers and wall
+// motion -> detection if the skin is used up -> contacts created or deleted -> hooks
+// before forces -> force laws per model -> gather per ball and wall -> hooks after forces.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "contact/assignment.hpp"
+#include "contact/contact_group.hpp"
+#include "core/balls.hpp"
+#include "core/groups.hpp"
+#include "core/wall.hpp"
+#include "detect/broad_phase.hpp"
+#include "detect/pairs.hpp"
+#include "measure/energy.hpp"
+
+namespace talus {
+
+struct TimestepMode {
+  enum Kind : std::uint8_t { Auto = 0, Fixed = 1, Measure = 2 };
+  Kind kind = Auto;
+  double fixed = 0;              // Fixed: the time step
+  std::uint64_t measure_steps = 0;  // Measure: automatic for this many steps, then frozen
+  double safety = 0.8;           // Auto: fraction of the critical time step
+  double max = 1e-3;             // Auto: cap when nothing limits the step
+};
+
+struct SolveLimits {
+  double mean_ratio = 1e-5;      // stop when mean and max unbalanced-force ratios are below
+  double max_ratio = 1e-5;
+  std::uint64_t max_steps = 1000000;
+  double max_time = kInf;        // model time cap
+  std::uint64_t check_every = 10;
+};
+
+struct SolveResult {
+  bool converged = false;
+  std::uint64_t steps = 0;
+  double mean_ratio = 0, max_ratio = 0;
+};
+
+struct ContactEvent {
+  enum Kind : std::uint8_t { Created, Deleted, SlipChanged } kind;
+  ContactType type;
+  BallId id1;
+  std::uint64_t piece2;
+  std::uint8_t model;
+};
+
+// A handle to one contact, valid until contacts are next created or deleted.
+struct ContactRef {
+  std::uint8_t model;
+  std::uint32_t index;
+};
+
+class Model {
+ public:
+  explicit Model(std::uint64_t seed = 0);
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  // ---- settings
+  Vec3 gravity = Vec3::Zero();
+  TimestepMode timestep;
+  // Verlet skin: pairs within this distance of touching are candidates. <= 0: automatic
+  // (0.2 times the mean radius at the first detection).
+  double skin = 0;
+  bool energy_tracking = false;
+  std::uint32_t reorder_every = 20;  // rebuilds between space-filling-curve reorders (0: never)
+  void set_threads(int n);
+  int threads() const;
+
+  // ---- balls
+  BallId add_ball(const BallSpec& spec);
+  void delete_ball(BallId id);
+  Balls balls;
+
+  // ---- walls
+  WallId add_wall(Wall w);
+  void delete_wall(WallId id);
+  Wall& wall(WallId id);
+  const Wall& wall(WallId id) const;
+  Wall& wall(const std::string& name);
+  std::vector<Wall> walls;  // do not add or remove directly: use add_wall / delete_wall
+
+  // ---- groups
+  GroupNames group_names;
+  void set_ball_group(BallId id, const std::string& group, bool member = true);
+  void set_wall_group(WallId id, const std::string& group, bool member = true);
+  // Call after changing group masks directly, so rules are matched again.
+  void groups_changed() { rules_dirty_ = true; }
+
+  // ---- contact models
+  Assignment assignment;
+  void rules_changed() { rules_dirty_ = true; need_rebuild_ = true; }
+  // Re-creates every contact with the model and properties its rule now gives (fresh
+  // state). Used after the assignment rules changed.
+  void reassign_contacts();
+  std::size_t contact_count() const;
+  ContactGroupBase& group(std::uint8_t model) { return *groups_[model]; }
+  const ContactGroupBase& group(std::uint8_t model) const { return *groups_[model]; }
+  std::size_t model_count() const { return groups_.size(); }
+  std::vector<ContactRef> contacts_of_ball(BallId id) const;
+
+  // ---- cycling
+  void cycle(std::uint64_t steps);
+  SolveResult solve(const SolveLimits& lim);
+  double time() const { return time_; }
+  std::uint64_t step() const { return step_; }
+  double dt() const { return dt_; }  // the time step of the last step
+  // Mean (sum |F_unbalanced| / sum |F_loads|) and maximum per-ball unbalanced-force ratios.
+  std::pair<double, double> unbalanced_ratios() const;
+
+  // Hooks run every `every` steps, before or after the force computation.
+  enum class HookPoint { BeforeForces, AfterForces };
+  int add_hook(HookPoint at, std::function<void(Model&)> fn, std::uint64_t every = 1);
+  void remove_hook(int handle);
+  // Contact events (created, deleted, slip change), delivered after each step's forces.
+  std::function<void(Model&, const std::vector<ContactEvent>&)> on_contact_events;
+
+  // ---- energy
+  const Energy& energy() const { return energy_; }
+  double kinetic_energy() const;
+  double strain_energy() const;
+
+  // ---- random numbers (seeded; saved in checkpoints)
+  std::mt19937_64 rng;
+  std::uint64_t seed() const { return seed_; }
+
+  // Forces up to date with positions (false after balls or walls were edited).
+  bool forces_valid() const { return forces_valid_; }
+  // Computes contact forces at the current positions without moving anything.
+  void update_forces();
+
+  // ---- internals exposed for checkpoints and output
+  const BallBallPairs& ball_pairs() const { return bb_; }
+  const BallFacetPairs& facet_pairs() const { return bf_; }
+  std::vector<Vec3>& rebuild_reference() { return ref_pos_; }
+  std::vector<double>& wall_travel() { return wall_travel_; }
+  double effective_skin() const { return skin_; }
+  std::uint32_t rebuild_count() const { return rebuilds_; }
+  void set_state_after_restore(double time, std::uint64_t step, double dt, double skin,
+                               std::uint32_t rebuilds, bool forces_valid, Energy e,
+                               WallId next_wall, std::uint64_t seed);
+  std::size_t wall_index(WallId id) const;
+  WallId next_wall_id() const { return next_wall_id_; }
+
+ private:
+  struct Hook {
+    int handle;
+    HookPoint at;
+    std::uint64_t every;
+    std::function<void(Model&)> fn;
+  };
+  void one_step();
+  double compute_dt();
+  void integrate(double dt);
+  void move_walls(double dt);
+  bool rebuild_needed() const;
+  // restoring: rebuild from the saved reference positions without resetting them.
+  void rebuild(bool restoring = false);
+  void map_contacts_to_pairs();
+  void match_rules();
+  void narrow_phase();
+  void create_contact(ContactType t, std::uint32_t pair);
+  void delete_contact(std::uint8_t model, std::uint32_t index);
+  void compute_forces();
+  void gather();
+  void run_hooks(HookPoint at);
+  void deliver_events();
+  void reorder_balls();
+  void invalidate() { forces_valid_ = false; need_rebuild_ = true; }
+
+  std::vector<std::unique_ptr<ContactGroupBase>> groups_;
+  BroadPhase broad_;
+  BallBallPairs bb_;
+  BallFacetPairs bf_;
+  BallPairLists lists_;
+  std::vector<Vec3> ref_pos_;          // ball positions at the last rebuild
+  std::vector<double> wall_travel_;    // wall vertex travel bound since the last rebuild
+  std::vector<std::uint32_t> wall_slot_;  // wall id -> index into walls, or kNoWall
+  std::vector<Hook> hooks_;
+  std::vector<ContactEvent> events_;
+  Energy energy_;
+  double time_ = 0, dt_ = 0, skin_ = 0, measured_dt_ = kInf;
+  std::uint64_t step_ = 0, seed_ = 0;
+  std::uint32_t rebuilds_ = 0;
+  WallId next_wall_id_ = 1;
+  int next_hook_ = 1;
+  bool forces_valid_ = false, need_rebuild_ = true, rules_dirty_ = true;
+};
+
+}  // namespace talus

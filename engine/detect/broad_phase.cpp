@@ -1,0 +1,195 @@
+#include "detect/broad_phase.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "detect/triangle.hpp"
+
+namespace talus {
+
+namespace {
+constexpr int kMaxLevels = 8;
+constexpr std::uint64_t kEmpty = 0;
+
+std::uint64_t hash64(std::uint64_t k) { return (k * 0x9E3779B97F4A7C15ull) ^ (k >> 29); }
+
+std::int64_t cell_coord(double x, double h) { return std::int64_t(std::floor(x / h)); }
+
+// Runs body(lo, hi, out) on contiguous chunks, one per thread, and concatenates the
+// outputs in chunk order: the result is the same for any thread count.
+template <class T, class F>
+std::vector<T> chunked(std::size_t n, F&& body) {
+  const int nt = omp_get_max_threads();
+  std::vector<std::vector<T>> parts(nt);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+    body(n * t / nth, n * (t + 1) / nth, parts[t]);
+  }
+  std::vector<T> out;
+  std::size_t total = 0;
+  for (auto& p : parts) total += p.size();
+  out.reserve(total);
+  for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+}  // namespace
+
+std::uint64_t BroadPhase::key_of(std::int64_t i, std::int64_t j, std::int64_t k) {
+  // 21 bits per axis; coordinates far apart may alias, which only adds candidates that
+  // the exact distance test then rejects.
+  const std::uint64_t m = (1u << 21) - 1;
+  return ((std::uint64_t(i) & m) << 42) | ((std::uint64_t(j) & m) << 21) | (std::uint64_t(k) & m);
+}
+
+std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::cell(std::uint64_t key) const {
+  if (table.empty()) return {0, 0};
+  for (std::uint64_t h = hash64(key) & mask;; h = (h + 1) & mask) {
+    const std::uint32_t e = table[h];
+    if (e == kEmpty) return {0, 0};
+    if (cell_key[e - 1] == key) return {cell_start[e - 1], cell_start[e]};
+  }
+}
+
+void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double margin) {
+  margin_ = margin;
+  const std::size_t n = balls.size();
+  pairs_.clear();
+  levels_.clear();
+  level_of_.assign(n, 0);
+  if (n == 0) return;
+  const double rmax = *std::max_element(balls.radius.begin(), balls.radius.end());
+  for (std::size_t s = 0; s < n; ++s) {
+    const int l = int(std::floor(std::log2(rmax / balls.radius[s])));
+    level_of_[s] = std::uint8_t(std::clamp(l, 0, kMaxLevels - 1));
+  }
+  levels_.resize(kMaxLevels);
+  for (std::size_t s = 0; s < n; ++s) {
+    Level& L = levels_[level_of_[s]];
+    L.rmax = std::max(L.rmax, balls.radius[s]);
+    L.balls.push_back(std::uint32_t(s));
+  }
+  for (Level& L : levels_) {
+    if (L.balls.empty()) continue;
+    L.h = 2 * L.rmax + margin;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(L.balls.size());
+    for (std::size_t i = 0; i < L.balls.size(); ++i) {
+      const Vec3& x = pos[L.balls[i]];
+      keyed[i] = {key_of(cell_coord(x.x(), L.h), cell_coord(x.y(), L.h), cell_coord(x.z(), L.h)),
+                  L.balls[i]};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    L.cell_key.clear();
+    L.cell_start.clear();
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      L.balls[i] = keyed[i].second;
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+        L.cell_key.push_back(keyed[i].first);
+        L.cell_start.push_back(std::uint32_t(i));
+      }
+    }
+    L.cell_start.push_back(std::uint32_t(keyed.size()));
+    std::size_t cap = 16;
+    while (cap < 2 * L.cell_key.size()) cap *= 2;
+    L.mask = cap - 1;
+    L.table.assign(cap, kEmpty);
+    for (std::size_t c = 0; c < L.cell_key.size(); ++c) {
+      std::uint64_t h = hash64(L.cell_key[c]) & L.mask;
+      while (L.table[h] != kEmpty) h = (h + 1) & L.mask;
+      L.table[h] = std::uint32_t(c + 1);
+    }
+  }
+
+  pairs_ = chunked<std::array<std::uint32_t, 2>>(
+      n, [&](std::size_t lo, std::size_t hi, std::vector<std::array<std::uint32_t, 2>>& out) {
+        std::vector<std::uint32_t> found;
+        for (std::size_t s = lo; s < hi; ++s) {
+          found.clear();
+          const Vec3& x = pos[s];
+          const double ri = balls.radius[s];
+          const int li = level_of_[s];
+          for (int l = 0; l <= li; ++l) {
+            const Level& L = levels_[l];
+            if (L.balls.empty()) continue;
+            const std::int64_t ci = cell_coord(x.x(), L.h), cj = cell_coord(x.y(), L.h),
+                               ck = cell_coord(x.z(), L.h);
+            std::uint64_t seen[27];
+            int nseen = 0;
+            for (int di = -1; di <= 1; ++di)
+              for (int dj = -1; dj <= 1; ++dj)
+                for (int dk = -1; dk <= 1; ++dk) {
+                  const std::uint64_t key = key_of(ci + di, cj + dj, ck + dk);
+                  if (std::find(seen, seen + nseen, key) != seen + nseen) continue;
+                  seen[nseen++] = key;
+                  auto [b, e] = L.cell(key);
+                  for (std::uint32_t q = b; q < e; ++q) {
+                    const std::uint32_t t = L.balls[q];
+                    // Same level: report once, from the lower slot. Coarser level: always
+                    // from the finer ball (the coarse one does not probe finer levels).
+                    if (l == li && t <= s) continue;
+                    const double reach = ri + balls.radius[t] + margin;
+                    if ((pos[t] - x).squaredNorm() <= reach * reach) found.push_back(t);
+                  }
+                }
+          }
+          std::sort(found.begin(), found.end());
+          for (std::uint32_t t : found) {
+            const bool lower = balls.id[s] < balls.id[t];
+            out.push_back({lower ? std::uint32_t(s) : t, lower ? t : std::uint32_t(s)});
+          }
+        }
+      });
+}
+
+std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
+    const Balls& balls, const std::vector<Vec3>& pos, const std::vector<Wall>& walls,
+    double margin) const {
+  std::vector<std::array<std::uint32_t, 2>> facets;  // (wall, facet)
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    for (std::size_t f = 0; f < walls[w].facet_count(); ++f)
+      facets.push_back({std::uint32_t(w), std::uint32_t(f)});
+  auto out = chunked<std::array<std::uint32_t, 3>>(
+      facets.size(),
+      [&](std::size_t lo, std::size_t hi, std::vector<std::array<std::uint32_t, 3>>& res) {
+        for (std::size_t q = lo; q < hi; ++q) {
+          const Wall& W = walls[facets[q][0]];
+          const std::uint32_t f = facets[q][1];
+          const Vec3 &a = W.vertex(f, 0), &b = W.vertex(f, 1), &c = W.vertex(f, 2);
+          const Vec3 blo = a.cwiseMin(b).cwiseMin(c), bhi = a.cwiseMax(b).cwiseMax(c);
+          auto test = [&](std::uint32_t s) {
+            const double reach = balls.radius[s] + margin;
+            const Vec3 p = closest_on_triangle(pos[s], a, b, c).p;
+            if ((p - pos[s]).squaredNorm() <= reach * reach)
+              res.push_back({s, facets[q][0], f});
+          };
+          for (const Level& L : levels_) {
+            if (L.balls.empty()) continue;
+            const double e = L.rmax + margin;
+            std::int64_t lo3[3], hi3[3];
+            double cells = 1;
+            for (int d = 0; d < 3; ++d) {
+              lo3[d] = cell_coord(blo[d] - e, L.h);
+              hi3[d] = cell_coord(bhi[d] + e, L.h);
+              cells *= double(hi3[d] - lo3[d] + 1);
+            }
+            if (cells > double(L.balls.size()) || cells > double(1u << 30)) {
+              for (std::uint32_t s : L.balls) test(s);  // cheaper than probing the cells
+              continue;
+            }
+            for (std::int64_t i = lo3[0]; i <= hi3[0]; ++i)
+              for (std::int64_t j = lo3[1]; j <= hi3[1]; ++j)
+                for (std::int64_t k = lo3[2]; k <= hi3[2]; ++k) {
+                  auto [bb, be] = L.cell(key_of(i, j, k));
+                  for (std::uint32_t t = bb; t < be; ++t) test(L.balls[t]);
+                }
+          }
+        }
+      });
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace talus

@@ -1,0 +1,46 @@
+#pragma once
+// Broad phase: a hierarchy of hashed cell grids, one level per factor of two in radius,
+// so detection stays efficient when ball sizes differ by 10 or more. Within a level the
+// cell size is the level's largest diameter plus the reach margin; a ball finds larger
+// partners by probing the 27 cells around it in each coarser level.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/balls.hpp"
+#include "core/wall.hpp"
+
+namespace talus {
+
+class BroadPhase {
+ public:
+  // Finds every pair of balls with |x_a - x_b| <= R_a + R_b + margin, as slots (a, b)
+  // with id[a] < id[b], in an order that depends only on the input.
+  void build(const Balls& balls, const std::vector<Vec3>& pos, double margin);
+  const std::vector<std::array<std::uint32_t, 2>>& ball_pairs() const { return pairs_; }
+
+  // Ball-facet candidates (ball slot, wall index, facet) within R + margin, sorted.
+  std::vector<std::array<std::uint32_t, 3>> facet_pairs(const Balls& balls,
+                                                        const std::vector<Vec3>& pos,
+                                                        const std::vector<Wall>& walls,
+                                                        double margin) const;
+
+ private:
+  struct Level {
+    double h = 0, rmax = 0;
+    std::vector<std::uint32_t> balls;          // sorted by cell
+    std::vector<std::uint64_t> cell_key;       // unique cells
+    std::vector<std::uint32_t> cell_start;     // into balls, size cells + 1
+    std::vector<std::uint32_t> table;          // open-addressing hash: cell index + 1
+    std::uint64_t mask = 0;
+    // Balls of the cell with this key, as [begin, end) into `balls`.
+    std::pair<std::uint32_t, std::uint32_t> cell(std::uint64_t key) const;
+  };
+  static std::uint64_t key_of(std::int64_t i, std::int64_t j, std::int64_t k);
+  std::vector<Level> levels_;
+  std::vector<std::uint8_t> level_of_;
+  std::vector<std::array<std::uint32_t, 2>> pairs_;
+  double margin_ = 0;
+};
+
+}  // namespace talus

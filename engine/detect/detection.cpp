@@ -1,0 +1,424 @@
+// Contact detection for the model: when to rebuild the candidate lists, how contacts
+// keep their history across rebuilds, and the per-step narrow phase that creates and
+// deletes contacts.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.hpp"
+#include "core/model.hpp"
+#include "detect/triangle.hpp"
+
+namespace talus {
+
+namespace {
+
+// Runs body(lo, hi, t) on contiguous chunks, one per thread; per-thread outputs indexed
+// by t concatenated in order give the same result for any thread count.
+template <class F>
+int run_chunks(std::size_t n, F&& body) {
+  const int nt = omp_get_max_threads();
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+    body(n * t / nth, n * (t + 1) / nth, t);
+  }
+  return nt;
+}
+
+std::uint64_t spread_bits(std::uint64_t v) {  // 21 bits -> every third bit
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+
+bool facets_share_vertex(const Wall& w, std::uint32_t f, std::uint32_t g) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (w.facets[f][i] == w.facets[g][j]) return true;
+  return false;
+}
+
+}  // namespace
+
+bool Model::rebuild_needed() const {
+  if (need_rebuild_ || ref_pos_.size() != balls.size()) return true;
+  const double half = 0.5 * skin_;
+  double ball_max = 0;
+  const std::size_t n = balls.size();
+#pragma omp parallel for reduction(max : ball_max)
+  for (std::size_t s = 0; s < n; ++s)
+    ball_max = std::max(ball_max, (balls.pos[s] - ref_pos_[s]).squaredNorm());
+  ball_max = std::sqrt(ball_max);
+  const double wall_max =
+      wall_travel_.empty() ? 0.0 : *std::max_element(wall_travel_.begin(), wall_travel_.end());
+  return ball_max > half || ball_max + wall_max > skin_;
+}
+
+void Model::reorder_balls() {
+  const std::size_t n = balls.size();
+  if (n < 2) return;
+  Vec3 lo = balls.pos[0], hi = balls.pos[0];
+  for (const auto& p : balls.pos) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Vec3 span = (hi - lo).cwiseMax(Vec3::Constant(1e-300));
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> code(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const Vec3 q = ((balls.pos[s] - lo).cwiseQuotient(span) * 2097151.0);
+    code[s] = {spread_bits(std::uint64_t(q.x())) | spread_bits(std::uint64_t(q.y())) << 1 |
+                   spread_bits(std::uint64_t(q.z())) << 2,
+               std::uint32_t(s)};
+  }
+  std::sort(code.begin(), code.end());
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = code[k].second;
+  balls.permute(order);
+}
+
+void Model::rebuild(bool restoring) {
+  if (skin_ <= 0) {
+    if (skin > 0) {
+      skin_ = skin;
+    } else if (balls.size() > 0) {
+      double sum = 0;
+      for (double r : balls.radius) sum += r;
+      skin_ = 0.2 * sum / double(balls.size());
+    } else {
+      skin_ = 0;
+    }
+  }
+  if (!restoring && reorder_every > 0 && rebuilds_ > 0 && rebuilds_ % reorder_every == 0)
+    reorder_balls();
+  const std::vector<Vec3>& at = restoring ? ref_pos_ : balls.pos;
+  const double margin = skin_ + assignment.max_gap();
+  broad_.build(balls, at, margin);
+
+  const auto& raw = broad_.ball_pairs();
+  bb_.resize(raw.size());
+  for (std::size_t p = 0; p < raw.size(); ++p) bb_.a[p] = raw[p][0], bb_.b[p] = raw[p][1];
+  const auto fraw = broad_.facet_pairs(balls, at, walls, margin);
+  bf_.resize(fraw.size());
+  for (std::size_t p = 0; p < fraw.size(); ++p) {
+    bf_.ball[p] = fraw[p][0];
+    bf_.wall[p] = fraw[p][1];
+    bf_.facet[p] = fraw[p][2];
+  }
+  map_contacts_to_pairs();
+  match_rules();
+  if (!restoring) {
+    ref_pos_ = balls.pos;
+    std::fill(wall_travel_.begin(), wall_travel_.end(), 0.0);
+    ++rebuilds_;
+  }
+  need_rebuild_ = false;
+}
+
+// Per-ball pair lists, sorted by partner id (ball-ball) and by (wall id, facet)
+// (ball-facet), so that force sums do not depend on storage order.
+static void build_lists(const Balls& balls, const std::vector<Wall>& walls,
+                        const BallBallPairs& bb, const BallFacetPairs& bf, BallPairLists& L) {
+  const std::size_t n = balls.size();
+  L.bb_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < bb.size(); ++p) ++L.bb_start[bb.a[p] + 1], ++L.bb_start[bb.b[p] + 1];
+  std::partial_sum(L.bb_start.begin(), L.bb_start.end(), L.bb_start.begin());
+  L.bb.assign(L.bb_start[n], 0);
+  {
+    std::vector<std::uint32_t> fill(L.bb_start.begin(), L.bb_start.end() - 1);
+    for (std::size_t p = 0; p < bb.size(); ++p) {
+      L.bb[fill[bb.a[p]]++] = std::uint32_t(2 * p);
+      L.bb[fill[bb.b[p]]++] = std::uint32_t(2 * p + 1);
+    }
+  }
+  L.bf_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < bf.size(); ++p) ++L.bf_start[bf.ball[p] + 1];
+  std::partial_sum(L.bf_start.begin(), L.bf_start.end(), L.bf_start.begin());
+  L.bf.resize(bf.size());
+  std::iota(L.bf.begin(), L.bf.end(), 0u);  // bf pairs are sorted by ball slot already
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < n; ++s) {
+    auto partner = [&](std::uint32_t e) {
+      const std::uint32_t p = e >> 1;
+      return balls.id[(e & 1) ? bb.a[p] : bb.b[p]];
+    };
+    std::sort(L.bb.begin() + L.bb_start[s], L.bb.begin() + L.bb_start[s + 1],
+              [&](std::uint32_t x, std::uint32_t y) { return partner(x) < partner(y); });
+    std::sort(L.bf.begin() + L.bf_start[s], L.bf.begin() + L.bf_start[s + 1],
+              [&](std::uint32_t x, std::uint32_t y) {
+                const WallId wx = walls[bf.wall[x]].id, wy = walls[bf.wall[y]].id;
+                return wx != wy ? wx < wy : bf.facet[x] < bf.facet[y];
+              });
+  }
+}
+
+void Model::map_contacts_to_pairs() {
+  auto find_pair = [&](const ContactCommon& c) -> std::int64_t {
+    const auto sa = balls.find(c.id1);
+    if (!sa) return -1;
+    if (c.type == ContactType::BallBall) {
+      if (!balls.find(c.piece2)) return -1;
+      auto b = lists_.bb.begin() + lists_.bb_start[*sa], e = lists_.bb.begin() + lists_.bb_start[*sa + 1];
+      auto it = std::lower_bound(b, e, c.piece2, [&](std::uint32_t x, std::uint64_t id) {
+        const std::uint32_t p = x >> 1;
+        return balls.id[(x & 1) ? bb_.a[p] : bb_.b[p]] < id;
+      });
+      if (it == e) return -1;
+      const std::uint32_t p = *it >> 1;
+      return balls.id[(*it & 1) ? bb_.a[p] : bb_.b[p]] == c.piece2 ? std::int64_t(p) : -1;
+    }
+    const WallId wid = key_wall(c.piece2);
+    const std::uint32_t facet = key_facet(c.piece2);
+    for (std::uint32_t k = lists_.bf_start[*sa]; k < lists_.bf_start[*sa + 1]; ++k) {
+      const std::uint32_t p = lists_.bf[k];
+      if (walls[bf_.wall[p]].id == wid && bf_.facet[p] == facet) return p;
+    }
+    return -1;
+  };
+
+  for (int pass = 0; pass < 2; ++pass) {
+    build_lists(balls, walls, bb_, bf_, lists_);
+    // Contacts whose pieces are out of reach: persistent ones (bonds) get their pair
+    // added back; the others are gone.
+    bool added = false;
+    for (std::uint8_t g = 0; g < groups_.size(); ++g) {
+      auto& G = *groups_[g];
+      for (std::size_t i = G.size(); i-- > 0;) {
+        const ContactCommon& c = G.common[i];
+        if (find_pair(c) >= 0) continue;
+        const auto sa = balls.find(c.id1);
+        const bool pieces_exist =
+            sa && (c.type == ContactType::BallBall ? balls.exists(c.piece2)
+                                                    : key_wall(c.piece2) < wall_slot_.size() &&
+                                                          wall_slot_[key_wall(c.piece2)] != 0xffffffffu);
+        if (pass == 0 && pieces_exist && G.persistent(std::uint32_t(i))) {
+          if (c.type == ContactType::BallBall) {
+            const std::uint32_t sb = balls.slot(c.piece2);
+            const std::size_t p = bb_.size();
+            bb_.a.push_back(*sa), bb_.b.push_back(sb);
+            bb_.contact.push_back(kNoContact), bb_.model.push_back(0), bb_.rule.push_back(0);
+            bb_.gap.push_back(kInf);
+            bb_.res.f.emplace_back(Vec3::Zero()), bb_.res.m.emplace_back(Vec3::Zero());
+            bb_.res.point.emplace_back(Vec3::Zero());
+            bb_.res.k_tran.push_back(0), bb_.res.k_rot.push_back(0);
+            (void)p;
+          } else {
+            // Keep bf pairs sorted by ball slot: insert at the right place.
+            const std::uint32_t w = std::uint32_t(wall_index(key_wall(c.piece2)));
+            std::size_t at = std::upper_bound(bf_.ball.begin(), bf_.ball.end(), *sa) - bf_.ball.begin();
+            auto ins = [&](auto& v, auto x) { v.insert(v.begin() + std::ptrdiff_t(at), x); };
+            ins(bf_.ball, *sa), ins(bf_.wall, w), ins(bf_.facet, key_facet(c.piece2));
+            ins(bf_.contact, kNoContact), ins(bf_.model, std::uint8_t(0)), ins(bf_.rule, std::uint16_t(0));
+            ins(bf_.gap, kInf), ins(bf_.closest, Vec3(Vec3::Zero()));
+            ins(bf_.res.f, Vec3(Vec3::Zero())), ins(bf_.res.m, Vec3(Vec3::Zero()));
+            ins(bf_.res.point, Vec3(Vec3::Zero()));
+            ins(bf_.res.k_tran, 0.0), ins(bf_.res.k_rot, 0.0);
+          }
+          added = true;
+        } else if (pass == 1 || !G.persistent(std::uint32_t(i)) || !pieces_exist) {
+          events_.push_back({ContactEvent::Deleted, c.type, c.id1, c.piece2, g});
+          G.remove(std::uint32_t(i));
+        }
+      }
+    }
+    if (!added) break;
+  }
+  for (std::uint8_t g = 0; g < groups_.size(); ++g) {
+    auto& G = *groups_[g];
+    for (std::uint32_t i = 0; i < G.size(); ++i) {
+      ContactCommon& c = G.common[i];
+      const std::uint32_t p = std::uint32_t(find_pair(c));
+      c.pair = p;
+      auto& contact = c.type == ContactType::BallBall ? bb_.contact : bf_.contact;
+      auto& model = c.type == ContactType::BallBall ? bb_.model : bf_.model;
+      contact[p] = std::int32_t(i);
+      model[p] = g;
+    }
+  }
+}
+
+void Model::match_rules() {
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < bb_.size(); ++p)
+    bb_.rule[p] = assignment.match(ContactType::BallBall, balls.groups[bb_.a[p]], balls.groups[bb_.b[p]]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < bf_.size(); ++p)
+    bf_.rule[p] = assignment.match(ContactType::BallFacet, balls.groups[bf_.ball[p]],
+                                   walls[bf_.wall[p]].groups);
+  rules_dirty_ = false;
+}
+
+void Model::narrow_phase() {
+  // Actions found in parallel, applied serially in pair order.
+  enum : std::uint32_t { kCreate = 0, kDelete = 1 };
+  auto contact_gap = [&](std::uint8_t model, std::int32_t c) {
+    return assignment.rule(groups_[model]->common[c].rule).gap;
+  };
+  std::vector<std::vector<std::uint32_t>> bb_act(omp_get_max_threads()), bf_act(bb_act.size());
+  run_chunks(bb_.size(), [&](std::size_t lo, std::size_t hi, int t) {
+    for (std::size_t p = lo; p < hi; ++p) {
+      const std::uint32_t a = bb_.a[p], b = bb_.b[p];
+      const double gap = (balls.pos[b] - balls.pos[a]).norm() - balls.radius[a] - balls.radius[b];
+      bb_.gap[p] = gap;
+      const std::int32_t c = bb_.contact[p];
+      if (c < 0) {
+        if (gap <= assignment.rule(bb_.rule[p]).gap) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
+      } else if (gap > contact_gap(bb_.model[p], c) && !groups_[bb_.model[p]]->persistent(c)) {
+        bb_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
+      }
+    }
+  });
+  run_chunks(bf_.size(), [&](std::size_t lo, std::size_t hi, int t) {
+    for (std::size_t p = lo; p < hi; ++p) {
+      const Wall& W = walls[bf_.wall[p]];
+      const std::uint32_t f = bf_.facet[p];
+      const Vec3& x = balls.pos[bf_.ball[p]];
+      const ClosestPoint cp = closest_on_triangle(x, W.vertex(f, 0), W.vertex(f, 1), W.vertex(f, 2));
+      const double d = (cp.p - x).norm();
+      double gap = d - balls.radius[bf_.ball[p]];
+      if (W.one_sided && (x - cp.p).dot(W.normal[f]) < 0) gap = kInf;
+      // An edge or vertex shared with a neighbour that is closer (or as close, with a
+      // lower index) belongs to that neighbour: one contact per feature.
+      const double tol = 1e-12 * (d + balls.radius[bf_.ball[p]]);
+      auto neighbour_owns = [&](std::uint32_t g) {
+        const double dg = (closest_on_triangle(x, W.vertex(g, 0), W.vertex(g, 1), W.vertex(g, 2)).p - x).norm();
+        return dg < d - tol || (dg <= d + tol && g < f);
+      };
+      if (cp.feature >= Feature::Edge0 && cp.feature <= Feature::Edge2) {
+        const std::int32_t g = W.edge_neighbor[f][int(cp.feature) - int(Feature::Edge0)];
+        if (g >= 0 && neighbour_owns(std::uint32_t(g))) gap = kInf;
+      } else if (cp.feature >= Feature::Vertex0) {
+        const std::uint32_t v = W.facets[f][int(cp.feature) - int(Feature::Vertex0)];
+        for (std::uint32_t k = W.vertex_facet_start[v]; k < W.vertex_facet_start[v + 1]; ++k) {
+          const std::uint32_t g = W.vertex_facet[k];
+          if (g != f && neighbour_owns(g)) {
+            gap = kInf;
+            break;
+          }
+        }
+      }
+      bf_.gap[p] = gap;
+      bf_.closest[p] = cp.p;
+      const std::int32_t c = bf_.contact[p];
+      if (c < 0) {
+        if (gap <= assignment.rule(bf_.rule[p]).gap) bf_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
+      } else if (gap > contact_gap(bf_.model[p], c) && !groups_[bf_.model[p]]->persistent(c)) {
+        bf_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
+      }
+    }
+  });
+
+  for (const auto& part : bb_act)
+    for (std::uint32_t a : part) {
+      const std::uint32_t p = a >> 1;
+      if ((a & 1) == kCreate)
+        create_contact(ContactType::BallBall, p);
+      else
+        delete_contact(bb_.model[p], std::uint32_t(bb_.contact[p]));
+    }
+
+  // Ball-facet: a contact that leaves a facet for a neighbouring facet of the same wall
+  // in the same step moves there with its history (a ball rolling across facet edges).
+  std::vector<std::uint32_t> dels, news;
+  for (const auto& part : bf_act)
+    for (std::uint32_t a : part) ((a & 1) == kCreate ? news : dels).push_back(a >> 1);
+  std::vector<bool> moved(dels.size(), false);
+  for (std::uint32_t p : news) {
+    bool done = false;
+    for (std::size_t k = 0; k < dels.size() && !done; ++k) {
+      const std::uint32_t q = dels[k];
+      if (moved[k] || bf_.ball[q] != bf_.ball[p] || bf_.wall[q] != bf_.wall[p]) continue;
+      const std::uint8_t g = bf_.model[q];
+      const std::int32_t c = bf_.contact[q];
+      if (groups_[g]->common[c].rule != bf_.rule[p] ||
+          !facets_share_vertex(walls[bf_.wall[p]], bf_.facet[p], bf_.facet[q]))
+        continue;
+      ContactCommon& cc = groups_[g]->common[c];
+      cc.pair = p;
+      cc.piece2 = facet_key(walls[bf_.wall[p]].id, bf_.facet[p]);
+      bf_.contact[p] = c;
+      bf_.model[p] = g;
+      bf_.contact[q] = kNoContact;
+      bf_.res.clear(q);
+      moved[k] = done = true;
+    }
+    if (!done) create_contact(ContactType::BallFacet, p);
+  }
+  for (std::size_t k = 0; k < dels.size(); ++k)
+    if (!moved[k]) delete_contact(bf_.model[dels[k]], std::uint32_t(bf_.contact[dels[k]]));
+}
+
+void Model::create_contact(ContactType t, std::uint32_t p) {
+  const bool bb = t == ContactType::BallBall;
+  const std::uint16_t rule_index = bb ? bb_.rule[p] : bf_.rule[p];
+  const ContactRule& rule = assignment.rule(rule_index);
+  const std::uint32_t sa = bb ? bb_.a[p] : bf_.ball[p];
+  ContactCommon c;
+  c.id1 = balls.id[sa];
+  c.type = t;
+  c.rule = rule_index;
+  c.pair = p;
+  InitContext ic;
+  ic.type = t;
+  ic.r1 = balls.radius[sa];
+  ic.m1 = balls.mass[sa];
+  auto ball_lookup = [this](std::uint32_t s) {
+    return [this, s](std::string_view name) -> std::optional<double> {
+      const auto* col = balls.find_attribute(std::string(name));
+      if (!col) return std::nullopt;
+      return (*col)[s];
+    };
+  };
+  PieceLookup l2;
+  if (bb) {
+    const std::uint32_t sb = bb_.b[p];
+    c.piece2 = balls.id[sb];
+    ic.r2 = balls.radius[sb];
+    ic.m2 = balls.mass[sb];
+    l2 = ball_lookup(sb);
+  } else {
+    const Wall& w = walls[bf_.wall[p]];
+    c.piece2 = facet_key(w.id, bf_.facet[p]);
+    ic.r2 = 0;
+    ic.m2 = kInf;
+    l2 = [&w](std::string_view name) -> std::optional<double> {
+      auto it = w.attributes.find(std::string(name));
+      if (it == w.attributes.end()) return std::nullopt;
+      return it->second;
+    };
+  }
+  const std::uint32_t idx = groups_[rule.model]->create(c, rule, ic, ball_lookup(sa), l2);
+  (bb ? bb_.contact : bf_.contact)[p] = std::int32_t(idx);
+  (bb ? bb_.model : bf_.model)[p] = rule.model;
+  events_.push_back({ContactEvent::Created, t, c.id1, c.piece2, rule.model});
+}
+
+void Model::delete_contact(std::uint8_t g, std::uint32_t i) {
+  auto& G = *groups_[g];
+  const ContactCommon c = G.common[i];
+  auto& pairs_contact = c.type == ContactType::BallBall ? bb_.contact : bf_.contact;
+  auto& res = c.type == ContactType::BallBall ? bb_.res : bf_.res;
+  if (c.pair < pairs_contact.size() && pairs_contact[c.pair] == std::int32_t(i)) {
+    pairs_contact[c.pair] = kNoContact;
+    res.clear(c.pair);
+  }
+  G.remove(i);
+  if (i < G.size()) {
+    const ContactCommon& m = G.common[i];
+    auto& mc = m.type == ContactType::BallBall ? bb_.contact : bf_.contact;
+    if (m.pair < mc.size()) mc[m.pair] = std::int32_t(i);
+  }
+  events_.push_back({ContactEvent::Deleted, c.type, c.id1, c.piece2, g});
+}
+
+void Model::reassign_contacts() {
+  for (std::uint8_t g = 0; g < groups_.size(); ++g)
+    for (std::size_t i = groups_[g]->size(); i-- > 0;) delete_contact(g, std::uint32_t(i));
+  rules_changed();
+  if (balls.size() > 0) update_forces();
+}
+
+}  // namespace talus

@@ -1,0 +1,87 @@
+#pragma once
+// Candidate pairs found by the broad phase (pieces within reach, skin included) and
+// the per-pair results of the force computation. Gathering forces per ball over these
+// lists in a fixed order keeps results bit-identical for any thread count.
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace talus {
+
+inline constexpr std::int32_t kNoContact = -1;
+
+// Per-pair results of one force computation: force on piece 2 (minus on piece 1), pure
+// moment on piece 2, contact point, and timestep stiffnesses.
+struct PairResults {
+  std::vector<Vec3> f, m, point;
+  std::vector<double> k_tran, k_rot;
+  void resize(std::size_t n) {
+    f.assign(n, Vec3::Zero());
+    m.assign(n, Vec3::Zero());
+    point.assign(n, Vec3::Zero());
+    k_tran.assign(n, 0.0);
+    k_rot.assign(n, 0.0);
+  }
+  void clear(std::size_t i) {
+    f[i].setZero();
+    m[i].setZero();
+    k_tran[i] = 0;
+    k_rot[i] = 0;
+  }
+};
+
+// Ball-ball candidates: slots a, b with id[a] < id[b] (piece 1 is the lower id).
+struct BallBallPairs {
+  std::vector<std::uint32_t> a, b;
+  std::vector<std::int32_t> contact;  // index in its model's group, or kNoContact
+  std::vector<std::uint8_t> model;    // the group, when contact >= 0
+  std::vector<std::uint16_t> rule;    // assignment rule matching the pair
+  std::vector<double> gap;            // this step's gap
+  PairResults res;
+  std::size_t size() const { return a.size(); }
+  void resize(std::size_t n) {
+    a.resize(n);
+    b.resize(n);
+    contact.assign(n, kNoContact);
+    model.assign(n, 0);
+    rule.assign(n, 0);
+    gap.assign(n, kInf);
+    res.resize(n);
+  }
+};
+
+// Ball-facet candidates. The narrow phase keeps at most one contact per facet and drops
+// a facet's edge or vertex contact when a neighbouring facet sharing that feature is
+// closer (or as close, with a lower index), so a shared edge or vertex gives one contact.
+struct BallFacetPairs {
+  std::vector<std::uint32_t> ball, wall, facet;  // wall: index into the model's walls
+  std::vector<std::int32_t> contact;
+  std::vector<std::uint8_t> model;
+  std::vector<std::uint16_t> rule;
+  std::vector<double> gap;      // +inf when the feature belongs to a neighbour
+  std::vector<Vec3> closest;    // closest point on the facet
+  PairResults res;
+  std::size_t size() const { return ball.size(); }
+  void resize(std::size_t n) {
+    ball.resize(n);
+    wall.resize(n);
+    facet.resize(n);
+    contact.assign(n, kNoContact);
+    model.assign(n, 0);
+    rule.assign(n, 0);
+    gap.assign(n, kInf);
+    closest.assign(n, Vec3::Zero());
+    res.resize(n);
+  }
+};
+
+// Per-ball lists (CSR) of the pairs a ball takes part in, sorted by partner id (ball-ball)
+// and by (wall id, facet) (ball-facet). Entry for ball-ball: pair index * 2 + (1 if the
+// ball is piece 2).
+struct BallPairLists {
+  std::vector<std::uint32_t> bb_start, bb;
+  std::vector<std::uint32_t> bf_start, bf;
+};
+
+}  // namespace talus
