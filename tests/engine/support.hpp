@@ -1,0 +1,33 @@
+#pragma once
+// Small builders shared by the engine tests.
+#include <cmath>
+#include <vector>
+
+#include "core/model.hpp"
+
+namespace talus::test {
+
+inline BallSpec ball_at(const Vec3& pos, double radius, double density = 2000,
+                        const Vec3& vel = Vec3::Zero()) {
+  BallSpec b;
+  b.pos = pos;
+  b.radius = radius;
+  b.density = density;
+  b.vel = vel;
+  return b;
+}
+
+inline void fixed_dt(Model& m, double dt) {
+  m.timestep.kind = TimestepMode::Fixed;
+  m.timestep.fixed = dt;
+}
+
+// Times at which a sampled signal crosses zero, linearly interpolated.
+inline std::vector<double> zero_crossings(const std::vector<double>& t, const std::vector<double>& g) {
+  std::vector<double> out;
+  for (std::size_t i = 1; i < g.size(); ++i)
+    if ((g[i - 1] > 0) != (g[i] > 0)) out.push_back(t[i - 1] + (t[i] - t[i - 1]) * g[i - 1] / (g[i - 1] - g[i]));
+  return out;
+}
+
+}  // namespace talus::test

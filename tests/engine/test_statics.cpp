@@ -1,0 +1,101 @@
+// Gravity and statics (verification.md): free fall, the weight of a settled packing on
+// the floor, and the elastic constants of a simple cubic lattice.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "core/wall_generators.hpp"
+#include "support.hpp"
+
+using namespace talus;
+using namespace talus::test;
+
+TEST_CASE("free fall matches g t^2 / 2 and g t") {
+  Model m;
+  m.gravity = Vec3(0, 0, -9.81);
+  const BallId id = m.add_ball(ball_at(Vec3(0, 0, 0), 0.01));
+  fixed_dt(m, 1e-4);
+  m.cycle(10000);
+  const double t = m.time();
+  const std::uint32_t s = m.balls.slot(id);
+  CHECK(t == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(m.balls.pos[s].z() == doctest::Approx(-0.5 * 9.81 * t * t).epsilon(1e-3));
+  CHECK(m.balls.vel[s].z() == doctest::Approx(-9.81 * t).epsilon(1e-3));
+  CHECK(m.balls.pos[s].x() == 0.0);
+}
+
+TEST_CASE("floor force equals the weight of balls settled in a facet box") {
+  Model m(7);
+  m.gravity = Vec3(0, 0, -9.81);
+  const double L = 0.01;
+  for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(L, L, 2 * L))) m.add_wall(std::move(w));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}});
+  // Frictionless walls, so the side walls carry no weight.
+  m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 2e4}, {"ks", 2e4}});
+  std::uniform_real_distribution<double> u(0, 1);
+  double weight = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 8; ++k) {
+        BallSpec b = ball_at(Vec3((i + 0.5) * L / 4, (j + 0.5) * L / 4, (k + 0.5) * L / 4),
+                             0.8e-3 + 0.3e-3 * u(m.rng));
+        b.damp = 0.7;
+        m.add_ball(b);
+      }
+  for (double mass : m.balls.mass) weight += mass * 9.81;
+  SolveLimits lim;
+  lim.mean_ratio = 1e-7;
+  lim.max_ratio = 1e-5;
+  lim.max_steps = 200000;
+  const SolveResult r = m.solve(lim);
+  REQUIRE(r.converged);
+  MESSAGE("settled in " << r.steps << " steps, mean ratio " << r.mean_ratio);
+  CHECK(-m.wall("box.zmin").force.z() == doctest::Approx(weight).epsilon(1e-4));
+  CHECK(m.wall("box.zmax").force.norm() == 0.0);
+}
+
+TEST_CASE("simple cubic lattice: E = kn/(2R), nu = 0") {
+  const int n = 4;
+  const double R = 1e-3, kn = 1e6;
+  Model m;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        BallSpec b = ball_at(Vec3((2 * i + 1) * R, (2 * j + 1) * R, (2 * k + 1) * R), R);
+        b.damp = 0.7;
+        m.add_ball(b);
+      }
+  const double h = 2 * R * n;
+  const WallId bottom = m.add_wall(make_plane("bottom", Vec3(n * R, n * R, 0), Vec3::UnitZ(), 4 * h));
+  const WallId top = m.add_wall(make_plane("top", Vec3(n * R, n * R, h), -Vec3::UnitZ(), 4 * h));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+  m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 2 * kn}, {"ks", kn}});
+  auto layer_mean = [&](int axis, double target) {
+    double sum = 0;
+    int cnt = 0;
+    for (std::size_t s = 0; s < m.balls.size(); ++s)
+      if (std::abs(m.balls.pos[s][axis] - m.balls.disp[s][axis] - target) < 0.5 * R)
+        sum += m.balls.pos[s][axis], ++cnt;
+    return sum / cnt;
+  };
+  const double z0 = layer_mean(2, (2 * n - 1) * R) - layer_mean(2, R);
+  const double x0 = layer_mean(0, (2 * n - 1) * R) - layer_mean(0, R);
+  // Push the top platen down by 1e-5 of the height, then let the lattice come to rest.
+  m.wall(top).velocity = Vec3(0, 0, -1e-3);
+  fixed_dt(m, 1e-6);
+  const double travel = 1e-5 * h;
+  m.cycle(std::uint64_t(std::llround(travel / 1e-3 / 1e-6)));
+  m.wall(top).velocity.setZero();
+  SolveLimits lim;
+  lim.mean_ratio = 1e-9;
+  lim.max_ratio = 1e-7;
+  REQUIRE(m.solve(lim).converged);
+  const double eps_z = (layer_mean(2, (2 * n - 1) * R) - layer_mean(2, R)) / z0 - 1;
+  const double eps_x = (layer_mean(0, (2 * n - 1) * R) - layer_mean(0, R)) / x0 - 1;
+  const double stress = m.wall(top).force.z() / (h * h);  // compressive, positive
+  const double E = stress / -eps_z;
+  MESSAGE("E " << E << "  expected " << kn / (2 * R) << "  nu " << -eps_x / eps_z);
+  CHECK(m.wall(bottom).force.z() == doctest::Approx(-m.wall(top).force.z()).epsilon(1e-6));
+  CHECK(E == doctest::Approx(kn / (2 * R)).epsilon(0.005));
+  CHECK(std::abs(eps_x / eps_z) < 1e-3);
+}
