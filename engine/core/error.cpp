@@ -12,8 +12,9 @@ std::string format_value(double v) {
 }
 
 std::string format_value(const Vec3& v) {
-  return "(" + format_value(v.x()) + ", " + format_value(v.y()) + ", " + format_value(v.z()) +
-         ")";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g)", v.x(), v.y(), v.z());
+  return buf;
 }
 
 namespace {
@@ -44,8 +45,7 @@ void require_nonnegative(std::string_view object, std::string_view key, double v
 
 void require_range(std::string_view object, std::string_view key, double v, double lo,
                    double hi) {
-  if (std::isnan(v) || (std::isinf(v) && !(std::isinf(lo) || std::isinf(hi))))
-    fail(object, key, format_value(v), "must be a finite number");
+  if (!std::isfinite(v)) fail(object, key, format_value(v), "must be a finite number");
   if (v < lo || v > hi)
     fail(object, key, format_value(v),
          "allowed range [" + format_value(lo) + ", " + format_value(hi) + "]");

@@ -48,20 +48,29 @@ void Wall::build_topology() {
   std::vector<std::uint32_t> fill(vertex_facet_start.begin(), vertex_facet_start.end() - 1);
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) vertex_facet[fill[facets[f][k]]++] = static_cast<std::uint32_t>(f);
-  edge_neighbor.assign(nf, {-1, -1, -1});
+  // Edge neighbours by sorting every facet edge by its vertex pair: O(n log n) even
+  // when one vertex is shared by very many facets (a disk's centre).
+  struct Edge {
+    std::uint32_t lo, hi, facet;
+    int k;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * nf);
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = facets[f][k], b = facets[f][(k + 1) % 3];
-      for (std::uint32_t i = vertex_facet_start[a]; i < vertex_facet_start[a + 1]; ++i) {
-        const std::uint32_t g = vertex_facet[i];
-        if (g == f) continue;
-        const auto& fg = facets[g];
-        if (std::find(fg.begin(), fg.end(), b) != fg.end()) {
-          edge_neighbor[f][k] = static_cast<std::int32_t>(g);
-          break;
-        }
-      }
+      edges.push_back({std::min(a, b), std::max(a, b), std::uint32_t(f), k});
     }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.facet < y.facet);
+  });
+  edge_neighbor.assign(nf, {-1, -1, -1});
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    const Edge &e = edges[i], &g = edges[i + 1];
+    if (e.lo != g.lo || e.hi != g.hi) continue;
+    if (edge_neighbor[e.facet][e.k] < 0) edge_neighbor[e.facet][e.k] = std::int32_t(g.facet);
+    if (edge_neighbor[g.facet][g.k] < 0) edge_neighbor[g.facet][g.k] = std::int32_t(e.facet);
+  }
 }
 
 void Wall::move(double dt) {

@@ -1,0 +1,38 @@
+#pragma once
+// Checkpoints: the complete state of a model in one HDF5 file, so that a run restored
+// from it continues bit-identically to the run that wrote it.
+//
+// Saved: the settings (gravity, time step mode, skin, energy tracking, reorder period),
+// time, step, time step, the skin in use, rebuild count, energy, random-number generator,
+// group names, every ball column in slot order with the named attributes, the detection
+// reference (ball positions at the last rebuild and wall travel since), every wall, the
+// contact-model assignment (defaults and rules, models and fields by name), and every
+// contact with its common data and all declared fields of its model.
+//
+// Not saved, because they are code rather than data: wall controllers, hooks, the contact
+// event callback and the thread count. Set them again after restore_checkpoint, before
+// cycling.
+//
+// Layout (format_version 1): root attributes `format` ("talus checkpoint"),
+// `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
+// /assignment, /contacts/<model name> (see checkpoint.cpp).
+#include <string>
+
+namespace talus {
+
+class Model;
+
+inline constexpr int kCheckpointFormatVersion = 1;
+
+// Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
+// talus::Error naming the file on failure.
+void save_checkpoint(const Model& model, const std::string& path);
+
+// Restores a checkpoint into a freshly constructed model (no balls, walls or contacts).
+// Throws talus::Error naming the file and the item on a missing or unreadable file, a
+// file that is not a Talus checkpoint, a missing dataset or an unknown contact model or
+// field. Everything is read and checked before the model is changed; should applying
+// still fail (a saved ball or wall that no longer validates), discard the model.
+void restore_checkpoint(Model& model, const std::string& path);
+
+}  // namespace talus

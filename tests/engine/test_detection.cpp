@@ -1,0 +1,92 @@
+// Contact detection: the broad phase finds exactly the pairs a brute-force search finds,
+// for sizes spread over a factor of 15; contacts keep their history across rebuilds; a
+// positive creation gap creates contacts between near neighbours.
+#include <doctest/doctest.h>
+
+#include <random>
+#include <set>
+
+#include "support.hpp"
+
+using namespace talus;
+using namespace talus::test;
+
+TEST_CASE("broad phase equals brute force for radii spread over a factor of 15") {
+  Model m(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 1500; ++i) {
+    const double r = 0.1 * std::pow(15.0, u(m.rng));
+    m.add_ball(ball_at(Vec3(u(m.rng), u(m.rng), u(m.rng)) * 12.0, r));
+  }
+  m.skin = 0.05;
+  m.update_forces();
+  const double margin = m.effective_skin() + m.assignment.max_gap();
+  std::set<std::pair<BallId, BallId>> found, brute;
+  const auto& bb = m.ball_pairs();
+  for (std::size_t p = 0; p < bb.size(); ++p)
+    found.insert({m.balls.id[bb.a[p]], m.balls.id[bb.b[p]]});
+  CHECK(found.size() == bb.size());  // no duplicates
+  const auto& B = m.balls;
+  for (std::size_t i = 0; i < B.size(); ++i)
+    for (std::size_t j = i + 1; j < B.size(); ++j)
+      if ((B.pos[i] - B.pos[j]).norm() <= B.radius[i] + B.radius[j] + margin)
+        brute.insert({std::min(B.id[i], B.id[j]), std::max(B.id[i], B.id[j])});
+  CHECK(found == brute);
+  CHECK(brute.size() > 1000);
+}
+
+TEST_CASE("a positive creation gap creates contacts before the pieces touch") {
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 0), 1.0));
+  m.add_ball(ball_at(Vec3(2.05, 0, 0), 1.0));
+  m.add_ball(ball_at(Vec3(4.3, 0, 0), 1.0));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1.0}}, /*gap=*/0.1);
+  m.update_forces();
+  CHECK(m.contact_count() == 1);  // gaps 0.05 (within 0.1) and 0.25 (not)
+  CHECK(m.balls.force[0].norm() == 0.0);  // no force until they touch
+}
+
+TEST_CASE("rules choose the model by contact type and groups") {
+  Model m;
+  const BallId a = m.add_ball(ball_at(Vec3(0, 0, 0), 1.0));
+  const BallId b = m.add_ball(ball_at(Vec3(1.99, 0, 0), 1.0));
+  const BallId c = m.add_ball(ball_at(Vec3(10, 0, 0), 1.0));
+  const BallId d = m.add_ball(ball_at(Vec3(11.99, 0, 0), 1.0));
+  m.set_ball_group(a, "rock");
+  m.set_ball_group(b, "rock");
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 100.0}});
+  m.assignment.add_rule(m.assignment.make_rule("rock", 0, m.group_names.mask("rock"),
+                                               m.group_names.mask("rock"), "hertz",
+                                               {{"hz_shear", 1e6}, {"hz_poiss", 0.25}}));
+  m.rules_changed();
+  m.update_forces();
+  CHECK(m.group(model_index("hertz")).size() == 1);
+  CHECK(m.group(model_index("linear")).size() == 1);
+  CHECK(m.balls.force[m.balls.slot(c)].norm() == doctest::Approx(100.0 * 0.01).epsilon(1e-9));
+  (void)d;
+}
+
+TEST_CASE("contact state survives rebuilds and storage reordering") {
+  // A ball pressed on another and sheared at constant speed: the shear force grows by
+  // ks * v * dt every step until it slides, whatever the rebuilds do in between.
+  Model m;
+  m.reorder_every = 1;
+  for (int i = 0; i < 50; ++i) m.add_ball(ball_at(Vec3(10 + 3 * i, 0, 0), 1.0));  // bystanders
+  const BallId a = m.add_ball(ball_at(Vec3(0, 0, 0), 1.0));
+  const BallId b = m.add_ball(ball_at(Vec3(0, 0, 1.99), 1.0, 2000, Vec3(1e-3, 0, 0)));
+  m.balls.fix[m.balls.slot(a)] = kFixAll;
+  m.balls.fix[m.balls.slot(b)] = kFixAll;
+  for (std::size_t s = 0; s < m.balls.size(); ++s)
+    if (m.balls.id[s] != a && m.balls.id[s] != b) m.balls.vel[s] = Vec3(0, 1e-3, 0);
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e5}, {"ks", 1e5}, {"fric", 10.0}});
+  m.skin = 1e-5;
+  fixed_dt(m, 1e-3);
+  m.cycle(100);
+  CHECK(m.rebuild_count() > 5);
+  const auto refs = m.contacts_of_ball(b);
+  REQUIRE(refs.size() == 1);
+  const ContactCommon& c = m.group(refs[0].model).common[refs[0].index];
+  const double shear = (c.force - c.force.dot(c.normal) * c.normal).norm();
+  // 100 steps of motion (the force is computed after each), each adding ks v dt.
+  CHECK(shear == doctest::Approx(1e5 * 1e-3 * 1e-3 * 100).epsilon(1e-6));
+}

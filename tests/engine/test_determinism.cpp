@@ -1,0 +1,73 @@
+// Bit-identical results for 1 and 2 threads, storage reordering included.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "core/wall_generators.hpp"
+#include "support.hpp"
+
+using namespace talus;
+using namespace talus::test;
+
+namespace {
+
+struct Snapshot {
+  std::vector<BallId> id;
+  std::vector<Vec3> pos, vel, spin, force;
+  std::vector<Vec3> wall_force;
+  double time;
+};
+
+Snapshot settle(int threads) {
+  Model m(3);
+  m.set_threads(threads);
+  m.gravity = Vec3(0, 0, -9.81);
+  m.reorder_every = 2;  // reorder storage often, to show it changes nothing
+  const double L = 0.01;
+  for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(L, L, 3 * L))) m.add_wall(std::move(w));
+  m.assignment.set_default(ContactType::BallBall, "linear",
+                           {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.5}, {"dp_nratio", 0.1}});
+  m.assignment.set_default(ContactType::BallFacet, "rrlinear",
+                           {{"kn", 2e4}, {"ks", 2e4}, {"fric", 0.3}, {"rr_fric", 0.1}});
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 12; ++k) {
+        BallSpec b = ball_at(Vec3((i + 0.5) * L / 6, (j + 0.5) * L / 6, (k + 0.5) * L / 6),
+                             0.3e-3 + 0.4e-3 * u(m.rng));
+        b.vel = Vec3(u(m.rng) - 0.5, u(m.rng) - 0.5, 0) * 0.1;
+        b.damp = 0.1;
+        m.add_ball(b);
+      }
+  m.wall("box.xmax").velocity = Vec3(-0.01, 0, 0);
+  m.cycle(3000);
+  REQUIRE(m.rebuild_count() > 4);
+  Snapshot s;
+  // Compare by id: storage order may differ only if reordering were nondeterministic.
+  s.id = m.balls.id;
+  s.pos = m.balls.pos;
+  s.vel = m.balls.vel;
+  s.spin = m.balls.spin;
+  s.force = m.balls.force;
+  for (const auto& w : m.walls) s.wall_force.push_back(w.force);
+  s.time = m.time();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("1 and 2 threads give bit-identical results") {
+  const Snapshot a = settle(1), b = settle(2);
+  REQUIRE(a.id == b.id);
+  CHECK(a.time == b.time);
+  bool same = true;
+  for (std::size_t s = 0; s < a.id.size(); ++s)
+    same = same && a.pos[s] == b.pos[s] && a.vel[s] == b.vel[s] && a.spin[s] == b.spin[s] &&
+           a.force[s] == b.force[s];
+  CHECK(same);
+  CHECK(a.wall_force == b.wall_force);
+  // The packing did something: balls are in contact and moving.
+  double fmax = 0;
+  for (const auto& f : a.force) fmax = std::max(fmax, f.norm());
+  CHECK(fmax > 0);
+}
