@@ -149,7 +149,13 @@ class Model {
                                std::uint32_t rebuilds, bool forces_valid, Energy e,
                                WallId next_wall, std::uint64_t seed);
   std::size_t wall_index(WallId id) const;
+
   WallId next_wall_id() const { return next_wall_id_; }
+  // Also for checkpoints: the frozen time step of TimestepMode::Measure (inf until
+  // measured), and whether a full rebuild is due at the next force computation.
+  double measured_dt() const { return measured_dt_; }
+  void set_measured_dt(double dt) { measured_dt_ = dt; }
+  bool rebuild_pending() const { return need_rebuild_; }
 
  private:
   struct Hook {

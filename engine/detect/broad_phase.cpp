@@ -13,7 +13,9 @@ namespace {
 constexpr int kMaxLevels = 8;
 constexpr std::uint64_t kEmpty = 0;
 
-std::uint64_t hash64(std::uint64_t k) { return (k * 0x9E3779B97F4A7C15ull) ^ (k >> 29); }
+// Fibonacci hashing: the high bits of the product mix every bit of the key (the low
+// bits of a product would depend on the key's low bits, i.e. on z alone).
+std::uint64_t hash64(std::uint64_t k, int shift) { return (k * 0x9E3779B97F4A7C15ull) >> shift; }
 
 std::int64_t cell_coord(double x, double h) { return std::int64_t(std::floor(x / h)); }
 
@@ -46,7 +48,7 @@ std::uint64_t BroadPhase::key_of(std::int64_t i, std::int64_t j, std::int64_t k)
 
 std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::cell(std::uint64_t key) const {
   if (table.empty()) return {0, 0};
-  for (std::uint64_t h = hash64(key) & mask;; h = (h + 1) & mask) {
+  for (std::uint64_t h = hash64(key, shift);; h = (h + 1) & mask) {
     const std::uint32_t e = table[h];
     if (e == kEmpty) return {0, 0};
     if (cell_key[e - 1] == key) return {cell_start[e - 1], cell_start[e]};
@@ -92,11 +94,13 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
     }
     L.cell_start.push_back(std::uint32_t(keyed.size()));
     std::size_t cap = 16;
-    while (cap < 2 * L.cell_key.size()) cap *= 2;
+    int bits = 4;
+    while (cap < 2 * L.cell_key.size()) cap *= 2, ++bits;
     L.mask = cap - 1;
+    L.shift = 64 - bits;
     L.table.assign(cap, kEmpty);
     for (std::size_t c = 0; c < L.cell_key.size(); ++c) {
-      std::uint64_t h = hash64(L.cell_key[c]) & L.mask;
+      std::uint64_t h = hash64(L.cell_key[c], L.shift);
       while (L.table[h] != kEmpty) h = (h + 1) & L.mask;
       L.table[h] = std::uint32_t(c + 1);
     }

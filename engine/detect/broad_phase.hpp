@@ -33,6 +33,7 @@ class BroadPhase {
     std::vector<std::uint32_t> cell_start;     // into balls, size cells + 1
     std::vector<std::uint32_t> table;          // open-addressing hash: cell index + 1
     std::uint64_t mask = 0;
+    int shift = 60;
     // Balls of the cell with this key, as [begin, end) into `balls`.
     std::pair<std::uint32_t, std::uint32_t> cell(std::uint64_t key) const;
   };

@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
   const double L = 0.05;
   for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(L, L, 2 * L))) m.add_wall(std::move(w));
   m.assignment.set_default(ContactType::BallBall, "linear",
-                           {{"kn", 1e5}, {"ks", 1e5}, {"fric", 0.5}, {"dp_nratio", 0.2}});
+                           {{"kn", 2e4}, {"ks", 2e4}, {"fric", 0.5}, {"dp_nratio", 0.2}});
   m.assignment.set_default(ContactType::BallFacet, "linear",
-                           {{"kn", 2e5}, {"ks", 2e5}, {"fric", 0.5}, {"dp_nratio", 0.2}});
+                           {{"kn", 4e4}, {"ks", 4e4}, {"fric", 0.5}, {"dp_nratio", 0.2}});
   std::uniform_real_distribution<double> u(0, 1);
   const int nx = 20, ny = 20, nz = 25;
   for (int i = 0; i < nx; ++i)
@@ -26,13 +26,14 @@ int main(int argc, char** argv) {
       for (int k = 0; k < nz; ++k) {
         BallSpec b;
         b.radius = 0.8e-3 + 0.4e-3 * u(m.rng);
-        b.pos = Vec3((i + 0.5) * L / nx, (j + 0.5) * L / ny, (k + 0.5) * 2 * L / nz);
+        b.pos = Vec3((i + 0.5 + 0.1 * (u(m.rng) - 0.5)) * L / nx,
+                     (j + 0.5 + 0.1 * (u(m.rng) - 0.5)) * L / ny, (k + 0.5) * 2.5e-3);
         b.density = 2650;
         b.damp = 0.3;
         m.add_ball(b);
       }
   const auto t0 = std::chrono::steady_clock::now();
-  const std::uint64_t steps = 1000;
+  const std::uint64_t steps = 20000;
   m.cycle(steps);
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,0 +1,983 @@
+// Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
+// IEEE double and read back without conversion, so restored values are bit-identical.
+//
+// Layout, format_version 1 (N balls, W walls, C contacts of a model):
+//   /                 attrs format, format_version, talus_version
+//   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
+//                     reorder_every), state (time, step, dt, effective_skin, rebuild_count,
+//                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*)
+//                     datasets rng (string), group_names (strings),
+//                     rebuild_reference (R x 3), wall_travel (W)
+//   /balls            attrs count, next_id; one dataset per column (N or N x 3),
+//                     attribute_names (strings), attributes/<k> (N) for the k-th name
+//   /walls            attr count; /walls/<k>: attrs id, name, velocity, spin, pivot, force,
+//                     moment, disp, groups, one_sided; datasets vertices, facets, normal,
+//                     attribute_names, attribute_values
+//   /assignment       attr rule_count; groups default_0, default_1, rule_<k>: attrs name,
+//                     type, g1, g2, model (name), gap; datasets value_fields (field names),
+//                     value_data (K x 3)
+//   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
+//                     the common data, e_strain, de_slip, de_dashpot, slip_changed,
+//                     field_names, fields/<field> (C, or C x 3 for vectors)
+#include "io/checkpoint.hpp"
+
+#include <hdf5.h>
+
+#include <array>
+#include <cstring>
+#include <filesystem>
+#include <locale>
+#include <map>
+#include <sstream>
+#include <type_traits>
+
+#include "core/error.hpp"
+#include "core/model.hpp"
+#include "io/atomic_file.hpp"
+
+namespace talus {
+
+namespace {
+
+constexpr const char* kFormatName = "talus checkpoint";
+
+// ------------------------------------------------------------------ HDF5 plumbing
+
+// Owns an HDF5 identifier and closes it with the matching function.
+class Hid {
+ public:
+  Hid() = default;
+  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Hid(Hid&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Hid& operator=(Hid&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_, close_ = o.close_, o.id_ = -1;
+    }
+    return *this;
+  }
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  ~Hid() { reset(); }
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  // Closes now and reports whether the close succeeded (matters for the file: the
+  // final flush happens there).
+  bool close() {
+    const herr_t r = id_ >= 0 ? close_(id_) : 0;
+    id_ = -1;
+    return r >= 0;
+  }
+
+ private:
+  void reset() {
+    if (id_ >= 0) close_(id_);
+    id_ = -1;
+  }
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+// HDF5 prints its error stack to stderr by default; our errors say what went wrong, so
+// the printing is switched off while a checkpoint is read or written.
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+template <class T>
+hid_t native_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
+  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
+  else if constexpr (std::is_same_v<T, std::uint16_t>) return H5T_NATIVE_UINT16;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else static_assert(!sizeof(T), "no HDF5 type for this column type");
+}
+
+Hid vlen_string_type() {
+  Hid t(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!t.valid() || H5Tset_size(t.get(), H5T_VARIABLE) < 0 ||
+      H5Tset_cset(t.get(), H5T_CSET_UTF8) < 0)
+    throw Error("cannot create the HDF5 string type");
+  return t;
+}
+
+// ------------------------------------------------------------------ writing
+
+class Writer {
+ public:
+  explicit Writer(hid_t file) : f_(file) {}
+
+  void group(const std::string& path) {
+    Hid g(H5Gcreate2(f_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!g.valid()) throw Error("cannot create group '" + path + "'");
+  }
+
+  // A dataset of rows x cols values (cols 0: one-dimensional).
+  template <class T>
+  void data(const std::string& path, const T* v, std::size_t rows, std::size_t cols = 0) {
+    const hsize_t dims[2] = {hsize_t(rows), hsize_t(cols)};
+    Hid space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
+    Hid d(H5Dcreate2(f_, path.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                     H5P_DEFAULT),
+          H5Dclose);
+    if (!space.valid() || !d.valid()) throw Error("cannot create dataset '" + path + "'");
+    if (rows * (cols ? cols : 1) > 0 &&
+        H5Dwrite(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
+      throw Error("cannot write dataset '" + path + "'");
+  }
+  template <class T>
+  void column(const std::string& path, const std::vector<T>& v) {
+    data(path, v.data(), v.size());
+  }
+  void column(const std::string& path, const std::vector<Vec3>& v) {
+    std::vector<double> flat(3 * v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (int k = 0; k < 3; ++k) flat[3 * i + k] = v[i][k];
+    data(path, flat.data(), v.size(), 3);
+  }
+
+  void strings(const std::string& path, const std::vector<std::string>& v) {
+    Hid t = vlen_string_type();
+    const hsize_t n = v.size();
+    Hid space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    Hid d(H5Dcreate2(f_, path.c_str(), t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                     H5P_DEFAULT),
+          H5Dclose);
+    if (!space.valid() || !d.valid()) throw Error("cannot create dataset '" + path + "'");
+    std::vector<const char*> p;
+    for (const auto& s : v) p.push_back(s.c_str());
+    if (n > 0 && H5Dwrite(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
+      throw Error("cannot write dataset '" + path + "'");
+  }
+
+  template <class T>
+  void attr(const std::string& obj, const std::string& name, const T& v) {
+    if constexpr (std::is_same_v<T, Vec3>) {
+      const double a[3] = {v[0], v[1], v[2]};
+      attr_raw(obj, name, H5T_NATIVE_DOUBLE, 3, a);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      const std::uint8_t b = v ? 1 : 0;
+      attr_raw(obj, name, H5T_NATIVE_UINT8, 0, &b);
+    } else {
+      attr_raw(obj, name, native_type<T>(), 0, &v);
+    }
+  }
+  void attr(const std::string& obj, const std::string& name, const std::string& v) {
+    Hid t = vlen_string_type();
+    const char* p = v.c_str();
+    attr_raw(obj, name, t.get(), 0, &p);
+  }
+  void attr(const std::string& obj, const std::string& name, const char* v) {
+    attr(obj, name, std::string(v));
+  }
+
+ private:
+  void attr_raw(const std::string& obj, const std::string& name, hid_t type, hsize_t n,
+                const void* v) {
+    Hid space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_SCALAR), H5Sclose);
+    Hid a(H5Acreate_by_name(f_, obj.c_str(), name.c_str(), type, space.get(), H5P_DEFAULT,
+                            H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose);
+    if (!space.valid() || !a.valid() || H5Awrite(a.get(), type, v) < 0)
+      throw Error("cannot write attribute '" + name + "' of '" + obj + "'");
+  }
+  hid_t f_;
+};
+
+// ------------------------------------------------------------------ reading
+
+class Reader {
+ public:
+  explicit Reader(hid_t file) : f_(file) {}
+
+  // Whether every component of the absolute `path` exists.
+  bool exists(const std::string& path) const {
+    std::size_t pos = 0;
+    while ((pos = path.find('/', pos + 1)) != std::string::npos)
+      if (H5Lexists(f_, path.substr(0, pos).c_str(), H5P_DEFAULT) <= 0) return false;
+    return path == "/" || H5Lexists(f_, path.c_str(), H5P_DEFAULT) > 0;
+  }
+  bool has_attr(const std::string& obj, const std::string& name) const {
+    return exists(obj) && H5Aexists_by_name(f_, obj.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+  }
+
+  // A dataset of `cols` columns (0: one-dimensional); returns the row count. `rows`, when
+  // not npos, is the required row count.
+  template <class T>
+  std::size_t data(const std::string& path, std::vector<T>& out, std::size_t cols = 0,
+                   std::size_t rows = npos) const {
+    Hid d = open(path);
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+    if (rank != (cols ? 2 : 1) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
+        (cols && dims[1] != cols))
+      throw Error("dataset '" + path + "' has the wrong shape (expected " +
+                  (cols ? "N x " + std::to_string(cols) : std::string("N")) + ")");
+    if (rows != npos && dims[0] != rows)
+      throw Error("dataset '" + path + "' has " + std::to_string(dims[0]) +
+                  " rows, expected " + std::to_string(rows));
+    out.resize(std::size_t(dims[0]) * (cols ? cols : 1));
+    if (!out.empty() &&
+        H5Dread(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+      throw Error("cannot read dataset '" + path + "'");
+    return std::size_t(dims[0]);
+  }
+  template <class T>
+  std::vector<T> column(const std::string& path, std::size_t rows = npos) const {
+    std::vector<T> v;
+    data(path, v, 0, rows);
+    return v;
+  }
+  std::vector<Vec3> vectors(const std::string& path, std::size_t rows = npos) const {
+    std::vector<double> flat;
+    const std::size_t n = data(path, flat, 3, rows);
+    std::vector<Vec3> v(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    return v;
+  }
+
+  std::vector<std::string> strings(const std::string& path, std::size_t rows = npos) const {
+    Hid d = open(path);
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    Hid t = vlen_string_type();
+    hsize_t n = 0;
+    if (!space.valid() || H5Sget_simple_extent_ndims(space.get()) != 1 ||
+        H5Sget_simple_extent_dims(space.get(), &n, nullptr) < 0)
+      throw Error("dataset '" + path + "' is not a list of strings");
+    if (rows != npos && n != rows)
+      throw Error("dataset '" + path + "' has " + std::to_string(n) + " entries, expected " +
+                  std::to_string(rows));
+    std::vector<char*> p(n, nullptr);
+    std::vector<std::string> out;
+    if (n == 0) return out;
+    if (H5Dread(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
+      throw Error("cannot read dataset '" + path + "' as strings");
+    for (char* s : p) out.emplace_back(s ? s : "");
+    H5Dvlen_reclaim(t.get(), space.get(), H5P_DEFAULT, p.data());
+    return out;
+  }
+
+  template <class T>
+  T attr(const std::string& obj, const std::string& name) const {
+    T v{};
+    if constexpr (std::is_same_v<T, Vec3>) {
+      double a[3];
+      attr_raw(obj, name, H5T_NATIVE_DOUBLE, 3, a);
+      v = Vec3(a[0], a[1], a[2]);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      std::uint8_t b = 0;
+      attr_raw(obj, name, H5T_NATIVE_UINT8, 0, &b);
+      v = b != 0;
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      Hid a = open_attr(obj, name);
+      Hid t = vlen_string_type();
+      Hid space(H5Aget_space(a.get()), H5Sclose);
+      if (!space.valid() || H5Sget_simple_extent_type(space.get()) != H5S_SCALAR)
+        throw Error("attribute '" + name + "' of '" + obj + "' is not a string");
+      char* p = nullptr;
+      if (H5Aread(a.get(), t.get(), &p) < 0)
+        throw Error("cannot read attribute '" + name + "' of '" + obj + "' as a string");
+      v = p ? p : "";
+      H5Dvlen_reclaim(t.get(), space.get(), H5P_DEFAULT, &p);
+    } else {
+      attr_raw(obj, name, native_type<T>(), 0, &v);
+    }
+    return v;
+  }
+
+  static constexpr std::size_t npos = std::size_t(-1);
+
+ private:
+  Hid open(const std::string& path) const {
+    if (!exists(path)) throw Error("missing dataset '" + path + "'");
+    Hid d(H5Dopen2(f_, path.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!d.valid()) throw Error("cannot open dataset '" + path + "'");
+    return d;
+  }
+  Hid open_attr(const std::string& obj, const std::string& name) const {
+    if (!exists(obj)) throw Error("missing group '" + obj + "'");
+    if (!has_attr(obj, name)) throw Error("missing attribute '" + name + "' of '" + obj + "'");
+    Hid a(H5Aopen_by_name(f_, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!a.valid()) throw Error("cannot open attribute '" + name + "' of '" + obj + "'");
+    return a;
+  }
+  void attr_raw(const std::string& obj, const std::string& name, hid_t type, hsize_t n,
+                void* v) const {
+    Hid a = open_attr(obj, name);
+    Hid space(H5Aget_space(a.get()), H5Sclose);
+    const hssize_t count = space.valid() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+    if (count != hssize_t(n ? n : 1))
+      throw Error("attribute '" + name + "' of '" + obj + "' has " + std::to_string(count) +
+                  " values, expected " + std::to_string(n ? n : 1));
+    if (H5Aread(a.get(), type, v) < 0)
+      throw Error("cannot read attribute '" + name + "' of '" + obj + "'");
+  }
+  hid_t f_;
+};
+
+// Names used as HDF5 link names must not contain '/' (and '.' alone means "here").
+void require_link_name(const std::string& what, std::string_view name) {
+  if (name.empty() || name == "." || name.find('/') != std::string_view::npos)
+    throw Error(what + " '" + std::string(name) + "' cannot be stored in a checkpoint");
+}
+
+// The generator's state as text, independent of the global locale.
+std::string rng_text(const std::mt19937_64& rng) {
+  std::ostringstream os;
+  os.imbue(std::locale::classic());
+  os << rng;
+  return os.str();
+}
+
+// ------------------------------------------------------------------ save
+
+void save_rule(Writer& w, const std::string& path, const ContactRule& r) {
+  w.group(path);
+  w.attr(path, "name", r.name);
+  w.attr(path, "type", std::int32_t(r.type));
+  w.attr(path, "g1", std::uint64_t(r.g1));
+  w.attr(path, "g2", std::uint64_t(r.g2));
+  w.attr(path, "model", std::string(contact_models().at(r.model).name));
+  w.attr(path, "gap", r.gap);
+  const auto& fields = contact_models()[r.model].fields;
+  std::vector<std::string> names;
+  std::vector<Vec3> values;
+  for (const auto& pv : r.values) {
+    names.emplace_back(fields.at(pv.field).name);
+    values.push_back(pv.v);
+  }
+  w.strings(path + "/value_fields", names);
+  w.column(path + "/value_data", values);
+}
+
+void save_all(hid_t file, const Model& m) {
+  Writer w(file);
+  // The reference accessors are non-const (the model hands them out for restoring);
+  // here they are only read.
+  Model& mm = const_cast<Model&>(m);
+
+  w.attr("/", "format", kFormatName);
+  w.attr("/", "format_version", std::int32_t(kCheckpointFormatVersion));
+  w.attr("/", "talus_version", TALUS_VERSION);
+
+  // ---- model settings and state
+  const std::string M = "/model";
+  w.group(M);
+  w.attr(M, "gravity", m.gravity);
+  w.attr(M, "timestep_kind", std::int32_t(m.timestep.kind));
+  w.attr(M, "timestep_fixed", m.timestep.fixed);
+  w.attr(M, "timestep_measure_steps", std::uint64_t(m.timestep.measure_steps));
+  w.attr(M, "timestep_safety", m.timestep.safety);
+  w.attr(M, "timestep_max", m.timestep.max);
+  w.attr(M, "timestep_measured_dt", m.measured_dt());
+  w.attr(M, "skin", m.skin);
+  w.attr(M, "energy_tracking", m.energy_tracking);
+  w.attr(M, "reorder_every", std::uint32_t(m.reorder_every));
+  w.attr(M, "time", m.time());
+  w.attr(M, "step", std::uint64_t(m.step()));
+  w.attr(M, "dt", m.dt());
+  w.attr(M, "effective_skin", m.effective_skin());
+  w.attr(M, "rebuild_count", std::uint32_t(m.rebuild_count()));
+  w.attr(M, "forces_valid", m.forces_valid());
+  w.attr(M, "rebuild_pending", m.rebuild_pending());
+  w.attr(M, "next_wall_id", std::uint32_t(m.next_wall_id()));
+  w.attr(M, "seed", std::uint64_t(m.seed()));
+  const Energy& e = m.energy();
+  w.attr(M, "energy_body_work", e.body_work);
+  w.attr(M, "energy_boundary_work", e.boundary_work);
+  w.attr(M, "energy_local_damping", e.local_damping);
+  w.attr(M, "energy_slip", e.slip);
+  w.attr(M, "energy_dashpot", e.dashpot);
+  w.strings(M + "/rng", {rng_text(m.rng)});
+  w.strings(M + "/group_names", m.group_names.names());
+  w.column(M + "/rebuild_reference", mm.rebuild_reference());
+  w.column(M + "/wall_travel", mm.wall_travel());
+
+  // ---- balls, every column in slot order
+  const Balls& b = m.balls;
+  const std::string B = "/balls";
+  w.group(B);
+  w.attr(B, "count", std::uint64_t(b.size()));
+  w.attr(B, "next_id", std::uint64_t(b.next_id()));
+  w.column(B + "/id", b.id);
+  w.column(B + "/pos", b.pos);
+  w.column(B + "/vel", b.vel);
+  w.column(B + "/spin", b.spin);
+  w.column(B + "/force", b.force);
+  w.column(B + "/moment", b.moment);
+  w.column(B + "/applied_force", b.applied_force);
+  w.column(B + "/applied_moment", b.applied_moment);
+  w.column(B + "/disp", b.disp);
+  w.column(B + "/radius", b.radius);
+  w.column(B + "/density", b.density);
+  w.column(B + "/mass", b.mass);
+  w.column(B + "/inertia", b.inertia);
+  w.column(B + "/damp", b.damp);
+  w.column(B + "/fix", b.fix);
+  w.column(B + "/flags", b.flags);
+  w.column(B + "/groups", b.groups);
+  w.column(B + "/clump", b.clump);
+  w.column(B + "/k_tran", b.k_tran);
+  w.column(B + "/k_rot", b.k_rot);
+  w.column(B + "/load", b.load);
+  std::vector<std::string> attr_names;
+  for (const auto& [name, col] : b.attributes()) attr_names.push_back(name);
+  w.strings(B + "/attribute_names", attr_names);
+  w.group(B + "/attributes");
+  {
+    std::size_t k = 0;
+    for (const auto& [name, col] : b.attributes())
+      w.column(B + "/attributes/" + std::to_string(k++), col);
+  }
+
+  // ---- walls (by index in model.walls; names may hold any character)
+  w.group("/walls");
+  w.attr("/walls", "count", std::uint64_t(m.walls.size()));
+  for (std::size_t k = 0; k < m.walls.size(); ++k) {
+    const Wall& x = m.walls[k];
+    const std::string W = "/walls/" + std::to_string(k);
+    w.group(W);
+    w.attr(W, "id", std::uint32_t(x.id));
+    w.attr(W, "name", x.name);
+    w.attr(W, "velocity", x.velocity);
+    w.attr(W, "spin", x.spin);
+    w.attr(W, "pivot", x.pivot);
+    w.attr(W, "force", x.force);
+    w.attr(W, "moment", x.moment);
+    w.attr(W, "disp", x.disp);
+    w.attr(W, "groups", std::uint64_t(x.groups));
+    w.attr(W, "one_sided", x.one_sided);
+    w.column(W + "/vertices", x.vertices);
+    std::vector<std::uint32_t> fac(3 * x.facets.size());
+    for (std::size_t f = 0; f < x.facets.size(); ++f)
+      for (int c = 0; c < 3; ++c) fac[3 * f + c] = x.facets[f][c];
+    w.data(W + "/facets", fac.data(), x.facets.size(), 3);
+    // Normals are rotated incrementally as the wall spins; recomputing them from the
+    // vertices would not give the same bits.
+    w.column(W + "/normal", x.normal);
+    std::vector<std::string> an;
+    std::vector<double> av;
+    for (const auto& [name, v] : x.attributes) an.push_back(name), av.push_back(v);
+    w.strings(W + "/attribute_names", an);
+    w.column(W + "/attribute_values", av);
+  }
+
+  // ---- assignment
+  const std::string A = "/assignment";
+  w.group(A);
+  w.attr(A, "rule_count", std::uint64_t(m.assignment.rules().size()));
+  for (int t = 0; t < kContactTypes; ++t)
+    save_rule(w, A + "/default_" + std::to_string(t), m.assignment.default_rule(ContactType(t)));
+  for (std::size_t k = 0; k < m.assignment.rules().size(); ++k)
+    save_rule(w, A + "/rule_" + std::to_string(k), m.assignment.rules()[k]);
+
+  // ---- contacts, per model by name
+  w.group("/contacts");
+  std::vector<std::string> models;
+  for (std::size_t g = 0; g < m.model_count(); ++g) {
+    const ContactGroupBase& G = m.group(std::uint8_t(g));
+    const std::string name(G.name());
+    require_link_name("contact model", name);
+    models.push_back(name);
+    const std::string C = "/contacts/" + name;
+    const std::size_t n = G.size();
+    w.group(C);
+    w.attr(C, "count", std::uint64_t(n));
+    std::vector<std::uint64_t> id1(n), piece2(n);
+    std::vector<std::uint8_t> type(n), fresh(n);
+    std::vector<std::uint16_t> rule(n);
+    std::vector<std::uint32_t> pair(n);
+    std::vector<Vec3> normal(n), point(n), force(n), moment(n);
+    std::vector<double> gap(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const ContactCommon& c = G.common[i];
+      id1[i] = c.id1, piece2[i] = c.piece2, type[i] = std::uint8_t(c.type);
+      rule[i] = c.rule, pair[i] = c.pair, fresh[i] = c.fresh ? 1 : 0;
+      normal[i] = c.normal, point[i] = c.point, gap[i] = c.gap;
+      force[i] = c.force, moment[i] = c.moment;
+    }
+    w.column(C + "/id1", id1);
+    w.column(C + "/piece2", piece2);
+    w.column(C + "/type", type);
+    w.column(C + "/rule", rule);
+    w.column(C + "/pair", pair);
+    w.column(C + "/fresh", fresh);
+    w.column(C + "/normal", normal);
+    w.column(C + "/point", point);
+    w.column(C + "/gap", gap);
+    w.column(C + "/force", force);
+    w.column(C + "/moment", moment);
+    // Results of the last force computation (strain energy is read from them).
+    w.column(C + "/e_strain", G.e_strain);
+    w.column(C + "/de_slip", G.de_slip);
+    w.column(C + "/de_dashpot", G.de_dashpot);
+    w.column(C + "/slip_changed", G.slip_changed);
+    const auto& fields = G.fields();
+    std::vector<std::string> fnames;
+    w.group(C + "/fields");
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      const FieldInfo& f = fields[k];
+      require_link_name("contact field", f.name);
+      fnames.emplace_back(f.name);
+      const std::string path = C + "/fields/" + std::string(f.name);
+      if (f.kind == FieldKind::Vector) {
+        std::vector<Vec3> v(n);
+        for (std::size_t i = 0; i < n; ++i) v[i] = G.get(std::uint32_t(i), k);
+        w.column(path, v);
+      } else if (f.kind == FieldKind::Int) {
+        std::vector<std::int64_t> v(n);
+        for (std::size_t i = 0; i < n; ++i) v[i] = std::int64_t(G.get(std::uint32_t(i), k)[0]);
+        w.column(path, v);
+      } else {
+        std::vector<double> v(n);
+        for (std::size_t i = 0; i < n; ++i) v[i] = G.get(std::uint32_t(i), k)[0];
+        w.column(path, v);
+      }
+    }
+    w.strings(C + "/field_names", fnames);
+  }
+  w.strings("/contacts/models", models);
+}
+
+// ------------------------------------------------------------------ restore
+
+// Everything a checkpoint holds, read and checked before the model is touched.
+struct Saved {
+  Vec3 gravity;
+  TimestepMode timestep;
+  double measured_dt = kInf, skin = 0;
+  bool energy_tracking = false;
+  std::uint32_t reorder_every = 0;
+  double time = 0, dt = 0, effective_skin = 0;
+  std::uint64_t step = 0, seed = 0;
+  std::uint32_t rebuild_count = 0;
+  bool forces_valid = false, rebuild_pending = true;
+  WallId next_wall_id = 1;
+  Energy energy;
+  std::string rng;
+  std::vector<std::string> group_names;
+  std::vector<Vec3> rebuild_reference;
+  std::vector<double> wall_travel;
+
+  struct BallData {
+    BallId next_id = 1;
+    std::vector<BallId> id;
+    std::vector<Vec3> pos, vel, spin, force, moment, applied_force, applied_moment, disp;
+    std::vector<double> radius, density, mass, inertia, damp;
+    std::vector<std::uint8_t> fix, flags;
+    std::vector<GroupMask> groups;
+    std::vector<std::int32_t> clump;
+    std::vector<double> k_tran, k_rot, load;
+    std::vector<std::pair<std::string, std::vector<double>>> attributes;
+  } balls;
+
+  struct WallData {
+    WallId id = 0;
+    std::string name;
+    std::vector<Vec3> vertices, normal;
+    std::vector<std::array<std::uint32_t, 3>> facets;
+    Vec3 velocity, spin, pivot, force, moment, disp;
+    GroupMask groups = 0;
+    bool one_sided = false;
+    std::map<std::string, double> attributes;
+  };
+  std::vector<WallData> walls;
+
+  ContactRule defaults[kContactTypes];
+  std::vector<ContactRule> rules;
+
+  struct ContactData {
+    std::uint8_t model = 0;
+    std::vector<ContactCommon> common;
+    std::vector<double> e_strain, de_slip, de_dashpot;
+    std::vector<std::uint8_t> slip_changed;
+    std::vector<std::pair<std::size_t, std::vector<Vec3>>> fields;  // field index, values
+  };
+  std::vector<ContactData> contacts;
+};
+
+std::uint8_t find_model(const std::string& name, const std::string& item) {
+  const auto& ms = contact_models();
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    if (ms[i].name == name) return std::uint8_t(i);
+  std::string known;
+  for (const auto& e : ms) known += (known.empty() ? "" : ", ") + std::string(e.name);
+  throw Error(item + ": unknown contact model '" + name + "' (this build has " + known + ")");
+}
+
+std::size_t find_field(std::uint8_t model, const std::string& name, const std::string& item) {
+  const auto& fs = contact_models()[model].fields;
+  for (std::size_t i = 0; i < fs.size(); ++i)
+    if (fs[i].name == name) return i;
+  throw Error(item + ": contact model '" + std::string(contact_models()[model].name) +
+              "' has no field '" + name + "'");
+}
+
+ContactRule read_rule(const Reader& r, const std::string& path) {
+  if (!r.exists(path)) throw Error("missing group '" + path + "'");
+  ContactRule x;
+  x.name = r.attr<std::string>(path, "name");
+  x.type = r.attr<std::int32_t>(path, "type");
+  if (x.type < -1 || x.type >= kContactTypes)
+    throw Error("rule '" + path + "': invalid contact type " + std::to_string(x.type));
+  x.g1 = r.attr<std::uint64_t>(path, "g1");
+  x.g2 = r.attr<std::uint64_t>(path, "g2");
+  x.model = find_model(r.attr<std::string>(path, "model"), "rule '" + path + "'");
+  x.gap = r.attr<double>(path, "gap");
+  const auto names = r.strings(path + "/value_fields");
+  const auto values = r.vectors(path + "/value_data", names.size());
+  for (std::size_t k = 0; k < names.size(); ++k)
+    x.values.push_back(
+        {std::uint16_t(find_field(x.model, names[k], "rule '" + path + "'")), values[k]});
+  return x;
+}
+
+Saved read_all(const Reader& r) {
+  Saved s;
+  const int version = r.attr<std::int32_t>("/", "format_version");
+  if (version > kCheckpointFormatVersion || version < 1)
+    throw Error("checkpoint format version " + std::to_string(version) +
+                " is not supported (this build reads version " +
+                std::to_string(kCheckpointFormatVersion) + ")");
+
+  const std::string M = "/model";
+  s.gravity = r.attr<Vec3>(M, "gravity");
+  const std::int32_t kind = r.attr<std::int32_t>(M, "timestep_kind");
+  if (kind < TimestepMode::Auto || kind > TimestepMode::Measure)
+    throw Error("attribute 'timestep_kind' of '/model': invalid value " + std::to_string(kind));
+  s.timestep.kind = TimestepMode::Kind(kind);
+  s.timestep.fixed = r.attr<double>(M, "timestep_fixed");
+  s.timestep.measure_steps = r.attr<std::uint64_t>(M, "timestep_measure_steps");
+  s.timestep.safety = r.attr<double>(M, "timestep_safety");
+  s.timestep.max = r.attr<double>(M, "timestep_max");
+  s.measured_dt = r.attr<double>(M, "timestep_measured_dt");
+  s.skin = r.attr<double>(M, "skin");
+  s.energy_tracking = r.attr<bool>(M, "energy_tracking");
+  s.reorder_every = r.attr<std::uint32_t>(M, "reorder_every");
+  s.time = r.attr<double>(M, "time");
+  s.step = r.attr<std::uint64_t>(M, "step");
+  s.dt = r.attr<double>(M, "dt");
+  s.effective_skin = r.attr<double>(M, "effective_skin");
+  s.rebuild_count = r.attr<std::uint32_t>(M, "rebuild_count");
+  s.forces_valid = r.attr<bool>(M, "forces_valid");
+  s.rebuild_pending = r.attr<bool>(M, "rebuild_pending");
+  s.next_wall_id = r.attr<std::uint32_t>(M, "next_wall_id");
+  s.seed = r.attr<std::uint64_t>(M, "seed");
+  s.energy.body_work = r.attr<double>(M, "energy_body_work");
+  s.energy.boundary_work = r.attr<double>(M, "energy_boundary_work");
+  s.energy.local_damping = r.attr<double>(M, "energy_local_damping");
+  s.energy.slip = r.attr<double>(M, "energy_slip");
+  s.energy.dashpot = r.attr<double>(M, "energy_dashpot");
+  s.rng = r.strings(M + "/rng", 1)[0];
+  s.group_names = r.strings(M + "/group_names");
+  if (s.group_names.size() > std::size_t(GroupNames::kMax))
+    throw Error("dataset '/model/group_names': more than 64 groups");
+  s.rebuild_reference = r.vectors(M + "/rebuild_reference");
+
+  // ---- balls
+  const std::string B = "/balls";
+  auto& b = s.balls;
+  const std::size_t n = r.attr<std::uint64_t>(B, "count");
+  b.next_id = r.attr<std::uint64_t>(B, "next_id");
+  b.id = r.column<BallId>(B + "/id", n);
+  b.pos = r.vectors(B + "/pos", n);
+  b.vel = r.vectors(B + "/vel", n);
+  b.spin = r.vectors(B + "/spin", n);
+  b.force = r.vectors(B + "/force", n);
+  b.moment = r.vectors(B + "/moment", n);
+  b.applied_force = r.vectors(B + "/applied_force", n);
+  b.applied_moment = r.vectors(B + "/applied_moment", n);
+  b.disp = r.vectors(B + "/disp", n);
+  b.radius = r.column<double>(B + "/radius", n);
+  b.density = r.column<double>(B + "/density", n);
+  b.mass = r.column<double>(B + "/mass", n);
+  b.inertia = r.column<double>(B + "/inertia", n);
+  b.damp = r.column<double>(B + "/damp", n);
+  b.fix = r.column<std::uint8_t>(B + "/fix", n);
+  b.flags = r.column<std::uint8_t>(B + "/flags", n);
+  b.groups = r.column<GroupMask>(B + "/groups", n);
+  b.clump = r.column<std::int32_t>(B + "/clump", n);
+  b.k_tran = r.column<double>(B + "/k_tran", n);
+  b.k_rot = r.column<double>(B + "/k_rot", n);
+  b.load = r.column<double>(B + "/load", n);
+  const auto attr_names = r.strings(B + "/attribute_names");
+  for (std::size_t k = 0; k < attr_names.size(); ++k) {
+    if (attr_names[k].empty()) throw Error("dataset '/balls/attribute_names': an empty name");
+    b.attributes.emplace_back(attr_names[k],
+                              r.column<double>(B + "/attributes/" + std::to_string(k), n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (b.id[i] == 0 || b.id[i] >= b.next_id)
+      throw Error("dataset '/balls/id': invalid ball id " + std::to_string(b.id[i]) +
+                  " (next id " + std::to_string(b.next_id) + ")");
+  }
+
+  // ---- walls
+  const std::size_t nw = r.attr<std::uint64_t>("/walls", "count");
+  for (std::size_t k = 0; k < nw; ++k) {
+    const std::string W = "/walls/" + std::to_string(k);
+    Saved::WallData x;
+    x.id = r.attr<std::uint32_t>(W, "id");
+    if (x.id == 0 || x.id >= s.next_wall_id)
+      throw Error("wall '" + W + "': invalid id " + std::to_string(x.id));
+    for (const auto& o : s.walls)
+      if (o.id == x.id) throw Error("wall '" + W + "': id " + std::to_string(x.id) + " used twice");
+    x.name = r.attr<std::string>(W, "name");
+    x.velocity = r.attr<Vec3>(W, "velocity");
+    x.spin = r.attr<Vec3>(W, "spin");
+    x.pivot = r.attr<Vec3>(W, "pivot");
+    x.force = r.attr<Vec3>(W, "force");
+    x.moment = r.attr<Vec3>(W, "moment");
+    x.disp = r.attr<Vec3>(W, "disp");
+    x.groups = r.attr<std::uint64_t>(W, "groups");
+    x.one_sided = r.attr<bool>(W, "one_sided");
+    x.vertices = r.vectors(W + "/vertices");
+    std::vector<std::uint32_t> fac;
+    const std::size_t nf = r.data(W + "/facets", fac, 3);
+    x.facets.resize(nf);
+    for (std::size_t f = 0; f < nf; ++f) x.facets[f] = {fac[3 * f], fac[3 * f + 1], fac[3 * f + 2]};
+    x.normal = r.vectors(W + "/normal", nf);
+    const auto an = r.strings(W + "/attribute_names");
+    const auto av = r.column<double>(W + "/attribute_values", an.size());
+    for (std::size_t a = 0; a < an.size(); ++a) x.attributes[an[a]] = av[a];
+    s.walls.push_back(std::move(x));
+  }
+  s.wall_travel = r.column<double>(M + "/wall_travel", nw);
+
+  // ---- assignment
+  const std::string A = "/assignment";
+  for (int t = 0; t < kContactTypes; ++t) {
+    s.defaults[t] = read_rule(r, A + "/default_" + std::to_string(t));
+    if (s.defaults[t].type != t)
+      throw Error("rule '" + A + "/default_" + std::to_string(t) + "': wrong contact type");
+  }
+  const std::size_t nr = r.attr<std::uint64_t>(A, "rule_count");
+  for (std::size_t k = 0; k < nr; ++k) s.rules.push_back(read_rule(r, A + "/rule_" + std::to_string(k)));
+
+  // ---- contacts
+  for (const auto& name : r.strings("/contacts/models")) {
+    const std::string C = "/contacts/" + name;
+    Saved::ContactData cd;
+    cd.model = find_model(name, "contacts '" + C + "'");
+    for (const auto& o : s.contacts)
+      if (o.model == cd.model) throw Error("contacts '" + C + "': model saved twice");
+    const std::size_t nc = r.attr<std::uint64_t>(C, "count");
+    const auto id1 = r.column<std::uint64_t>(C + "/id1", nc);
+    const auto piece2 = r.column<std::uint64_t>(C + "/piece2", nc);
+    const auto type = r.column<std::uint8_t>(C + "/type", nc);
+    const auto rule = r.column<std::uint16_t>(C + "/rule", nc);
+    const auto pair = r.column<std::uint32_t>(C + "/pair", nc);
+    const auto fresh = r.column<std::uint8_t>(C + "/fresh", nc);
+    const auto normal = r.vectors(C + "/normal", nc);
+    const auto point = r.vectors(C + "/point", nc);
+    const auto gap = r.column<double>(C + "/gap", nc);
+    const auto force = r.vectors(C + "/force", nc);
+    const auto moment = r.vectors(C + "/moment", nc);
+    cd.common.resize(nc);
+    for (std::size_t i = 0; i < nc; ++i) {
+      ContactCommon& c = cd.common[i];
+      if (type[i] >= kContactTypes)
+        throw Error("dataset '" + C + "/type': invalid contact type " + std::to_string(type[i]));
+      const bool rule_ok = rule[i] >= kDefaultRuleBase ? rule[i] - kDefaultRuleBase == type[i]
+                                                       : rule[i] < nr;
+      if (!rule_ok)
+        throw Error("dataset '" + C + "/rule': contact " + std::to_string(i) +
+                    " names rule " + std::to_string(rule[i]) + ", which does not exist");
+      c.id1 = id1[i], c.piece2 = piece2[i], c.type = ContactType(type[i]);
+      c.rule = rule[i], c.pair = pair[i], c.fresh = fresh[i] != 0;
+      c.normal = normal[i], c.point = point[i], c.gap = gap[i];
+      c.force = force[i], c.moment = moment[i];
+    }
+    cd.e_strain = r.column<double>(C + "/e_strain");
+    cd.de_slip = r.column<double>(C + "/de_slip");
+    cd.de_dashpot = r.column<double>(C + "/de_dashpot");
+    cd.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
+    // Every field the model declares must be there, and nothing the model lacks (state
+    // the running model could not hold).
+    for (const auto& fname : r.strings(C + "/field_names"))
+      find_field(cd.model, fname, "contacts '" + C + "'");
+    const auto& fields = contact_models()[cd.model].fields;
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      const std::string path = C + "/fields/" + std::string(fields[k].name);
+      std::vector<Vec3> v;
+      if (fields[k].kind == FieldKind::Vector) {
+        v = r.vectors(path, nc);
+      } else if (fields[k].kind == FieldKind::Int) {
+        const auto x = r.column<std::int64_t>(path, nc);
+        for (auto q : x) v.emplace_back(double(q), 0, 0);
+      } else {
+        const auto x = r.column<double>(path, nc);
+        for (auto q : x) v.emplace_back(q, 0, 0);
+      }
+      cd.fields.emplace_back(k, std::move(v));
+    }
+    s.contacts.push_back(std::move(cd));
+  }
+
+  // The detection reference must match the balls, except while a full rebuild is
+  // pending (then it is about to be replaced and the model may hold a stale one).
+  if (!s.rebuild_pending && s.rebuild_reference.size() != n)
+    throw Error("dataset '/model/rebuild_reference' has " +
+                std::to_string(s.rebuild_reference.size()) + " rows for " + std::to_string(n) +
+                " balls");
+  return s;
+}
+
+void apply(Model& m, Saved& s) {
+  m.gravity = s.gravity;
+  m.timestep = s.timestep;
+  m.skin = s.skin;
+  m.energy_tracking = s.energy_tracking;
+  m.reorder_every = s.reorder_every;
+  {
+    std::istringstream is(s.rng);
+    is.imbue(std::locale::classic());
+    is >> m.rng;
+    if (is.fail()) throw Error("dataset '/model/rng': not a random-number generator state");
+  }
+  m.group_names.assign(s.group_names);
+
+  m.assignment.clear_rules();
+  for (int t = 0; t < kContactTypes; ++t) m.assignment.set_default_rule(ContactType(t), s.defaults[t]);
+  for (auto& r : s.rules) m.assignment.add_rule(std::move(r));
+
+  // Balls: created with their saved ids, then every column overwritten exactly (create
+  // recomputes mass and inertia, which may have been set otherwise).
+  Balls& B = m.balls;
+  auto& b = s.balls;
+  const std::size_t n = b.id.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    BallSpec spec;
+    spec.pos = b.pos[i];
+    spec.radius = b.radius[i];
+    spec.density = b.density[i];
+    spec.vel = b.vel[i];
+    spec.spin = b.spin[i];
+    spec.damp = b.damp[i];
+    spec.groups = b.groups[i];
+    B.create(spec, b.id[i]);
+  }
+  B.pos = std::move(b.pos);
+  B.vel = std::move(b.vel);
+  B.spin = std::move(b.spin);
+  B.force = std::move(b.force);
+  B.moment = std::move(b.moment);
+  B.applied_force = std::move(b.applied_force);
+  B.applied_moment = std::move(b.applied_moment);
+  B.disp = std::move(b.disp);
+  B.radius = std::move(b.radius);
+  B.density = std::move(b.density);
+  B.mass = std::move(b.mass);
+  B.inertia = std::move(b.inertia);
+  B.damp = std::move(b.damp);
+  B.fix = std::move(b.fix);
+  B.flags = std::move(b.flags);
+  B.groups = std::move(b.groups);
+  B.clump = std::move(b.clump);
+  B.k_tran = std::move(b.k_tran);
+  B.k_rot = std::move(b.k_rot);
+  B.load = std::move(b.load);
+  for (auto& [name, col] : b.attributes) B.attribute(name) = std::move(col);
+  B.set_next_id(b.next_id);
+
+  // Walls go straight into the list: add_wall would hand out new ids.
+  for (auto& x : s.walls) {
+    Wall w(x.name, std::move(x.vertices), std::move(x.facets));
+    w.id = x.id;
+    w.normal = std::move(x.normal);
+    w.velocity = x.velocity;
+    w.spin = x.spin;
+    w.pivot = x.pivot;
+    w.force = x.force;
+    w.moment = x.moment;
+    w.disp = x.disp;
+    w.groups = x.groups;
+    w.one_sided = x.one_sided;
+    w.attributes = std::move(x.attributes);
+    m.walls.push_back(std::move(w));
+  }
+
+  for (auto& cd : s.contacts) {
+    ContactGroupBase& G = m.group(cd.model);
+    const std::size_t nc = cd.common.size();
+    G.resize(nc);
+    G.common = std::move(cd.common);
+    for (const auto& [k, v] : cd.fields)
+      for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, v[i]);
+    G.e_strain = std::move(cd.e_strain);
+    G.de_slip = std::move(cd.de_slip);
+    G.de_dashpot = std::move(cd.de_dashpot);
+    G.slip_changed = std::move(cd.slip_changed);
+  }
+
+  // While a rebuild is pending the saved reference may be stale (balls added since the
+  // last rebuild); the restore's pair mapping then runs at the current positions.
+  m.rebuild_reference() = s.rebuild_reference.size() == n ? std::move(s.rebuild_reference)
+                                                          : m.balls.pos;
+  m.wall_travel() = std::move(s.wall_travel);
+  m.set_measured_dt(s.measured_dt);
+  m.set_state_after_restore(s.time, s.step, s.dt, s.effective_skin, s.rebuild_count,
+                            s.forces_valid, s.energy, s.next_wall_id, s.seed);
+  // The restore's detection pass clears the pending flag; the run that was saved would
+  // have done a full rebuild (reorder, new reference) at its next force computation.
+  if (s.rebuild_pending) m.rules_changed();
+}
+
+}  // namespace
+
+void save_checkpoint(const Model& model, const std::string& path) {
+  write_atomically(path, [&](const std::string& tmp) {
+    QuietHdf5 quiet;
+    Hid file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw Error("cannot create HDF5 file '" + tmp + "'");
+    save_all(file.get(), model);
+    if (!file.close()) throw Error("cannot close HDF5 file '" + tmp + "'");
+  });
+}
+
+void restore_checkpoint(Model& model, const std::string& path) {
+  const std::string where = "checkpoint '" + path + "'";
+  if (model.balls.size() > 0 || !model.walls.empty() || model.contact_count() > 0)
+    throw Error(where + ": restore needs a freshly constructed model (this one has " +
+                std::to_string(model.balls.size()) + " balls and " +
+                std::to_string(model.walls.size()) + " walls)");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw Error(where + ": cannot open: " + (ec ? ec.message() : std::string("no such file")));
+  Saved saved;
+  try {
+    QuietHdf5 quiet;
+    if (H5Fis_hdf5(path.c_str()) <= 0) throw Error("not a Talus checkpoint (not an HDF5 file)");
+    Hid file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw Error("cannot open the HDF5 file");
+    Reader r(file.get());
+    if (!r.has_attr("/", "format") || r.attr<std::string>("/", "format") != kFormatName)
+      throw Error(std::string("not a Talus checkpoint (no '") + kFormatName +
+                  "' format attribute)");
+    saved = read_all(r);
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
+  try {
+    apply(model, saved);
+  } catch (const Error& e) {
+    throw Error(where + ": " + e.what());
+  }
+}
+
+}  // namespace talus

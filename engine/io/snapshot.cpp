@@ -1,0 +1,276 @@
+#include "io/snapshot.hpp"
+
+#include <hdf5.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include "core/error.hpp"
+#include "core/model.hpp"
+#include "io/atomic_file.hpp"
+
+namespace talus {
+
+namespace {
+
+// Closes an HDF5 identifier at scope exit.
+struct Closer {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Closer() {
+    if (id >= 0) close(id);
+  }
+};
+
+// HDF5 prints its error stack by default; the errors thrown here say what failed.
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+void make_group(hid_t f, const char* path) {
+  Closer g{H5Gcreate2(f, path, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
+  if (g.id < 0) throw Error(std::string("cannot create group '") + path + "'");
+}
+
+// A rows x cols dataset (cols 0: one-dimensional) of `type` from `v`.
+void put(hid_t f, const std::string& path, hid_t type, const void* v, std::size_t rows,
+         std::size_t cols = 0) {
+  const hsize_t dims[2] = {hsize_t(rows), hsize_t(cols)};
+  Closer space{H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose};
+  Closer d{H5Dcreate2(f, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Dclose};
+  if (space.id < 0 || d.id < 0) throw Error("cannot create dataset '" + path + "'");
+  if (rows * (cols ? cols : 1) > 0 && H5Dwrite(d.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
+    throw Error("cannot write dataset '" + path + "'");
+}
+
+void put_vectors(hid_t f, const std::string& path, const std::vector<Vec3>& v) {
+  std::vector<double> flat(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) flat[3 * i + k] = v[i][k];
+  put(f, path, H5T_NATIVE_DOUBLE, flat.data(), v.size(), 3);
+}
+
+// Shortest text that reads back as the same double, so the XDMF times equal model.time().
+std::string exact(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+SnapshotWriter::SnapshotWriter(std::string dir, std::string basename)
+    : dir_(std::move(dir)), base_(std::move(basename)) {
+  if (base_.empty() || base_.find('/') != std::string::npos)
+    throw Error("snapshot: invalid basename '" + base_ + "' (must be a non-empty file name)");
+  if (dir_.empty()) dir_.push_back('.');  // the working directory
+}
+
+std::string SnapshotWriter::h5_name(std::size_t k) const {
+  char num[32];
+  std::snprintf(num, sizeof num, "%05zu", k);
+  return base_ + "_" + num + ".h5";
+}
+
+std::string SnapshotWriter::h5_path(std::size_t k) const {
+  return (std::filesystem::path(dir_) / h5_name(k)).string();
+}
+
+std::string SnapshotWriter::xdmf_path() const {
+  return (std::filesystem::path(dir_) / (base_ + ".xdmf")).string();
+}
+
+void SnapshotWriter::write(const Model& m) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw Error("snapshot: cannot create directory '" + dir_ + "': " + ec.message());
+
+  const Balls& B = m.balls;
+  Frame fr;
+  fr.file = h5_name(frames_.size());
+  fr.time = m.time();
+  fr.balls = B.size();
+
+  // Walls: every facet as a triangle into one vertex list.
+  std::vector<Vec3> wv;
+  std::vector<std::int64_t> tri;
+  std::vector<std::uint32_t> tri_wall;
+  for (const Wall& w : m.walls) {
+    const std::int64_t base = std::int64_t(wv.size());
+    wv.insert(wv.end(), w.vertices.begin(), w.vertices.end());
+    for (const auto& f : w.facets) {
+      for (int k = 0; k < 3; ++k) tri.push_back(base + f[k]);
+      tri_wall.push_back(w.id);
+    }
+  }
+  fr.wall_vertices = wv.size();
+  fr.triangles = tri_wall.size();
+
+  // Contacts: a line from piece 1 to piece 2.
+  std::vector<Vec3> cp, cf;
+  std::vector<double> fn;
+  std::vector<std::int32_t> cmodel;
+  for (std::size_t g = 0; g < m.model_count(); ++g) {
+    const ContactGroupBase& G = m.group(std::uint8_t(g));
+    for (const ContactCommon& c : G.common) {
+      const auto s1 = B.find(c.id1);
+      if (!s1) continue;
+      Vec3 p2 = c.point;
+      if (c.type == ContactType::BallBall) {
+        const auto s2 = B.find(c.piece2);
+        if (!s2) continue;
+        p2 = B.pos[*s2];
+      }
+      cp.push_back(B.pos[*s1]);
+      cp.push_back(p2);
+      cf.push_back(c.force);
+      fn.push_back(std::abs(c.force.dot(c.normal)));
+      cmodel.push_back(std::int32_t(g));
+    }
+  }
+  fr.contacts = cf.size();
+
+  const std::string h5 = h5_path(frames_.size());
+  write_atomically(h5, [&](const std::string& tmp) {
+    QuietHdf5 quiet;
+    Closer f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    if (f.id < 0) throw Error("cannot create HDF5 file '" + tmp + "'");
+    make_group(f.id, "/balls");
+    put_vectors(f.id, "/balls/position", B.pos);
+    put(f.id, "/balls/radius", H5T_NATIVE_DOUBLE, B.radius.data(), B.size());
+    put_vectors(f.id, "/balls/velocity", B.vel);
+    put_vectors(f.id, "/balls/displacement", B.disp);
+    put(f.id, "/balls/id", H5T_NATIVE_UINT64, B.id.data(), B.size());
+    put(f.id, "/balls/groups", H5T_NATIVE_UINT64, B.groups.data(), B.size());
+    std::vector<std::int64_t> conn(B.size());
+    for (std::size_t i = 0; i < conn.size(); ++i) conn[i] = std::int64_t(i);
+    put(f.id, "/balls/connectivity", H5T_NATIVE_INT64, conn.data(), conn.size());
+    make_group(f.id, "/walls");
+    put_vectors(f.id, "/walls/vertices", wv);
+    put(f.id, "/walls/connectivity", H5T_NATIVE_INT64, tri.data(), tri_wall.size(), 3);
+    put(f.id, "/walls/wall_id", H5T_NATIVE_UINT32, tri_wall.data(), tri_wall.size());
+    make_group(f.id, "/contacts");
+    put_vectors(f.id, "/contacts/points", cp);
+    std::vector<std::int64_t> lines(cp.size());
+    for (std::size_t i = 0; i < lines.size(); ++i) lines[i] = std::int64_t(i);
+    put(f.id, "/contacts/connectivity", H5T_NATIVE_INT64, lines.data(), cf.size(), 2);
+    put_vectors(f.id, "/contacts/force", cf);
+    put(f.id, "/contacts/normal_force", H5T_NATIVE_DOUBLE, fn.data(), fn.size());
+    put(f.id, "/contacts/model", H5T_NATIVE_INT32, cmodel.data(), cmodel.size());
+    const hid_t id = f.id;
+    f.id = -1;
+    if (H5Fclose(id) < 0) throw Error("cannot close HDF5 file '" + tmp + "'");
+  });
+  frames_.push_back(fr);
+  try {
+    write_text_atomically(xdmf_path(), xdmf_text());
+  } catch (...) {
+    frames_.pop_back();  // so a retry rewrites the same snapshot number
+    throw;
+  }
+}
+
+std::string SnapshotWriter::xdmf_text() const {
+  std::string x;
+  auto item = [&](const std::string& file, const std::string& dims, const char* type,
+                  int precision, const char* dataset) {
+    x += "            <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
+         "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + file + ":" +
+         dataset + "</DataItem>\n";
+  };
+  auto attribute = [&](const std::string& file, const char* name, bool vector, bool cell,
+                       const std::string& n, const char* type, int precision,
+                       const char* dataset) {
+    x += std::string("          <Attribute Name=\"") + name + "\" AttributeType=\"" +
+         (vector ? "Vector" : "Scalar") + "\" Center=\"" + (cell ? "Cell" : "Node") + "\">\n";
+    item(file, vector ? n + " 3" : n, type, precision, dataset);
+    x += "          </Attribute>\n";
+  };
+  x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n";
+  x += "<Xdmf Version=\"3.0\">\n  <Domain>\n";
+  x += "    <Grid Name=\"" + xml_escape(base_) +
+       "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const Frame& f = frames_[k];
+    const std::string file = xml_escape(f.file);
+    x += "      <Grid Name=\"snapshot " + std::to_string(k) +
+         "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+    x += "        <Time Value=\"" + exact(f.time) + "\"/>\n";
+    if (f.balls > 0) {
+      const std::string n = std::to_string(f.balls);
+      x += "        <Grid Name=\"balls\" GridType=\"Uniform\">\n";
+      x += "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
+           "\" NodesPerElement=\"1\">\n";
+      item(file, n, "Int", 8, "/balls/connectivity");
+      x += "          </Topology>\n          <Geometry GeometryType=\"XYZ\">\n";
+      item(file, n + " 3", "Float", 8, "/balls/position");
+      x += "          </Geometry>\n";
+      attribute(file, "radius", false, false, n, "Float", 8, "/balls/radius");
+      attribute(file, "velocity", true, false, n, "Float", 8, "/balls/velocity");
+      attribute(file, "displacement", true, false, n, "Float", 8, "/balls/displacement");
+      attribute(file, "id", false, false, n, "UInt", 8, "/balls/id");
+      attribute(file, "groups", false, false, n, "UInt", 8, "/balls/groups");
+      x += "        </Grid>\n";
+    }
+    if (f.triangles > 0) {
+      const std::string nt = std::to_string(f.triangles), nv = std::to_string(f.wall_vertices);
+      x += "        <Grid Name=\"walls\" GridType=\"Uniform\">\n";
+      x += "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" + nt + "\">\n";
+      item(file, nt + " 3", "Int", 8, "/walls/connectivity");
+      x += "          </Topology>\n          <Geometry GeometryType=\"XYZ\">\n";
+      item(file, nv + " 3", "Float", 8, "/walls/vertices");
+      x += "          </Geometry>\n";
+      attribute(file, "wall_id", false, true, nt, "UInt", 4, "/walls/wall_id");
+      x += "        </Grid>\n";
+    }
+    if (f.contacts > 0) {
+      const std::string nc = std::to_string(f.contacts), np = std::to_string(2 * f.contacts);
+      x += "        <Grid Name=\"contacts\" GridType=\"Uniform\">\n";
+      x += "          <Topology TopologyType=\"Polyline\" NumberOfElements=\"" + nc +
+           "\" NodesPerElement=\"2\">\n";
+      item(file, nc + " 2", "Int", 8, "/contacts/connectivity");
+      x += "          </Topology>\n          <Geometry GeometryType=\"XYZ\">\n";
+      item(file, np + " 3", "Float", 8, "/contacts/points");
+      x += "          </Geometry>\n";
+      attribute(file, "force", true, true, nc, "Float", 8, "/contacts/force");
+      attribute(file, "normal_force", false, true, nc, "Float", 8, "/contacts/normal_force");
+      attribute(file, "model", false, true, nc, "Int", 4, "/contacts/model");
+      x += "        </Grid>\n";
+    }
+    x += "      </Grid>\n";
+  }
+  x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  return x;
+}
+
+}  // namespace talus

@@ -1,0 +1,102 @@
+// Cycling: hooks at their steps, wall controllers every step, balls created and deleted
+// during cycling with ids and contacts kept consistent, solve limits.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "core/wall_generators.hpp"
+#include "support.hpp"
+
+using namespace talus;
+using namespace talus::test;
+
+TEST_CASE("hooks run every N steps, before and after the force computation") {
+  Model m;
+  m.add_ball(ball_at(Vec3::Zero(), 0.01));
+  fixed_dt(m, 1e-3);
+  std::vector<std::uint64_t> before, after;
+  m.add_hook(Model::HookPoint::BeforeForces, [&](Model& x) { before.push_back(x.step()); }, 5);
+  const int h = m.add_hook(Model::HookPoint::AfterForces, [&](Model& x) { after.push_back(x.step()); }, 7);
+  m.cycle(30);
+  CHECK(before == std::vector<std::uint64_t>{5, 10, 15, 20, 25, 30});
+  CHECK(after == std::vector<std::uint64_t>{7, 14, 21, 28});
+  m.remove_hook(h);
+  m.cycle(14);
+  CHECK(after.size() == 4);
+}
+
+TEST_CASE("a wall controller sets the velocity every step") {
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 1), 0.01));
+  const WallId w = m.add_wall(make_plane("platen", Vec3::Zero(), Vec3::UnitZ(), 1));
+  int calls = 0;
+  m.wall(w).controller = [&](Wall& wall, double t, double dt) {
+    ++calls;
+    CHECK(dt == 1e-3);
+    wall.velocity = Vec3(0, 0, t < 0.05 ? 1.0 : 0.0);  // moves for the first 50 steps
+  };
+  fixed_dt(m, 1e-3);
+  m.cycle(100);
+  CHECK(calls == 100);
+  CHECK(m.wall(w).disp.z() == doctest::Approx(0.05).epsilon(1e-9));
+  CHECK(m.wall(w).vertices[0].z() == doctest::Approx(0.05).epsilon(1e-9));
+}
+
+TEST_CASE("balls created and deleted during cycling keep ids and contacts consistent") {
+  Model m(9);
+  m.gravity = Vec3(0, 0, -9.81);
+  for (auto& w : make_box("bin", Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.1))) m.add_wall(std::move(w));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}, {"dp_nratio", 0.3}});
+  m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}, {"dp_nratio", 0.3}});
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<BallId> emitted;
+  // An emitter drops a ball every 300 steps; every 1000 steps the lowest ball is removed.
+  m.add_hook(Model::HookPoint::BeforeForces, [&](Model& x) {
+    BallSpec b = ball_at(Vec3(0.005 + 0.01 * u(x.rng), 0.005 + 0.01 * u(x.rng), 0.08), 1.5e-3);
+    emitted.push_back(x.add_ball(b));
+  }, 300);
+  int removed = 0;
+  m.add_hook(Model::HookPoint::AfterForces, [&](Model& x) {
+    std::size_t low = 0;
+    for (std::size_t s = 1; s < x.balls.size(); ++s)
+      if (x.balls.pos[s].z() < x.balls.pos[low].z()) low = s;
+    if (x.balls.size() > 3) x.delete_ball(x.balls.id[low]), ++removed;
+  }, 1000);
+  fixed_dt(m, 1e-5);
+  m.cycle(60000);
+  CHECK(emitted.size() == 200);
+  CHECK(m.balls.size() == emitted.size() - std::size_t(removed));
+  // Every surviving id still finds its ball; every contact joins live pieces that overlap.
+  std::size_t alive = 0;
+  for (BallId id : emitted) alive += m.balls.exists(id);
+  CHECK(alive == m.balls.size());
+  std::size_t overlapping = 0;
+  for (std::size_t i = 0; i < m.balls.size(); ++i)
+    for (std::size_t j = i + 1; j < m.balls.size(); ++j)
+      overlapping += (m.balls.pos[i] - m.balls.pos[j]).norm() <= m.balls.radius[i] + m.balls.radius[j];
+  const auto& g = m.group(model_index("linear"));
+  std::size_t bb = 0;
+  for (const auto& c : g.common) {
+    CHECK(m.balls.exists(c.id1));
+    if (c.type == ContactType::BallBall) {
+      ++bb;
+      CHECK(m.balls.exists(c.piece2));
+    }
+  }
+  CHECK(bb == overlapping);
+  CHECK(overlapping > 20);  // a real pile, not an empty test
+}
+
+TEST_CASE("solve stops at its step cap when not converged") {
+  Model m;
+  m.add_ball(ball_at(Vec3::Zero(), 0.01));
+  m.gravity = Vec3(0, 0, -9.81);  // falling forever: never in equilibrium
+  fixed_dt(m, 1e-4);
+  SolveLimits lim;
+  lim.max_steps = 250;
+  const SolveResult r = m.solve(lim);
+  CHECK_FALSE(r.converged);
+  CHECK(r.steps == 250);
+  CHECK(m.step() == 250);
+  CHECK(r.mean_ratio == doctest::Approx(1.0));
+}

@@ -1,0 +1,87 @@
+// Motion: time-step modes, fixity, applied loads and local damping.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/wall_generators.hpp"
+#include "support.hpp"
+
+using namespace talus;
+using namespace talus::test;
+
+TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot factor") {
+  const double kn = 1e6, R = 0.01, beta = 0.5;
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 0), R));
+  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}, {"dp_nratio", beta}});
+  m.cycle(1);
+  const double mass = m.balls.mass[0], I = m.balls.inertia[0];
+  const double f = std::sqrt(1 + beta * beta) - beta;
+  const double k = kn / (f * f);
+  // The contact point is (almost) R from each centre: rotational stiffness k R^2.
+  const double arm = R - 0.5e-5;
+  const double expected = 0.8 * std::min(std::sqrt(mass / k), std::sqrt(I / (k * arm * arm)));
+  CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-12));
+}
+
+TEST_CASE("automatic time step: kinematic limit for a fast free ball") {
+  Model m;
+  m.skin = 1e-3;
+  m.add_ball(ball_at(Vec3::Zero(), 0.01, 2000, Vec3(10, 0, 0)));
+  m.cycle(1);
+  CHECK(m.dt() == doctest::Approx(0.05 * 1e-3 / 10).epsilon(1e-12));
+}
+
+TEST_CASE("measured time step is frozen after the measuring steps") {
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 0), 0.01, 2000, Vec3(0.05, 0, 0)));
+  m.add_ball(ball_at(Vec3(0.0201, 0, 0), 0.01, 2000, Vec3(-0.05, 0, 0)));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e5}});
+  m.timestep.kind = TimestepMode::Measure;
+  m.timestep.measure_steps = 50;
+  double smallest = kInf;
+  for (int i = 0; i < 50; ++i) {
+    m.cycle(1);
+    smallest = std::min(smallest, m.dt());
+  }
+  m.cycle(1);
+  const double frozen = m.dt();
+  CHECK(frozen == smallest);  // the smallest step seen while measuring
+  m.cycle(2000);  // the balls collide and separate: the automatic step would change
+  CHECK(m.dt() == frozen);
+  Model a;
+  a.add_ball(ball_at(Vec3(0, 0, 0), 0.01, 2000, Vec3(0.05, 0, 0)));
+  a.cycle(10);
+  CHECK(std::isfinite(a.dt()));
+}
+
+TEST_CASE("fixed components do not move; applied loads accelerate as F/m") {
+  Model m;
+  m.gravity = Vec3(0, 0, -9.81);
+  const BallId a = m.add_ball(ball_at(Vec3::Zero(), 0.01));
+  const BallId b = m.add_ball(ball_at(Vec3(1, 0, 0), 0.01));
+  m.balls.fix[m.balls.slot(a)] = kFixVz;
+  m.balls.applied_force[m.balls.slot(a)] = Vec3(2e-3, 0, 0);
+  m.balls.applied_moment[m.balls.slot(b)] = Vec3(0, 0, 1e-6);
+  m.balls.fix[m.balls.slot(b)] = kFixWx | kFixWy;
+  fixed_dt(m, 1e-3);
+  m.cycle(1000);
+  const std::uint32_t sa = m.balls.slot(a), sb = m.balls.slot(b);
+  CHECK(m.balls.pos[sa].z() == 0.0);
+  CHECK(m.balls.vel[sa].x() == doctest::Approx(2e-3 / m.balls.mass[sa] * m.time()).epsilon(1e-12));
+  CHECK(m.balls.spin[sb].z() == doctest::Approx(1e-6 / m.balls.inertia[sb] * m.time()).epsilon(1e-12));
+  CHECK(m.balls.vel[sb].z() == doctest::Approx(-9.81 * m.time()).epsilon(1e-12));
+}
+
+TEST_CASE("local damping reduces a steady force by the factor (1 - alpha)") {
+  Model m;
+  m.gravity = Vec3(0, 0, -10);
+  BallSpec b = ball_at(Vec3::Zero(), 0.01);
+  b.damp = 0.7;
+  m.add_ball(b);
+  fixed_dt(m, 1e-3);
+  m.cycle(101);
+  // The first step starts at rest (no damping); then every step adds g (1 - alpha) dt.
+  CHECK(m.balls.vel[0].z() == doctest::Approx(-10 * 1e-3 * (1 + 100 * 0.3)).epsilon(1e-12));
+}
