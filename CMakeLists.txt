@@ -19,7 +19,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(doctest REQUIRED)
 
 file(GLOB_RECURSE TALUS_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
-list(FILTER TALUS_ENGINE_SOURCES EXCLUDE REGEX "engine/examples/")
+list(FILTER TALUS_ENGINE_SOURCES EXCLUDE REGEX "engine/(examples|tools)/")
 add_library(talus_engine STATIC ${TALUS_ENGINE_SOURCES})
 target_include_directories(talus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_include_directories(talus_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
@@ -28,6 +28,8 @@ target_compile_definitions(talus_engine PUBLIC TALUS_VERSION="${PROJECT_VERSION}
 
 add_executable(talus-quickstart engine/examples/quickstart.cpp)
 target_link_libraries(talus-quickstart PRIVATE talus_engine)
+add_executable(talus-docgen engine/tools/docgen.cpp)
+target_link_libraries(talus-docgen PRIVATE talus_engine)
 
 enable_testing()
 file(GLOB TALUS_ENGINE_TESTS CONFIGURE_DEPENDS tests/engine/*.cpp)
@@ -35,4 +37,8 @@ add_executable(engine-tests ${TALUS_ENGINE_TESTS})
 target_link_libraries(engine-tests PRIVATE talus_engine doctest::doctest)
 list(APPEND CMAKE_MODULE_PATH ${doctest_DIR})
 include(doctest)
-doctest_discover_tests(engine-tests)
+# Engine tests run one thread each unless a test sets its own count, so that ctest can
+# run two test processes at once on two cores without oversubscribing them.
+doctest_discover_tests(engine-tests PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+add_test(NAME docs-contact-models-up-to-date
+         COMMAND talus-docgen --check ${CMAKE_CURRENT_SOURCE_DIR}/docs/contact-models.md)
