@@ -129,6 +129,10 @@ class ContactGroup final : public ContactGroupBase {
   void resize(std::size_t n) override {
     common.resize(n);
     state.resize(n);
+    e_strain.resize(n);
+    de_slip.resize(n);
+    de_dashpot.resize(n);
+    slip_changed.resize(n);
   }
 
   std::vector<State> state;

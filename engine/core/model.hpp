@@ -142,7 +142,9 @@ class Model {
   const BallBallPairs& ball_pairs() const { return bb_; }
   const BallFacetPairs& facet_pairs() const { return bf_; }
   std::vector<Vec3>& rebuild_reference() { return ref_pos_; }
+  const std::vector<Vec3>& rebuild_reference() const { return ref_pos_; }
   std::vector<double>& wall_travel() { return wall_travel_; }
+  const std::vector<double>& wall_travel() const { return wall_travel_; }
   double effective_skin() const { return skin_; }
   std::uint32_t rebuild_count() const { return rebuilds_; }
   void set_state_after_restore(double time, std::uint64_t step, double dt, double skin,

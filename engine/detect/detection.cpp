@@ -94,7 +94,9 @@ void Model::rebuild(bool restoring) {
   }
   if (!restoring && reorder_every > 0 && rebuilds_ > 0 && rebuilds_ % reorder_every == 0)
     reorder_balls();
-  const std::vector<Vec3>& at = restoring ? ref_pos_ : balls.pos;
+  // Restoring: the positions of the last rebuild, so the lists are the ones the saved
+  // run had (balls added since have no reference yet: a rebuild is pending for them).
+  const std::vector<Vec3>& at = restoring && ref_pos_.size() == balls.size() ? ref_pos_ : balls.pos;
   const double margin = skin_ + assignment.max_gap();
   broad_.build(balls, at, margin);
 
@@ -241,6 +243,19 @@ void Model::map_contacts_to_pairs() {
 }
 
 void Model::match_rules() {
+  // Existing contacts keep their model but take the rule that now matches them (its
+  // creation gap decides when they end); rules may have been removed.
+  for (auto& g : groups_)
+    for (auto& c : g->common) {
+      const auto sa = balls.find(c.id1);
+      if (!sa) continue;
+      if (c.type == ContactType::BallBall) {
+        if (auto sb = balls.find(c.piece2))
+          c.rule = assignment.match(c.type, balls.groups[*sa], balls.groups[*sb]);
+      } else if (key_wall(c.piece2) < wall_slot_.size() && wall_slot_[key_wall(c.piece2)] != 0xffffffffu) {
+        c.rule = assignment.match(c.type, balls.groups[*sa], walls[wall_slot_[key_wall(c.piece2)]].groups);
+      }
+    }
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < bb_.size(); ++p)
     bb_.rule[p] = assignment.match(ContactType::BallBall, balls.groups[bb_.a[p]], balls.groups[bb_.b[p]]);

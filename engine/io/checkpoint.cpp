@@ -367,9 +367,6 @@ void save_rule(Writer& w, const std::string& path, const ContactRule& r) {
 
 void save_all(hid_t file, const Model& m) {
   Writer w(file);
-  // The reference accessors are non-const (the model hands them out for restoring);
-  // here they are only read.
-  Model& mm = const_cast<Model&>(m);
 
   w.attr("/", "format", kFormatName);
   w.attr("/", "format_version", std::int32_t(kCheckpointFormatVersion));
@@ -405,8 +402,8 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "energy_dashpot", e.dashpot);
   w.strings(M + "/rng", {rng_text(m.rng)});
   w.strings(M + "/group_names", m.group_names.names());
-  w.column(M + "/rebuild_reference", mm.rebuild_reference());
-  w.column(M + "/wall_travel", mm.wall_travel());
+  w.column(M + "/rebuild_reference", m.rebuild_reference());
+  w.column(M + "/wall_travel", m.wall_travel());
 
   // ---- balls, every column in slot order
   const Balls& b = m.balls;
@@ -962,7 +959,9 @@ void restore_checkpoint(Model& model, const std::string& path) {
   Saved saved;
   try {
     QuietHdf5 quiet;
-    if (H5Fis_hdf5(path.c_str()) <= 0) throw Error("not a Talus checkpoint (not an HDF5 file)");
+    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+    if (is_hdf5 < 0) throw Error("cannot read the file (unreadable, or a directory)");
+    if (is_hdf5 == 0) throw Error("not a Talus checkpoint (not an HDF5 file)");
     Hid file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     if (!file.valid()) throw Error("cannot open the HDF5 file");
     Reader r(file.get());

@@ -4,6 +4,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cstring>
@@ -58,15 +59,19 @@ bool contains(const std::string& s, const std::string& part) {
 
 // ------------------------------------------------------------------ the model
 
-// ~300 balls of random radius in a box of facet walls, falling and colliding, with a
-// moving and spinning lid, a group and a rule of its own, ball and wall attributes.
+// ~300 balls of random radius in a box of facet walls: 36 columns of touching balls on
+// the floor, each column sliding sideways, so that columns collide with each other and
+// with the walls under gravity. A moving, spinning lid; a group with a rule of its own;
+// ball and wall attributes; a small skin so that rebuilds and storage reorders happen on
+// both sides of the checkpoint.
 void build(Model& m, std::size_t n_balls = 300, std::uint64_t seed = 2024) {
   std::mt19937_64 gen(seed);
   std::uniform_real_distribution<double> u(0, 1);
   m.gravity = Vec3(0, 0, -9.81);
   m.timestep.kind = TimestepMode::Auto;
+  m.skin = 5e-5;
   m.energy_tracking = true;
-  m.reorder_every = 5;  // storage reordering happens on both sides of the checkpoint
+  m.reorder_every = 3;
   m.assignment.set_default(ContactType::BallBall, "linear",
                            {{"kn", 1e5}, {"ks", 1e5}, {"fric", 0.5}, {"dp_nratio", 0.1}});
   m.assignment.set_default(ContactType::BallFacet, "linear",
@@ -76,9 +81,26 @@ void build(Model& m, std::size_t n_balls = 300, std::uint64_t seed = 2024) {
       "special pairs", int(ContactType::BallBall), special, 0, "linear",
       {{"kn", 2e5}, {"ks", 1e5}, {"fric", 0.3}, {"dp_nratio", 0.2}}));
 
+  const int side = 6, columns = side * side;
   const double s = 2.5e-3, x0 = 1.75e-3;
-  const int per_side = 6;
-  const double height = x0 + s * double((n_balls + 35) / 36 - 1) + 1.45e-3;
+  std::vector<Vec3> column_vel(columns);
+  for (auto& v : column_vel) v = Vec3(u(gen) - 0.5, u(gen) - 0.5, 0) * 0.3;
+  std::vector<double> top(columns, 0.0);
+  std::vector<BallSpec> specs;
+  for (std::size_t i = 0; i < n_balls; ++i) {
+    const int c = int(i % columns);
+    BallSpec b;
+    b.radius = 0.8e-3 + 0.4e-3 * u(gen);
+    b.pos = Vec3(x0 + s * (c % side), x0 + s * (c / side), top[c] + b.radius);
+    top[c] += 2 * b.radius;
+    b.density = 2650;
+    b.vel = column_vel[c] + Vec3(u(gen) - 0.5, u(gen) - 0.5, 0) * 0.02;
+    b.spin = Vec3(u(gen) - 0.5, u(gen) - 0.5, u(gen) - 0.5) * 10;
+    b.damp = i % 3 == 0 ? 0.1 : 0.0;
+    if (i % 7 == 0) b.groups = special;
+    specs.push_back(b);
+  }
+  const double height = *std::max_element(top.begin(), top.end()) + 0.1e-3;
   for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(16e-3, 16e-3, height)))
     m.add_wall(std::move(w));
   Wall& lid = m.wall("box.zmax");
@@ -86,18 +108,13 @@ void build(Model& m, std::size_t n_balls = 300, std::uint64_t seed = 2024) {
   lid.spin = Vec3(0, 0, 2.0);  // turns in its plane: normals are rotated, not recomputed
   lid.attributes["fric"] = 0.4;
   m.set_wall_group(lid.id, "lid");
+  // Tumbling outside the box: its normals drift from the ones its vertices would give.
+  Wall paddle = make_plane("paddle", Vec3(30e-3, 8e-3, 8e-3), Vec3(0.3, 0.2, 1), 5e-3);
+  paddle.spin = Vec3(3, 1, 0.5);
+  paddle.one_sided = true;
+  m.add_wall(std::move(paddle));
 
-  for (std::size_t i = 0; i < n_balls; ++i) {
-    const std::size_t layer = i / (per_side * per_side), r = i % (per_side * per_side);
-    BallSpec b;
-    b.pos = Vec3(x0 + s * double(r % per_side), x0 + s * double(r / per_side),
-                 x0 + s * double(layer));
-    b.radius = 0.8e-3 + 0.4e-3 * u(gen);
-    b.density = 2650;
-    b.vel = Vec3(u(gen) - 0.5, u(gen) - 0.5, u(gen) - 0.5) * 0.4;
-    b.spin = Vec3(u(gen) - 0.5, u(gen) - 0.5, u(gen) - 0.5) * 10;
-    b.damp = i % 3 == 0 ? 0.1 : 0.0;
-    if (i % 7 == 0) b.groups = special;
+  for (const auto& b : specs) {
     const BallId id = m.add_ball(b);
     m.balls.attribute("tag")[m.balls.slot(id)] = u(gen);
   }
@@ -172,7 +189,7 @@ void require_identical(const Record& a, const Record& b) {
 // the checkpoint into a new model, runs `after` steps and requires identical results.
 void check_restart(const std::function<void(Model&)>& make, std::uint64_t before,
                    std::uint64_t after, const std::function<void(Model&)>& edit,
-                   Record* at_end = nullptr) {
+                   Record* at_save = nullptr, Record* at_end = nullptr) {
   TempDir dir("ckpt");
   const std::string path = dir.file("run.h5");
   Model a(7);
@@ -198,6 +215,7 @@ void check_restart(const std::function<void(Model&)>& make, std::uint64_t before
   CHECK(b.step() == a.step());
   CHECK(b.rebuild_count() == a.rebuild_count());
   CHECK(b.rng == a.rng);
+  if (at_save) *at_save = saved;
   if (at_end) *at_end = direct;
   // No temporary file is left next to the checkpoint.
   for (const auto& e : fs::directory_iterator(dir.path))
@@ -225,11 +243,13 @@ void set_string_attr(const std::string& file, const char* obj, const char* name,
 }  // namespace
 
 TEST_CASE("restore and continue is bit-identical") {
-  Record end;
-  check_restart([](Model& m) { build(m); }, 300, 300, nullptr, &end);
-  // The comparison covers a run with real contacts of both kinds.
-  CHECK(end.ball_contacts > 20);
-  CHECK(end.facet_contacts > 5);
+  Record start, end;
+  check_restart([](Model& m) { build(m); }, 300, 300, nullptr, &start, &end);
+  // The comparison covers a run with real contacts of both kinds, and rebuilds with
+  // storage reorders (every third rebuild) after the restore.
+  CHECK(end.ints[1] >= start.ints[1] + 3);
+  CHECK(end.ball_contacts > 100);
+  CHECK(end.facet_contacts > 20);
 }
 
 TEST_CASE("restore is bit-identical in Measure time-step mode and with a pending rebuild") {
@@ -242,7 +262,7 @@ TEST_CASE("restore is bit-identical in Measure time-step mode and with a pending
   SUBCASE("saved after the time step froze") { check_restart(small, 100, 100, nullptr); }
   SUBCASE("saved right after balls were edited (rebuild pending, forces stale)") {
     check_restart([](Model& m) { build(m, 80, 5); }, 100, 100, [](Model& m) {
-      m.add_ball(BallSpec{Vec3(8e-3, 8e-3, 12e-3), 0.9e-3, 2650, Vec3(0, 0, -0.1)});
+      m.add_ball(BallSpec{Vec3(8e-3, 8e-3, 0.6e-3), 0.5e-3, 2650, Vec3(0.1, 0, 0)});
       m.balls.pos[m.balls.slot(3)] += Vec3(1e-5, 0, 0);
       m.delete_ball(40);
     });
@@ -259,6 +279,26 @@ TEST_CASE("restore is bit-identical in Measure time-step mode and with a pending
   SUBCASE("saved before the first step") {
     check_restart([](Model& m) { build(m, 80, 8); }, 0, 100, nullptr);
   }
+}
+
+TEST_CASE("an empty model restores, and a second save replaces the file") {
+  TempDir dir("ckpt_empty");
+  const std::string path = dir.file("empty.h5");
+  Model a(11);
+  a.gravity = Vec3(1, 2, 3);
+  a.timestep.kind = TimestepMode::Fixed;
+  a.timestep.fixed = 1e-6;
+  save_checkpoint(a, path);
+  save_checkpoint(a, path);
+  Model b;
+  restore_checkpoint(b, path);
+  CHECK(b.balls.size() == 0);
+  CHECK(b.walls.empty());
+  CHECK(b.gravity == a.gravity);
+  CHECK(b.timestep.kind == TimestepMode::Fixed);
+  CHECK(b.timestep.fixed == 1e-6);
+  CHECK(b.seed() == 11);
+  CHECK(b.rng == a.rng);
 }
 
 TEST_CASE("restore errors name the file and the item") {
@@ -515,7 +555,7 @@ TEST_CASE("snapshots: one HDF5 file per write and an XDMF time series") {
     CHECK(h5 == w.h5_path(std::size_t(k)));
     CHECK(rows_of(h5, "/balls/position") == m.balls.size());
     CHECK(rows_of(h5, "/balls/radius") == m.balls.size());
-    CHECK(rows_of(h5, "/walls/connectivity") == 12);  // 6 walls of 2 triangles
+    CHECK(rows_of(h5, "/walls/connectivity") == 14);  // 7 walls of 2 triangles
     CHECK(rows_of(h5, "/contacts/connectivity") == contacts[std::size_t(k)]);
     CHECK(rows_of(h5, "/contacts/points") == 2 * contacts[std::size_t(k)]);
   }

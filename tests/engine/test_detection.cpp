@@ -90,3 +90,18 @@ TEST_CASE("contact state survives rebuilds and storage reordering") {
   // 100 steps of motion (the force is computed after each), each adding ks v dt.
   CHECK(shear == doctest::Approx(1e5 * 1e-3 * 1e-3 * 100).epsilon(1e-6));
 }
+
+TEST_CASE("removing rules re-matches existing contacts") {
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 0), 1.0));
+  m.add_ball(ball_at(Vec3(2.05, 0, 0), 1.0));
+  m.assignment.add_rule(m.assignment.make_rule("near", -1, 0, 0, "linear", {{"kn", 1.0}}, 0.1));
+  m.rules_changed();
+  m.update_forces();
+  REQUIRE(m.contact_count() == 1);  // created within the rule's gap of 0.1
+  m.assignment.clear_rules();
+  m.rules_changed();
+  fixed_dt(m, 1e-3);
+  m.cycle(1);
+  CHECK(m.contact_count() == 0);  // the default rule (gap 0) now decides: gap 0.05 ends it
+}
