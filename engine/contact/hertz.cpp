@@ -55,33 +55,11 @@ void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_tran = std::max(kn_t / dashpot_timestep_factor(s.dp_nratio),
                         ks_t / dashpot_timestep_factor(s.dp_sratio));
 
-  const Vec3 fs_rot = rotate_into_plane(s.fs, k);
-  const Vec3 dus = vs * k.dt;
-  Vec3 fs = fs_rot - ks_t * dus;
-  const double limit = s.fric * s.fn;
-  const double mag = fs.norm();
   const std::int64_t was = s.slip;
-  s.slip = 0;
-  if (mag > limit) {
-    s.slip = 1;
-    fs = mag > 0 ? Vec3(fs * (limit / mag)) : Vec3::Zero();
-    const Vec3 elastic = ks_t > 0 ? Vec3((fs_rot - fs) / ks_t) : Vec3::Zero();
-    out.de_slip = -0.5 * (fs_rot + fs).dot(dus - elastic);
-  }
+  s.slip = shear_with_friction(s.fs, k, vs * k.dt, ks_t, s.fric * s.fn, out);
   out.slip_changed = s.slip != was;
-  s.fs = fs;
-
-  double fdn = 0;
-  Vec3 fds = Vec3::Zero();
-  if (s.dp_nratio > 0) {
-    fdn = -2 * s.dp_nratio * std::sqrt(k.mc * kn_t) * vn;
-    if ((s.dp_mode == 1 || s.dp_mode == 3) && s.fn + fdn < 0) fdn = -s.fn;
-  }
-  if (s.dp_sratio > 0 && !((s.dp_mode == 2 || s.dp_mode == 3) && s.slip))
-    fds = -2 * s.dp_sratio * std::sqrt(k.mc * ks_t) * vs;
-  s.fd = fdn * k.n + fds;
-  out.de_dashpot = -s.fd.dot(k.vrel) * k.dt;
-  out.force = (s.fn + fdn) * k.n + s.fs + fds;
+  s.fd = dashpot_force(s.fn, kn_t, ks_t, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
+  out.force = s.fn * k.n + s.fs + s.fd;
   // Normal strain energy: integral of Fn d delta = (2/5) Fn delta.
   out.e_strain = 0.4 * s.fn * delta + (ks_t > 0 ? 0.5 * s.fs.squaredNorm() / ks_t : 0);
 }

@@ -44,6 +44,36 @@ double dashpot_timestep_factor(double beta) {
   return f * f;
 }
 
+bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double stiffness,
+                         double limit, ForceResult& out) {
+  const Vec3 fs_rot = rotate_into_plane(fs, k);
+  fs = fs_rot - stiffness * dus;
+  const double mag = fs.norm();
+  if (mag <= limit) return false;
+  fs = mag > 0 ? Vec3(fs * (limit / mag)) : Vec3::Zero();
+  // Slip energy: the shear work not stored in the spring.
+  const Vec3 elastic = stiffness > 0 ? Vec3((fs_rot - fs) / stiffness) : Vec3::Zero();
+  out.de_slip += -0.5 * (fs_rot + fs).dot(dus - elastic);
+  return true;
+}
+
+Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double beta_s,
+                   std::int64_t mode, bool sliding, const Kinematics& k, ForceResult& out) {
+  const double vn = k.vrel.dot(k.n);
+  const Vec3 vs = k.vrel - vn * k.n;
+  double fdn = 0;
+  Vec3 fds = Vec3::Zero();
+  if (beta_n > 0) {
+    fdn = -2 * beta_n * std::sqrt(k.mc * kn) * vn;
+    if ((mode == 1 || mode == 3) && fn + fdn < 0) fdn = -fn;
+  }
+  if (beta_s > 0 && !((mode == 2 || mode == 3) && sliding))
+    fds = -2 * beta_s * std::sqrt(k.mc * ks) * vs;
+  const Vec3 fd = fdn * k.n + fds;
+  out.de_dashpot += -fd.dot(k.vrel) * k.dt;
+  return fd;
+}
+
 void linear_force(LinearState& s, const Kinematics& k, ForceResult& out) {
   const double vn = k.vrel.dot(k.n);  // > 0 while separating
   const Vec3 vs = k.vrel - vn * k.n;
@@ -64,36 +94,11 @@ void linear_force(LinearState& s, const Kinematics& k, ForceResult& out) {
   else
     s.fn = std::max(0.0, s.fn - s.kn * vn * k.dt);
 
-  const Vec3 fs_rot = rotate_into_plane(s.fs, k);
-  const Vec3 dus = vs * k.dt;
-  Vec3 fs = fs_rot - s.ks * dus;
-  const double limit = s.fric * s.fn;
-  const double mag = fs.norm();
   const std::int64_t was_slipping = s.slip;
-  s.slip = 0;
-  if (mag > limit) {
-    s.slip = 1;
-    fs = mag > 0 ? Vec3(fs * (limit / mag)) : Vec3::Zero();
-    // Slip energy: shear work not stored elastically.
-    const Vec3 dus_elastic = s.ks > 0 ? Vec3((fs_rot - fs) / s.ks) : Vec3::Zero();
-    out.de_slip = -0.5 * (fs_rot + fs).dot(dus - dus_elastic);
-  }
+  s.slip = shear_with_friction(s.fs, k, vs * k.dt, s.ks, s.fric * s.fn, out);
   out.slip_changed = s.slip != was_slipping;
-  s.fs = fs;
-
-  // Dashpots: c = 2 beta sqrt(mc k).
-  double fdn = 0;
-  Vec3 fds = Vec3::Zero();
-  if (s.dp_nratio > 0) {
-    fdn = -2 * s.dp_nratio * std::sqrt(k.mc * s.kn) * vn;
-    if ((s.dp_mode == 1 || s.dp_mode == 3) && s.fn + fdn < 0) fdn = -s.fn;
-  }
-  if (s.dp_sratio > 0 && !((s.dp_mode == 2 || s.dp_mode == 3) && s.slip))
-    fds = -2 * s.dp_sratio * std::sqrt(k.mc * s.ks) * vs;
-  s.fd = fdn * k.n + fds;
-  out.de_dashpot = -s.fd.dot(k.vrel) * k.dt;
-
-  out.force = (s.fn + fdn) * k.n + s.fs + fds;
+  s.fd = dashpot_force(s.fn, s.kn, s.ks, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
+  out.force = s.fn * k.n + s.fs + s.fd;
   out.e_strain = 0.5 * (s.kn > 0 ? s.fn * s.fn / s.kn : 0) +
                  0.5 * (s.ks > 0 ? s.fs.squaredNorm() / s.ks : 0);
 }

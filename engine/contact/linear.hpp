@@ -57,6 +57,18 @@ std::vector<Field<D>> derived_fields(const std::vector<Field<B>>& base) {
   return out;
 }
 
+// Shear spring update with a Coulomb limit, shared by the frictional models: rotates the
+// spring force with the contact frame, adds -k dus, caps it at `limit` and books the slip
+// energy. Returns whether it slid.
+bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double stiffness,
+                         double limit, ForceResult& out);
+
+// Normal and shear dashpots c = 2 beta sqrt(mc k) with PFC's modes (0 full, 1 no-tension
+// normal, 2 no shear dashpot while sliding, 3 both): returns the dashpot force on piece 2
+// and books its energy. `fn` is the spring's normal force (compression positive).
+Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double beta_s,
+                   std::int64_t mode, bool sliding, const Kinematics& k, ForceResult& out);
+
 // Critical-damping factor of the time step for damping ratio beta: (sqrt(1+b^2) - b)^2.
 double dashpot_timestep_factor(double beta);
 

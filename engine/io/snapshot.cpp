@@ -11,50 +11,26 @@
 #include "core/error.hpp"
 #include "core/model.hpp"
 #include "io/atomic_file.hpp"
+#include "io/hdf5_handle.hpp"
 
 namespace talus {
 
 namespace {
 
-// Closes an HDF5 identifier at scope exit.
-struct Closer {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Closer() {
-    if (id >= 0) close(id);
-  }
-};
-
-// HDF5 prints its error stack by default; the errors thrown here say what failed.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
 void make_group(hid_t f, const char* path) {
-  Closer g{H5Gcreate2(f, path, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
-  if (g.id < 0) throw Error(std::string("cannot create group '") + path + "'");
+  Hid g{H5Gcreate2(f, path, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose};
+  if (g.get() < 0) throw Error(std::string("cannot create group '") + path + "'");
 }
 
 // A rows x cols dataset (cols 0: one-dimensional) of `type` from `v`.
 void put(hid_t f, const std::string& path, hid_t type, const void* v, std::size_t rows,
          std::size_t cols = 0) {
   const hsize_t dims[2] = {hsize_t(rows), hsize_t(cols)};
-  Closer space{H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose};
-  Closer d{H5Dcreate2(f, path.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Hid space{H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose};
+  Hid d{H5Dcreate2(f, path.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
            H5Dclose};
-  if (space.id < 0 || d.id < 0) throw Error("cannot create dataset '" + path + "'");
-  if (rows * (cols ? cols : 1) > 0 && H5Dwrite(d.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
+  if (space.get() < 0 || d.get() < 0) throw Error("cannot create dataset '" + path + "'");
+  if (rows * (cols ? cols : 1) > 0 && H5Dwrite(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
     throw Error("cannot write dataset '" + path + "'");
 }
 
@@ -163,33 +139,31 @@ void SnapshotWriter::write(const Model& m) {
   const std::string h5 = h5_path(frames_.size());
   write_atomically(h5, [&](const std::string& tmp) {
     QuietHdf5 quiet;
-    Closer f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    if (f.id < 0) throw Error("cannot create HDF5 file '" + tmp + "'");
-    make_group(f.id, "/balls");
-    put_vectors(f.id, "/balls/position", B.pos);
-    put(f.id, "/balls/radius", H5T_NATIVE_DOUBLE, B.radius.data(), B.size());
-    put_vectors(f.id, "/balls/velocity", B.vel);
-    put_vectors(f.id, "/balls/displacement", B.disp);
-    put(f.id, "/balls/id", H5T_NATIVE_UINT64, B.id.data(), B.size());
-    put(f.id, "/balls/groups", H5T_NATIVE_UINT64, B.groups.data(), B.size());
+    Hid f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    if (f.get() < 0) throw Error("cannot create HDF5 file '" + tmp + "'");
+    make_group(f.get(), "/balls");
+    put_vectors(f.get(), "/balls/position", B.pos);
+    put(f.get(), "/balls/radius", H5T_NATIVE_DOUBLE, B.radius.data(), B.size());
+    put_vectors(f.get(), "/balls/velocity", B.vel);
+    put_vectors(f.get(), "/balls/displacement", B.disp);
+    put(f.get(), "/balls/id", H5T_NATIVE_UINT64, B.id.data(), B.size());
+    put(f.get(), "/balls/groups", H5T_NATIVE_UINT64, B.groups.data(), B.size());
     std::vector<std::int64_t> conn(B.size());
     for (std::size_t i = 0; i < conn.size(); ++i) conn[i] = std::int64_t(i);
-    put(f.id, "/balls/connectivity", H5T_NATIVE_INT64, conn.data(), conn.size());
-    make_group(f.id, "/walls");
-    put_vectors(f.id, "/walls/vertices", wv);
-    put(f.id, "/walls/connectivity", H5T_NATIVE_INT64, tri.data(), tri_wall.size(), 3);
-    put(f.id, "/walls/wall_id", H5T_NATIVE_UINT32, tri_wall.data(), tri_wall.size());
-    make_group(f.id, "/contacts");
-    put_vectors(f.id, "/contacts/points", cp);
+    put(f.get(), "/balls/connectivity", H5T_NATIVE_INT64, conn.data(), conn.size());
+    make_group(f.get(), "/walls");
+    put_vectors(f.get(), "/walls/vertices", wv);
+    put(f.get(), "/walls/connectivity", H5T_NATIVE_INT64, tri.data(), tri_wall.size(), 3);
+    put(f.get(), "/walls/wall_id", H5T_NATIVE_UINT32, tri_wall.data(), tri_wall.size());
+    make_group(f.get(), "/contacts");
+    put_vectors(f.get(), "/contacts/points", cp);
     std::vector<std::int64_t> lines(cp.size());
     for (std::size_t i = 0; i < lines.size(); ++i) lines[i] = std::int64_t(i);
-    put(f.id, "/contacts/connectivity", H5T_NATIVE_INT64, lines.data(), cf.size(), 2);
-    put_vectors(f.id, "/contacts/force", cf);
-    put(f.id, "/contacts/normal_force", H5T_NATIVE_DOUBLE, fn.data(), fn.size());
-    put(f.id, "/contacts/model", H5T_NATIVE_INT32, cmodel.data(), cmodel.size());
-    const hid_t id = f.id;
-    f.id = -1;
-    if (H5Fclose(id) < 0) throw Error("cannot close HDF5 file '" + tmp + "'");
+    put(f.get(), "/contacts/connectivity", H5T_NATIVE_INT64, lines.data(), cf.size(), 2);
+    put_vectors(f.get(), "/contacts/force", cf);
+    put(f.get(), "/contacts/normal_force", H5T_NATIVE_DOUBLE, fn.data(), fn.size());
+    put(f.get(), "/contacts/model", H5T_NATIVE_INT32, cmodel.data(), cmodel.size());
+    if (!f.close()) throw Error("cannot close HDF5 file '" + tmp + "'");
   });
   frames_.push_back(fr);
   try {

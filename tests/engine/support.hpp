@@ -1,7 +1,11 @@
 #pragma once
 // Small builders shared by the engine tests.
 #include <cmath>
+#include <functional>
+#include <string>
 #include <vector>
+
+#include "core/error.hpp"
 
 #include "core/model.hpp"
 
@@ -28,6 +32,20 @@ inline std::vector<double> zero_crossings(const std::vector<double>& t, const st
   for (std::size_t i = 1; i < g.size(); ++i)
     if ((g[i - 1] > 0) != (g[i] > 0)) out.push_back(t[i - 1] + (t[i] - t[i - 1]) * g[i - 1] / (g[i - 1] - g[i]));
   return out;
+}
+
+// The message of the talus::Error thrown by f, or "" when nothing is thrown.
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
 }
 
 }  // namespace talus::test

@@ -1,6 +1,8 @@
 // Checkpoints (restore and continue is bit-identical, errors name the file) and ParaView
 // snapshots (HDF5 files plus an XDMF index that parses as XML).
 #include <doctest/doctest.h>
+
+#include "support.hpp"
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -24,6 +26,7 @@
 #include "io/snapshot.hpp"
 
 using namespace talus;
+using namespace talus::test;
 namespace fs = std::filesystem;
 
 namespace {
@@ -43,19 +46,6 @@ struct TempDir {
   }
   std::string file(const std::string& name) const { return (path / name).string(); }
 };
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
 
 // ------------------------------------------------------------------ the model
 

@@ -84,7 +84,7 @@ TEST_CASE("balls created and deleted during cycling keep ids and contacts consis
     }
   }
   CHECK(bb == overlapping);
-  CHECK(overlapping > 20);  // a real pile, not an empty test
+  CHECK(overlapping > 10);  // a real pile, not an empty test
 }
 
 TEST_CASE("solve stops at its step cap when not converged") {

@@ -12,20 +12,6 @@
 using namespace talus;
 using namespace talus::test;
 
-namespace {
-// The message of the Error thrown by f, or "" when nothing is thrown.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-}  // namespace
-
 TEST_CASE("invalid ball values are rejected with the key and the value") {
   Model m;
   const std::string neg = error_of([&] { m.add_ball(ball_at(Vec3::Zero(), -0.5)); });

@@ -1,6 +1,8 @@
 // Walls: generators, topology, rigid motion and STL import/export.
 #include <doctest/doctest.h>
 
+#include "support.hpp"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
@@ -19,22 +21,9 @@
 #include "io/stl.hpp"
 
 using namespace talus;
+using namespace talus::test;
 
 namespace {
-
-// The message of the talus::Error thrown by f, or "" if none was thrown.
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
 
 Vec3 facet_centroid(const Wall& w, std::size_t f) {
   return (w.vertex(f, 0) + w.vertex(f, 1) + w.vertex(f, 2)) / 3.0;
