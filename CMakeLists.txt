@@ -28,6 +28,8 @@ target_compile_definitions(talus_engine PUBLIC TALUS_VERSION="${PROJECT_VERSION}
 
 add_executable(talus-quickstart engine/examples/quickstart.cpp)
 target_link_libraries(talus-quickstart PRIVATE talus_engine)
+add_executable(talus-bench-detect bench/detect_sizes.cpp)
+target_link_libraries(talus-bench-detect PRIVATE talus_engine)
 add_executable(talus-docgen engine/tools/docgen.cpp)
 target_link_libraries(talus-docgen PRIVATE talus_engine)
 
