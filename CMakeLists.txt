@@ -26,8 +26,20 @@ target_include_directories(talus_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(talus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES})
 target_compile_definitions(talus_engine PUBLIC TALUS_VERSION="${PROJECT_VERSION}")
 
-add_executable(talus-quickstart engine/examples/quickstart.cpp)
-target_link_libraries(talus-quickstart PRIVATE talus_engine)
+# The Lua layer. Debian's liblua5.4-c++ is Lua compiled as C++: lua_error unwinds with an
+# exception, so destructors in binding functions run. libedit gives the REPL line editing.
+find_library(TALUS_LUA_CXX_LIBRARY NAMES lua5.4-c++ REQUIRED)
+find_path(TALUS_EDITLINE_INCLUDE_DIR editline/readline.h REQUIRED)
+find_library(TALUS_EDITLINE_LIBRARY NAMES edit REQUIRED)
+file(GLOB TALUS_LUA_SOURCES CONFIGURE_DEPENDS lua/*.cpp)
+list(FILTER TALUS_LUA_SOURCES EXCLUDE REGEX "lua/main.cpp$")
+add_library(talus_lua STATIC ${TALUS_LUA_SOURCES})
+target_include_directories(talus_lua PUBLIC ${LUA_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/lua
+                           PRIVATE ${TALUS_EDITLINE_INCLUDE_DIR})
+target_link_libraries(talus_lua PUBLIC talus_engine ${TALUS_LUA_CXX_LIBRARY} ${TALUS_EDITLINE_LIBRARY})
+target_compile_definitions(talus_lua PRIVATE TALUS_SOURCE_STDLIB="${CMAKE_CURRENT_SOURCE_DIR}/stdlib")
+add_executable(talus lua/main.cpp)
+target_link_libraries(talus PRIVATE talus_lua)
 add_executable(talus-bench-detect bench/detect_sizes.cpp)
 target_link_libraries(talus-bench-detect PRIVATE talus_engine)
 add_executable(talus-docgen engine/tools/docgen.cpp)
@@ -44,3 +56,11 @@ include(doctest)
 doctest_discover_tests(engine-tests PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME docs-contact-models-up-to-date
          COMMAND talus-docgen --check ${CMAKE_CURRENT_SOURCE_DIR}/docs/contact-models.md)
+
+# Lua suites: one ctest test per file, run by `talus test` from the source tree.
+file(GLOB TALUS_LUA_TESTS CONFIGURE_DEPENDS tests/lua/test_*.lua)
+foreach(t ${TALUS_LUA_TESTS})
+  get_filename_component(n ${t} NAME_WE)
+  add_test(NAME lua-${n} COMMAND talus test ${t} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(lua-${n} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;TALUS_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/test-out")
+endforeach()

@@ -21,7 +21,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 run: build
-	$(BUILD)/talus-quickstart out/quickstart
+	$(BUILD)/talus run scenarios/quickstart.lua --out out/quickstart
 
 clean:
 	rm -rf $(BUILD)

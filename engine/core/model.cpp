@@ -183,6 +183,9 @@ void Model::one_step() {
   if (!forces_valid_) update_forces();
   const double dt = compute_dt();
   integrate(dt);
+  // Positions have moved: should a wall controller or a hook throw before the forces
+  // are recomputed, the model must still know that its forces are stale.
+  forces_valid_ = false;
   move_walls(dt);
   time_ += dt;
   ++step_;
@@ -191,6 +194,7 @@ void Model::one_step() {
   update_forces();
   run_hooks(HookPoint::AfterForces);
   deliver_events();
+  histories.sample(*this);
 }
 
 void Model::cycle(std::uint64_t steps) {

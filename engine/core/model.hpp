@@ -2,7 +2,8 @@
 // The model: balls, walls, contacts and the cycle that advances them in time.
 // Cycle (one step): time step -> velocities and positions -> wall controllers and wall
 // motion -> detection if the skin is used up -> contacts created or deleted -> hooks
-// before forces -> force laws per model -> gather per ball and wall -> hooks after forces.
+// before forces -> force laws per model -> gather per ball and wall -> hooks after forces
+// -> contact events -> histories sampled.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "detect/broad_phase.hpp"
 #include "detect/pairs.hpp"
 #include "measure/energy.hpp"
+#include "measure/history.hpp"
 
 namespace talus {
 
@@ -95,6 +97,9 @@ class Model {
   void set_wall_group(WallId id, const std::string& group, bool member = true);
   // Call after changing group masks directly, so rules are matched again.
   void groups_changed() { rules_dirty_ = true; }
+  // Call after editing ball or wall positions, radii or velocities directly, so forces are
+  // recomputed and detection runs again before the next step.
+  void geometry_changed() { invalidate(); }
 
   // ---- contact models
   Assignment assignment;
@@ -128,6 +133,9 @@ class Model {
   const Energy& energy() const { return energy_; }
   double kinetic_energy() const;
   double strain_energy() const;
+
+  // ---- histories (time series sampled at the end of every step; saved in checkpoints)
+  Histories histories;
 
   // ---- random numbers (seeded; saved in checkpoints)
   std::mt19937_64 rng;

@@ -19,6 +19,9 @@
 //   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
 //                     the common data, e_strain, de_slip, de_dashpot, slip_changed,
 //                     field_names, fields/<field> (C, or C x 3 for vectors)
+//   /histories        attr count; /histories/<k>: attrs name, probe ("" for a custom
+//                     sampler), every; datasets steps (uint64), times, values (S each).
+//                     Optional: files written before histories existed lack it.
 #include "io/checkpoint.hpp"
 
 #include <hdf5.h>
@@ -35,6 +38,7 @@
 #include "core/model.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_handle.hpp"
+#include "measure/history.hpp"
 
 namespace talus {
 
@@ -498,6 +502,22 @@ void save_all(hid_t file, const Model& m) {
     w.strings(C + "/field_names", fnames);
   }
   w.strings("/contacts/models", models);
+
+  // ---- histories, in order (names may hold any character)
+  const auto& hs = m.histories.all();
+  w.group("/histories");
+  w.attr("/histories", "count", std::uint64_t(hs.size()));
+  for (std::size_t k = 0; k < hs.size(); ++k) {
+    const History& h = hs[k];
+    const std::string H = "/histories/" + std::to_string(k);
+    w.group(H);
+    w.attr(H, "name", h.name);
+    w.attr(H, "probe", h.probe);
+    w.attr(H, "every", std::uint64_t(h.every));
+    w.column(H + "/steps", h.steps);
+    w.column(H + "/times", h.times);
+    w.column(H + "/values", h.values);
+  }
 }
 
 // ------------------------------------------------------------------ restore
@@ -555,6 +575,8 @@ struct Saved {
     std::vector<std::pair<std::size_t, std::vector<Vec3>>> fields;  // field index, values
   };
   std::vector<ContactData> contacts;
+
+  std::vector<History> histories;  // samplers empty (rebuilt when applied)
 };
 
 std::uint8_t find_model(const std::string& name, const std::string& item) {
@@ -775,6 +797,35 @@ Saved read_all(const Reader& r) {
     s.contacts.push_back(std::move(cd));
   }
 
+  // ---- histories (absent from files written before they existed)
+  if (r.exists("/histories")) {
+    const std::size_t nh = r.attr<std::uint64_t>("/histories", "count");
+    for (std::size_t k = 0; k < nh; ++k) {
+      const std::string H = "/histories/" + std::to_string(k);
+      if (!r.exists(H)) throw Error("missing group '" + H + "'");
+      History h;
+      h.name = r.attr<std::string>(H, "name");
+      h.probe = r.attr<std::string>(H, "probe");
+      h.every = r.attr<std::uint64_t>(H, "every");
+      const std::string what = "history '" + h.name + "' ('" + H + "')";
+      if (h.name.empty()) throw Error("history '" + H + "': empty name");
+      if (h.every == 0) throw Error(what + ": invalid every 0");
+      for (const auto& o : s.histories)
+        if (o.name == h.name) throw Error(what + ": name used twice");
+      if (!h.probe.empty()) {
+        try {
+          check_probe(h.probe);
+        } catch (const Error& e) {
+          throw Error(what + ": invalid probe '" + h.probe + "': " + e.what());
+        }
+      }
+      h.steps = r.column<std::uint64_t>(H + "/steps");
+      h.times = r.column<double>(H + "/times", h.steps.size());
+      h.values = r.column<double>(H + "/values", h.steps.size());
+      s.histories.push_back(std::move(h));
+    }
+  }
+
   // The detection reference must match the balls, except while a full rebuild is
   // pending (then it is about to be replaced and the model may hold a stale one).
   if (!s.rebuild_pending && s.rebuild_reference.size() != n)
@@ -882,6 +933,8 @@ void apply(Model& m, Saved& s) {
   // The restore's detection pass clears the pending flag; the run that was saved would
   // have done a full rebuild (reorder, new reference) at its next force computation.
   if (s.rebuild_pending) m.rules_changed();
+  // After the walls, so that walls named in probes resolve to their ids.
+  m.histories.restore(m, std::move(s.histories));
 }
 
 }  // namespace
@@ -898,10 +951,12 @@ void save_checkpoint(const Model& model, const std::string& path) {
 
 void restore_checkpoint(Model& model, const std::string& path) {
   const std::string where = "checkpoint '" + path + "'";
-  if (model.balls.size() > 0 || !model.walls.empty() || model.contact_count() > 0)
+  if (model.balls.size() > 0 || !model.walls.empty() || model.contact_count() > 0 ||
+      !model.histories.empty())
     throw Error(where + ": restore needs a freshly constructed model (this one has " +
-                std::to_string(model.balls.size()) + " balls and " +
-                std::to_string(model.walls.size()) + " walls)");
+                std::to_string(model.balls.size()) + " balls, " +
+                std::to_string(model.walls.size()) + " walls and " +
+                std::to_string(model.histories.size()) + " histories)");
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(where + ": cannot open: " + (ec ? ec.message() : std::string("no such file")));

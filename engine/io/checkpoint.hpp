@@ -6,16 +6,21 @@
 // time, step, time step, the skin in use, rebuild count, energy, random-number generator,
 // group names, every ball column in slot order with the named attributes, the detection
 // reference (ball positions at the last rebuild and wall travel since), every wall, the
-// contact-model assignment (defaults and rules, models and fields by name), and every
-// contact with its common data and all declared fields of its model.
+// contact-model assignment (defaults and rules, models and fields by name), every
+// contact with its common data and all declared fields of its model, and every history
+// (name, probe spec, every, and the steps, times and values sampled so far).
 //
 // Not saved, because they are code rather than data: wall controllers, hooks, the contact
-// event callback and the thread count. Set them again after restore_checkpoint, before
-// cycling.
+// event callback, the samplers of custom histories and the thread count. Set them again
+// after restore_checkpoint, before cycling (Histories::add_custom with the saved name
+// re-attaches a sampler and keeps the data; until then the history is not sampled).
+// Built-in history probes get their sampler rebuilt from the saved spec.
 //
 // Layout (format_version 1): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
-// /assignment, /contacts/<model name> (see checkpoint.cpp).
+// /assignment, /contacts/<model name>, /histories/<index> (see checkpoint.cpp).
+// /histories was added later without a version change: files without it restore with
+// no histories.
 #include <string>
 
 namespace talus {
@@ -28,7 +33,8 @@ inline constexpr int kCheckpointFormatVersion = 1;
 // talus::Error naming the file on failure.
 void save_checkpoint(const Model& model, const std::string& path);
 
-// Restores a checkpoint into a freshly constructed model (no balls, walls or contacts).
+// Restores a checkpoint into a freshly constructed model (no balls, walls, contacts or
+// histories).
 // Throws talus::Error naming the file and the item on a missing or unreadable file, a
 // file that is not a Talus checkpoint, a missing dataset or an unknown contact model or
 // field. Everything is read and checked before the model is changed; should applying

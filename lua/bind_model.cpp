@@ -1,0 +1,469 @@
+// The model from Lua: talus.model{...}, its settings and read-outs as properties, cycling
+// (cycle, solve, with a progress line on a terminal), callbacks at cycle points and on
+// contact events, and the module table that ties every binding file together.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "bindings.hpp"
+#include "handle_type.hpp"
+#include "lua_util.hpp"
+
+namespace talus::lua {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct ModelBox {
+  LuaModel* lm;
+};
+
+Model& M(lua_State* L) { return *check_model(L, 1).model; }
+
+void push_timestep(lua_State* L, const TimestepMode& t) {
+  if (t.kind == TimestepMode::Fixed) return lua_pushnumber(L, t.fixed);
+  if (t.kind == TimestepMode::Auto) {
+    lua_pushstring(L, "auto");
+    return;
+  }
+  lua_newtable(L);
+  lua_pushstring(L, "measure");
+  lua_setfield(L, -2, "mode");
+  lua_pushinteger(L, lua_Integer(t.measure_steps));
+  lua_setfield(L, -2, "steps");
+}
+
+// "auto", a number (fixed), or {mode = "auto" | "measure" | "fixed", steps, safety, max, dt}.
+TimestepMode read_timestep(lua_State* L, int idx, TimestepMode t) {
+  if (lua_type(L, idx) == LUA_TSTRING) {
+    const std::string s = lua_tostring(L, idx);
+    if (s != "auto") raise(L, "timestep: expected \"auto\", a number or a table, got \"" + s + "\"");
+    t.kind = TimestepMode::Auto;
+    return t;
+  }
+  if (lua_type(L, idx) == LUA_TNUMBER) {
+    t.kind = TimestepMode::Fixed;
+    t.fixed = check_finite(L, idx, "timestep");
+    require_positive("timestep", "dt", t.fixed);
+    return t;
+  }
+  check_keys(L, idx, "timestep", {"mode", "steps", "safety", "max", "dt"});
+  const std::string mode = opt_string(L, idx, "mode", "auto");
+  if (mode == "auto") t.kind = TimestepMode::Auto;
+  else if (mode == "measure") t.kind = TimestepMode::Measure;
+  else if (mode == "fixed") t.kind = TimestepMode::Fixed;
+  else raise(L, "timestep: unknown mode '" + mode + "' (auto, measure or fixed)");
+  t.measure_steps = std::uint64_t(opt_integer(L, idx, "steps", std::int64_t(t.measure_steps)));
+  t.safety = opt_finite(L, idx, "safety", t.safety);
+  require_range("timestep", "safety", t.safety, 1e-6, 1);
+  t.max = opt_finite(L, idx, "max", t.max);
+  require_positive("timestep", "max", t.max);
+  if (t.kind == TimestepMode::Fixed) {
+    t.fixed = req_finite(L, idx, "dt", "timestep");
+    require_positive("timestep", "dt", t.fixed);
+  }
+  if (t.kind == TimestepMode::Measure && t.measure_steps == 0)
+    raise(L, "timestep: mode \"measure\" needs steps >= 1");
+  return t;
+}
+
+// Mean coordination number: contacts that carry force, per ball (a ball-ball contact
+// counts for both balls, a ball-facet contact for its ball).
+double coordination(const Model& m) {
+  if (m.balls.size() == 0) return 0;
+  double n = 0;
+  for (std::uint8_t g = 0; g < m.model_count(); ++g)
+    for (const auto& c : m.group(g).common)
+      if (c.force.squaredNorm() > 0) n += c.type == ContactType::BallBall ? 2 : 1;
+  return n / double(m.balls.size());
+}
+
+using MP = Property<ModelBox>;
+Model& mb(ModelBox& b) { return *b.lm->model; }
+
+const std::vector<MP> kModelProps = {
+    {"time", "s", "Model time.", [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).time()); }, nullptr},
+    {"step", "-", "Steps taken.", [](lua_State* L, ModelBox& b) { lua_pushinteger(L, lua_Integer(mb(b).step())); }, nullptr},
+    {"dt", "s", "Time step of the last step.", [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).dt()); }, nullptr},
+    {"gravity", "m/s^2", "Gravitational acceleration.",
+     [](lua_State* L, ModelBox& b) { push_vec3(L, mb(b).gravity); },
+     [](lua_State* L, ModelBox& b, int i) { mb(b).gravity = check_vec3(L, i, "gravity"); }},
+    {"timestep", "s", "\"auto\" (critical step times safety), a fixed number, or {mode = \"measure\", steps = n}.",
+     [](lua_State* L, ModelBox& b) { push_timestep(L, mb(b).timestep); },
+     [](lua_State* L, ModelBox& b, int i) { mb(b).timestep = read_timestep(L, i, mb(b).timestep); }},
+    {"skin", "m", "Verlet skin of the detection (<= 0: 0.2 times the mean radius).",
+     [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).skin > 0 ? mb(b).skin : mb(b).effective_skin()); },
+     [](lua_State* L, ModelBox& b, int i) {
+       mb(b).skin = check_finite(L, i, "skin");
+       mb(b).geometry_changed();
+     }},
+    {"energy_tracking", "-", "Track work and dissipation (see energy).",
+     [](lua_State* L, ModelBox& b) { lua_pushboolean(L, mb(b).energy_tracking); },
+     [](lua_State* L, ModelBox& b, int i) { mb(b).energy_tracking = check_boolean(L, i, "energy_tracking"); }},
+    {"threads", "-", "OpenMP threads (results are identical for any count).",
+     [](lua_State* L, ModelBox& b) { lua_pushinteger(L, mb(b).threads()); },
+     [](lua_State* L, ModelBox& b, int i) { mb(b).set_threads(int(check_integer(L, i, "threads"))); }},
+    {"reorder_every", "-", "Detection rebuilds between space-filling-curve reorders (0: never).",
+     [](lua_State* L, ModelBox& b) { lua_pushinteger(L, mb(b).reorder_every); },
+     [](lua_State* L, ModelBox& b, int i) { mb(b).reorder_every = std::uint32_t(check_count(L, i, "reorder_every")); }},
+    {"progress", "-", "Show a progress line for long cycle/solve calls on a terminal.",
+     [](lua_State* L, ModelBox& b) { lua_pushboolean(L, b.lm->progress); },
+     [](lua_State* L, ModelBox& b, int i) { b.lm->progress = check_boolean(L, i, "progress"); }},
+    {"seed", "-", "Seed of the model's random generator.",
+     [](lua_State* L, ModelBox& b) { lua_pushinteger(L, lua_Integer(mb(b).seed())); }, nullptr},
+    {"ball_count", "-", "Number of balls.", [](lua_State* L, ModelBox& b) { lua_pushinteger(L, lua_Integer(mb(b).balls.size())); }, nullptr},
+    {"wall_count", "-", "Number of walls.", [](lua_State* L, ModelBox& b) { lua_pushinteger(L, lua_Integer(mb(b).walls.size())); }, nullptr},
+    {"contact_count", "-", "Number of contacts (including those not touching yet).",
+     [](lua_State* L, ModelBox& b) { lua_pushinteger(L, lua_Integer(mb(b).contact_count())); }, nullptr},
+    {"coordination", "-", "Mean coordination number: force-carrying contacts per ball.",
+     [](lua_State* L, ModelBox& b) { lua_pushnumber(L, coordination(mb(b))); }, nullptr},
+    {"kinetic_energy", "J", "Kinetic energy of the balls (translation and rotation).",
+     [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).kinetic_energy()); }, nullptr},
+    {"strain_energy", "J", "Strain energy stored in the contacts.",
+     [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).strain_energy()); }, nullptr},
+    {"energy", "J", "Table: kinetic, strain, body_work, boundary_work, local_damping, slip, dashpot.",
+     [](lua_State* L, ModelBox& b) {
+       const Energy& e = mb(b).energy();
+       lua_createtable(L, 0, 7);
+       const std::pair<const char*, double> kv[] = {
+           {"kinetic", mb(b).kinetic_energy()}, {"strain", mb(b).strain_energy()},
+           {"body_work", e.body_work}, {"boundary_work", e.boundary_work},
+           {"local_damping", e.local_damping}, {"slip", e.slip}, {"dashpot", e.dashpot}};
+       for (const auto& [k, v] : kv) {
+         lua_pushnumber(L, v);
+         lua_setfield(L, -2, k);
+       }
+     },
+     nullptr},
+    {"mean_ratio", "-", "Mean unbalanced-force ratio (sum |F unbalanced| / sum |loads|).",
+     [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).unbalanced_ratios().first); }, nullptr},
+    {"max_ratio", "-", "Largest unbalanced-force ratio of any ball.",
+     [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).unbalanced_ratios().second); }, nullptr},
+};
+
+// ---------------------------------------------------------------- cycling
+
+// Shows "step k/n  rate  eta" on stderr when it is a terminal; silent otherwise.
+class Progress {
+ public:
+  Progress(LuaModel& lm, std::uint64_t total)
+      : on_(lm.progress && isatty(2) && total >= 1000), total_(total), balls_(lm.model->balls.size()),
+        start_(Clock::now()), last_(start_) {}
+  ~Progress() {
+    if (shown_) std::fprintf(stderr, "\r%80s\r", "");
+  }
+  bool on() const { return on_; }
+  void update(std::uint64_t done) {
+    const auto now = Clock::now();
+    if (now - last_ < std::chrono::milliseconds(500)) return;
+    last_ = now;
+    const double s = std::chrono::duration<double>(now - start_).count();
+    const double rate = double(done) / s;
+    std::fprintf(stderr, "\r  step %llu/%llu  %.3g steps/s  %.3g ball-steps/s  %.0f s left   ",
+                 (unsigned long long)done, (unsigned long long)total_, rate, rate * double(balls_),
+                 double(total_ - done) / rate);
+    shown_ = true;
+  }
+
+ private:
+  bool on_, shown_ = false;
+  std::uint64_t total_;
+  std::size_t balls_;
+  Clock::time_point start_, last_;
+};
+
+struct ActiveThread {
+  ActiveThread(LuaModel& lm, lua_State* L) : lm_(lm), prev_(lm.L) { lm.L = L; }
+  ~ActiveThread() { lm_.L = prev_; }
+  LuaModel& lm_;
+  lua_State* prev_;
+};
+
+int m_cycle(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const std::uint64_t n = check_count(L, 2, "model:cycle: steps");
+  ActiveThread at(lm, L);
+  Progress p(lm, n);
+  if (!p.on()) {
+    lm.model->cycle(n);
+    return 0;
+  }
+  const std::uint64_t chunk = std::max<std::uint64_t>(1, n / 1000);
+  for (std::uint64_t done = 0; done < n;) {
+    const std::uint64_t k = std::min(chunk, n - done);
+    lm.model->cycle(k);
+    done += k;
+    p.update(done);
+  }
+  return 0;
+}
+
+// m:solve{ratio = 1e-5, max_ratio = 1e-5, steps = 1e6, time = inf, check_every = 10}
+int m_solve(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  SolveLimits lim;
+  if (!lua_isnoneornil(L, 2)) {
+    check_keys(L, 2, "model:solve", {"ratio", "max_ratio", "steps", "time", "check_every"});
+    lim.mean_ratio = opt_finite(L, 2, "ratio", lim.mean_ratio);
+    lim.max_ratio = opt_finite(L, 2, "max_ratio", lim.max_ratio);
+    if (get_field(L, 2, "steps")) {
+      lim.max_steps = check_count(L, -1, "steps");
+      lua_pop(L, 1);
+    }
+    lim.max_time = opt_number(L, 2, "time", lim.max_time);
+    if (get_field(L, 2, "check_every")) {
+      lim.check_every = check_count(L, -1, "check_every");
+      lua_pop(L, 1);
+    }
+  }
+  ActiveThread at(lm, L);
+  Progress p(lm, lim.max_steps);
+  SolveResult r;
+  if (!p.on()) {
+    r = lm.model->solve(lim);
+  } else {
+    // Chunks that are whole multiples of check_every check at the same steps as one call.
+    const double t_end = lm.model->time() + lim.max_time;
+    const std::uint64_t chunk = lim.check_every * std::max<std::uint64_t>(1, lim.max_steps / lim.check_every / 500);
+    while (r.steps < lim.max_steps && lm.model->time() < t_end && !r.converged) {
+      SolveLimits part = lim;
+      part.max_steps = std::min(chunk, lim.max_steps - r.steps);
+      part.max_time = t_end - lm.model->time();
+      const SolveResult q = lm.model->solve(part);
+      r.steps += q.steps;
+      r.converged = q.converged;
+      r.mean_ratio = q.mean_ratio;
+      r.max_ratio = q.max_ratio;
+      p.update(r.steps);
+    }
+  }
+  lua_createtable(L, 0, 4);
+  lua_pushboolean(L, r.converged);
+  lua_setfield(L, -2, "converged");
+  lua_pushinteger(L, lua_Integer(r.steps));
+  lua_setfield(L, -2, "steps");
+  lua_pushnumber(L, r.mean_ratio);
+  lua_setfield(L, -2, "mean_ratio");
+  lua_pushnumber(L, r.max_ratio);
+  lua_setfield(L, -2, "max_ratio");
+  return 1;
+}
+
+int m_update_forces(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  ActiveThread at(lm, L);
+  lm.model->update_forces();
+  return 0;
+}
+
+// ---------------------------------------------------------------- callbacks
+
+// m:every(n, function(m) ... end [, "after" | "before"]) -> handle
+int m_every(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const std::uint64_t every = check_count(L, 2, "model:every: steps");
+  if (every == 0) raise(L, "model:every: steps must be >= 1");
+  check_function(L, 3, "model:every: callback");
+  const std::string at = lua_isnoneornil(L, 4) ? "after" : check_string(L, 4, "model:every: point");
+  Model::HookPoint hp;
+  if (at == "after") hp = Model::HookPoint::AfterForces;
+  else if (at == "before") hp = Model::HookPoint::BeforeForces;
+  else raise(L, "model:every: point must be \"before\" or \"after\" (forces), got \"" + at + "\"");
+  lua_pushvalue(L, 3);
+  const int fref = luaL_ref(L, LUA_REGISTRYINDEX);
+  lua_pushvalue(L, 1);
+  const int mref = luaL_ref(L, LUA_REGISTRYINDEX);
+  lm.refs.push_back(fref);
+  lm.refs.push_back(mref);
+  LuaModel* p = &lm;
+  const int h = lm.model->add_hook(hp, [p, fref, mref](Model&) {
+    lua_State* S = p->L;
+    lua_rawgeti(S, LUA_REGISTRYINDEX, fref);
+    lua_rawgeti(S, LUA_REGISTRYINDEX, mref);
+    call_protected(S, 1, 0, "callback");
+  }, every);
+  lua_pushinteger(L, h);
+  return 1;
+}
+
+int m_remove_callback(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  lm.model->remove_hook(int(check_integer(L, 2, "model:remove_callback: handle")));
+  return 0;
+}
+
+const char* kEventNames[3] = {"contact_created", "contact_deleted", "slip_changed"};
+
+void deliver(LuaModel& lm, const std::vector<ContactEvent>& evs) {
+  lua_State* S = lm.L;
+  for (const ContactEvent& e : evs) {
+    const int ref = lm.event_ref[e.kind];
+    if (ref == LUA_NOREF) continue;
+    lua_rawgeti(S, LUA_REGISTRYINDEX, ref);
+    lua_createtable(S, 0, 7);
+    lua_pushstring(S, kEventNames[e.kind]);
+    lua_setfield(S, -2, "event");
+    lua_pushstring(S, e.type == ContactType::BallBall ? "ball-ball" : "ball-facet");
+    lua_setfield(S, -2, "type");
+    lua_pushinteger(S, lua_Integer(e.id1));
+    lua_setfield(S, -2, "ball1");
+    if (e.type == ContactType::BallBall) {
+      lua_pushinteger(S, lua_Integer(e.piece2));
+      lua_setfield(S, -2, "ball2");
+    } else {
+      lua_pushinteger(S, lua_Integer(key_wall(e.piece2)));
+      lua_setfield(S, -2, "wall");
+      lua_pushinteger(S, lua_Integer(key_facet(e.piece2)) + 1);
+      lua_setfield(S, -2, "facet");
+    }
+    const auto name = contact_models()[e.model].name;
+    lua_pushlstring(S, name.data(), name.size());
+    lua_setfield(S, -2, "model");
+    lua_pushinteger(S, lua_Integer(lm.model->step()));
+    lua_setfield(S, -2, "step");
+    call_protected(S, 1, 0, kEventNames[e.kind]);
+  }
+}
+
+// m:on(event, function(ev) ... end), event one of contact_created, contact_deleted,
+// slip_changed; m:on(event, nil) removes it.
+int m_on(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const std::string ev = check_string(L, 2, "model:on: event");
+  int k = -1;
+  std::vector<std::string> names;
+  for (int i = 0; i < 3; ++i) {
+    if (ev == kEventNames[i]) k = i;
+    names.emplace_back(kEventNames[i]);
+  }
+  if (k < 0) throw_unknown("event", ev, "model:on", names);
+  if (lm.event_ref[k] != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, lm.event_ref[k]);
+  lm.event_ref[k] = LUA_NOREF;
+  if (!lua_isnoneornil(L, 3)) {
+    check_function(L, 3, "model:on: callback");
+    lua_pushvalue(L, 3);
+    lm.event_ref[k] = luaL_ref(L, LUA_REGISTRYINDEX);
+  }
+  const bool any = lm.event_ref[0] != LUA_NOREF || lm.event_ref[1] != LUA_NOREF || lm.event_ref[2] != LUA_NOREF;
+  LuaModel* p = &lm;
+  if (any) lm.model->on_contact_events = [p](Model&, const std::vector<ContactEvent>& e) { deliver(*p, e); };
+  else lm.model->on_contact_events = nullptr;
+  return 0;
+}
+
+int m_tostring(lua_State* L) {
+  const Model& m = M(L);
+  lua_pushfstring(L, "model: %d balls, %d walls, %d contacts, step %d, time %s", int(m.balls.size()),
+                  int(m.walls.size()), int(m.contact_count()), int(m.step()), format_value(m.time()).c_str());
+  return 1;
+}
+
+int m_gc(lua_State* L) {
+  auto* box = static_cast<ModelBox*>(luaL_testudata(L, 1, kModelT));
+  if (!box || !box->lm) return 0;
+  for (int r : box->lm->refs) luaL_unref(L, LUA_REGISTRYINDEX, r);
+  for (int r : box->lm->event_ref)
+    if (r != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, r);
+  delete box->lm;
+  box->lm = nullptr;
+  return 0;
+}
+
+const std::vector<Method> kModelOwnMethods = {
+    {"cycle", guarded<m_cycle>, "m:cycle(steps)", "Advances the model by a number of steps."},
+    {"solve", guarded<m_solve>,
+     "m:solve{[ratio = 1e-5, max_ratio = 1e-5, steps = 1e6, time = inf, check_every = 10]} -> {converged, steps, mean_ratio, max_ratio}",
+     "Cycles until the mean and maximum unbalanced-force ratios are below the limits (or a cap is hit)."},
+    {"update_forces", guarded<m_update_forces>, "m:update_forces()", "Computes contact forces at the current positions without moving."},
+    {"every", guarded<m_every>, "m:every(n, function(m) ... end [, \"after\" | \"before\"]) -> handle",
+     "Calls the function every n steps, after (default) or before the force computation."},
+    {"remove_callback", guarded<m_remove_callback>, "m:remove_callback(handle)", "Removes a callback added with every."},
+    {"on", guarded<m_on>, "m:on(\"contact_created\" | \"contact_deleted\" | \"slip_changed\", function(ev) ... end)",
+     "Calls the function for each event, after the step's forces; ev has event, type, ball1, ball2 or wall "
+     "and facet, model and step. nil removes it."},
+};
+
+ModelBox& model_box(lua_State* L) { return *static_cast<ModelBox*>(check_udata(L, 1, kModelT, "model")); }
+
+}  // namespace
+
+const std::vector<Method>& model_methods() {
+  static const std::vector<Method> all = [] {
+    std::vector<Method> v;
+    for (const auto* t : {&kModelOwnMethods, &kModelBallMethods, &kModelWallMethods, &kModelContactMethods,
+                          &kModelOutputMethods})
+      v.insert(v.end(), t->begin(), t->end());
+    return v;
+  }();
+  return all;
+}
+
+std::vector<std::array<const char*, 4>> model_property_docs() { return property_docs(kModelProps); }
+
+LuaModel& check_model(lua_State* L, int idx) {
+  auto* box = static_cast<ModelBox*>(check_udata(L, idx, kModelT, "model"));
+  if (!box->lm) raise(L, "model: used after it was closed");
+  return *box->lm;
+}
+
+void push_owner(lua_State* L, int idx) { lua_getiuservalue(L, idx, 1); }
+
+// Pushes a new model userdata owning `m`.
+void push_model(lua_State* L, std::unique_ptr<Model> m) {
+  auto* box = static_cast<ModelBox*>(lua_newuserdatauv(L, sizeof(ModelBox), 0));
+  box->lm = nullptr;
+  luaL_setmetatable(L, kModelT);
+  box->lm = new LuaModel;
+  box->lm->model = std::move(m);
+  box->lm->L = L;
+}
+
+namespace {
+
+// talus.model{seed = 0, gravity = {0, 0, 0}, threads, skin, timestep, energy_tracking}
+int t_model(lua_State* L) {
+  if (lua_isnoneornil(L, 1)) lua_newtable(L), lua_replace(L, 1);
+  check_keys(L, 1, "talus.model", {"seed", "gravity", "threads", "skin", "timestep", "energy_tracking"});
+  const std::int64_t seed = opt_integer(L, 1, "seed", 0);
+  if (seed < 0) raise(L, "talus.model: seed must be >= 0, got " + std::to_string(seed));
+  auto m = std::make_unique<Model>(std::uint64_t(seed));
+  m->gravity = opt_vec3(L, 1, "gravity", Vec3::Zero());
+  if (get_field(L, 1, "threads")) {
+    m->set_threads(int(check_integer(L, -1, "threads")));
+    lua_pop(L, 1);
+  }
+  m->skin = opt_finite(L, 1, "skin", 0);
+  if (get_field(L, 1, "timestep")) {
+    m->timestep = read_timestep(L, lua_gettop(L), m->timestep);
+    lua_pop(L, 1);
+  }
+  m->energy_tracking = opt_boolean(L, 1, "energy_tracking", false);
+  push_model(L, std::move(m));
+  return 1;
+}
+
+}  // namespace
+
+const std::vector<Method> kModelModuleFunctions = {
+    {"model", guarded<t_model>,
+     "talus.model{[seed = 0, gravity = {0, 0, 0}, threads, skin, timestep = \"auto\", energy_tracking = false]} -> model",
+     "Creates an empty model."},
+};
+
+void open_model(lua_State* L) {
+  static const std::vector<Method>& methods = model_methods();
+  static const TypeSpec<ModelBox> spec{kModelT, "model", &methods, &kModelProps};
+  register_handle_type(L, spec);
+  luaL_getmetatable(L, kModelT);
+  lua_pushcfunction(L, guarded<m_tostring>);
+  lua_setfield(L, -2, "__tostring");
+  lua_pushcfunction(L, m_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pop(L, 1);
+  (void)model_box;
+}
+
+}  // namespace talus::lua
