@@ -51,7 +51,10 @@ std::string fix_string(std::uint8_t f) {
   static const char* names[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
   std::string s;
   for (int k = 0; k < 6; ++k)
-    if (f & (1 << k)) s += (s.empty() ? "" : " ") + std::string(names[k]);
+    if (f & (1 << k)) {
+      if (!s.empty()) s += ' ';
+      s += names[k];
+    }
   return s;
 }
 
@@ -206,7 +209,7 @@ int b_fix(lua_State* L) {
 int b_free(lua_State* L) {
   BallHandle& h = self(L);
   const std::uint8_t bits =
-      lua_isnoneornil(L, 2) ? kFixAll : parse_fix(L, check_string(L, 2, "ball:free"), "ball:free");
+      lua_isnoneornil(L, 2) ? std::uint8_t(kFixAll) : parse_fix(L, check_string(L, 2, "ball:free"), "ball:free");
   model_of(h).balls.fix[ball_slot(L, h)] &= std::uint8_t(~bits);
   return 0;
 }

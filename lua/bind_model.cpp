@@ -70,6 +70,34 @@ TimestepMode read_timestep(lua_State* L, int idx, TimestepMode t) {
   return t;
 }
 
+void push_domain(lua_State* L, const Domain& d) {
+  if (!d.active) return lua_pushnil(L);
+  lua_createtable(L, 0, 3);
+  push_vec3(L, d.lo);
+  lua_setfield(L, -2, "lo");
+  push_vec3(L, d.hi);
+  lua_setfield(L, -2, "hi");
+  lua_pushstring(L, d.condition == Domain::Stop ? "stop" : "destroy");
+  lua_setfield(L, -2, "condition");
+}
+
+// {lo = p, hi = q [, condition = "destroy" | "stop"]}, or nil / false for none.
+Domain read_domain(lua_State* L, int idx) {
+  Domain d;
+  if (lua_isnoneornil(L, idx) || (lua_isboolean(L, idx) && !lua_toboolean(L, idx))) return d;
+  check_keys(L, idx, "domain", {"lo", "hi", "condition"});
+  d.lo = req_vec3(L, idx, "lo", "domain");
+  d.hi = req_vec3(L, idx, "hi", "domain");
+  if (!((d.hi.array() > d.lo.array()).all()))
+    raise(L, "domain: hi " + format_value(d.hi) + " must exceed lo " + format_value(d.lo) + " in every component");
+  const std::string c = opt_string(L, idx, "condition", "destroy");
+  if (c == "destroy") d.condition = Domain::Destroy;
+  else if (c == "stop") d.condition = Domain::Stop;
+  else raise(L, "domain: condition must be \"destroy\" or \"stop\", got \"" + c + "\"");
+  d.active = true;
+  return d;
+}
+
 // Mean coordination number: contacts that carry force, per ball (a ball-ball contact
 // counts for both balls, a ball-facet contact for its ball).
 double coordination(const Model& m) {
@@ -91,6 +119,9 @@ const std::vector<MP> kModelProps = {
     {"gravity", "m/s^2", "Gravitational acceleration.",
      [](lua_State* L, ModelBox& b) { push_vec3(L, mb(b).gravity); },
      [](lua_State* L, ModelBox& b, int i) { mb(b).gravity = check_vec3(L, i, "gravity"); }},
+    {"domain", "m", "{lo = p, hi = q, condition = \"destroy\" | \"stop\"}: balls leaving it are deleted or stop the run (nil: none).",
+     [](lua_State* L, ModelBox& b) { push_domain(L, mb(b).domain); },
+     [](lua_State* L, ModelBox& b, int i) { mb(b).domain = read_domain(L, i); }},
     {"timestep", "s", "\"auto\" (critical step times safety), a fixed number, or {mode = \"measure\", steps = n}.",
      [](lua_State* L, ModelBox& b) { push_timestep(L, mb(b).timestep); },
      [](lua_State* L, ModelBox& b, int i) { mb(b).timestep = read_timestep(L, i, mb(b).timestep); }},
@@ -354,6 +385,21 @@ int m_on(lua_State* L) {
   return 0;
 }
 
+// m:random() in [0, 1), m:random(a, b) in [a, b): from the model's seeded generator
+// (saved in checkpoints), 53 random bits, the same on every platform.
+int m_random(lua_State* L) {
+  Model& m = M(L);
+  const double u = double(m.rng() >> 11) * 0x1.0p-53;
+  if (lua_gettop(L) == 1) {
+    lua_pushnumber(L, u);
+    return 1;
+  }
+  const double a = check_finite(L, 2, "model:random: a"), b = check_finite(L, 3, "model:random: b");
+  if (!(b > a)) raise(L, "model:random: needs a < b, got " + format_value(a) + " and " + format_value(b));
+  lua_pushnumber(L, a + (b - a) * u);
+  return 1;
+}
+
 int m_tostring(lua_State* L) {
   const Model& m = M(L);
   lua_pushfstring(L, "model: %d balls, %d walls, %d contacts, step %d, time %s", int(m.balls.size()),
@@ -377,6 +423,8 @@ const std::vector<Method> kModelOwnMethods = {
     {"solve", guarded<m_solve>,
      "m:solve{[ratio = 1e-5, max_ratio = 1e-5, steps = 1e6, time = inf, check_every = 10]} -> {converged, steps, mean_ratio, max_ratio}",
      "Cycles until the mean and maximum unbalanced-force ratios are below the limits (or a cap is hit)."},
+    {"random", guarded<m_random>, "m:random([a, b]) -> number",
+     "A uniform random number in [0, 1) (or [a, b)) from the model's seeded generator."},
     {"update_forces", guarded<m_update_forces>, "m:update_forces()", "Computes contact forces at the current positions without moving."},
     {"every", guarded<m_every>, "m:every(n, function(m) ... end [, \"after\" | \"before\"]) -> handle",
      "Calls the function every n steps, after (default) or before the force computation."},
@@ -426,7 +474,7 @@ namespace {
 // talus.model{seed = 0, gravity = {0, 0, 0}, threads, skin, timestep, energy_tracking}
 int t_model(lua_State* L) {
   if (lua_isnoneornil(L, 1)) lua_newtable(L), lua_replace(L, 1);
-  check_keys(L, 1, "talus.model", {"seed", "gravity", "threads", "skin", "timestep", "energy_tracking"});
+  check_keys(L, 1, "talus.model", {"seed", "gravity", "domain", "threads", "skin", "timestep", "energy_tracking"});
   const std::int64_t seed = opt_integer(L, 1, "seed", 0);
   if (seed < 0) raise(L, "talus.model: seed must be >= 0, got " + std::to_string(seed));
   auto m = std::make_unique<Model>(std::uint64_t(seed));
@@ -441,6 +489,10 @@ int t_model(lua_State* L) {
     lua_pop(L, 1);
   }
   m->energy_tracking = opt_boolean(L, 1, "energy_tracking", false);
+  if (get_field(L, 1, "domain")) {
+    m->domain = read_domain(L, lua_gettop(L));
+    lua_pop(L, 1);
+  }
   push_model(L, std::move(m));
   return 1;
 }
@@ -449,7 +501,7 @@ int t_model(lua_State* L) {
 
 const std::vector<Method> kModelModuleFunctions = {
     {"model", guarded<t_model>,
-     "talus.model{[seed = 0, gravity = {0, 0, 0}, threads, skin, timestep = \"auto\", energy_tracking = false]} -> model",
+     "talus.model{[seed = 0, gravity = {0, 0, 0}, domain, threads, skin, timestep = \"auto\", energy_tracking = false]} -> model",
      "Creates an empty model."},
 };
 

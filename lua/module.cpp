@@ -1,6 +1,8 @@
 // The C part of `require "talus"` (loaded as talus.core by stdlib/talus/init.lua): every
 // binding's registration, the module functions, and the declarations as data (_docs),
 // from which help() and the generated reference are made.
+#include <chrono>
+
 #include "bindings.hpp"
 #include "lua_util.hpp"
 
@@ -133,6 +135,13 @@ void push_docs(lua_State* L, const std::vector<Method>& functions) {
   lua_setfield(L, -2, "contact_models");
 }
 
+// Wall-clock seconds from a steady clock, for timing runs (os.clock counts CPU time of
+// all threads, os.time whole seconds).
+int t_clock(lua_State* L) {
+  lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+  return 1;
+}
+
 int t_version(lua_State* L) {
   lua_pushstring(L, TALUS_VERSION);
   return 1;
@@ -154,6 +163,7 @@ extern "C" int luaopen_talus_core(lua_State* L) {
   std::vector<Method> functions = kModelModuleFunctions;
   for (const auto* t : {&contact_module_functions(), &output_module_functions()})
     functions.insert(functions.end(), t->begin(), t->end());
+  functions.push_back({"clock", t_clock, "talus.clock() -> seconds", "Wall-clock time from a steady clock, for timing."});
   functions.push_back({"version", t_version, "talus.version() -> string", "The Talus version."});
   lua_newtable(L);
   set_methods(L, functions);

@@ -57,6 +57,10 @@ lua_State* new_state(const RunOptions& opt) {
   lua_setfield(L, -2, "out_dir");
   lua_pushstring(L, opt.script.c_str());
   lua_setfield(L, -2, "script");
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  lua_pushstring(L, ec ? "talus" : exe.c_str());
+  lua_setfield(L, -2, "executable");
   push_params(L, opt);
   lua_setfield(L, -2, "params");
   lua_setfield(L, -2, "talus.run");

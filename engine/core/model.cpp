@@ -186,6 +186,7 @@ void Model::one_step() {
   // Positions have moved: should a wall controller or a hook throw before the forces
   // are recomputed, the model must still know that its forces are stale.
   forces_valid_ = false;
+  if (domain.active) apply_domain();
   move_walls(dt);
   time_ += dt;
   ++step_;
@@ -195,6 +196,20 @@ void Model::one_step() {
   run_hooks(HookPoint::AfterForces);
   deliver_events();
   histories.sample(*this);
+}
+
+void Model::apply_domain() {
+  std::vector<BallId> out;
+  for (std::uint32_t s = 0; s < balls.size(); ++s)
+    if (!domain.contains(balls.pos[s])) out.push_back(balls.id[s]);
+  if (out.empty()) return;
+  if (domain.condition == Domain::Stop) {
+    const std::uint32_t s = balls.slot(out[0]);
+    throw Error("ball " + std::to_string(out[0]) + " left the domain at step " +
+                std::to_string(step_ + 1) + " (position " + format_value(balls.pos[s]) +
+                ", velocity " + format_value(balls.vel[s]) + ")");
+  }
+  for (BallId id : out) delete_ball(id);
 }
 
 void Model::cycle(std::uint64_t steps) {

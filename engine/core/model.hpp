@@ -32,6 +32,18 @@ struct TimestepMode {
   double max = 1e-3;             // Auto: cap when nothing limits the step
 };
 
+// The model domain (PFC's domain extent): balls whose centre leaves the box are deleted
+// (Destroy) or stop the run with an error naming the ball (Stop). Inactive by default.
+struct Domain {
+  enum Condition : std::uint8_t { Destroy = 0, Stop = 1 };
+  bool active = false;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  Condition condition = Destroy;
+  bool contains(const Vec3& p) const {
+    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  }
+};
+
 struct SolveLimits {
   double mean_ratio = 1e-5;      // stop when mean and max unbalanced-force ratios are below
   double max_ratio = 1e-5;
@@ -69,6 +81,7 @@ class Model {
 
   // ---- settings
   Vec3 gravity = Vec3::Zero();
+  Domain domain;
   TimestepMode timestep;
   // Verlet skin: pairs within this distance of touching are candidates. <= 0: automatic
   // (0.2 times the mean radius at the first detection).
@@ -178,6 +191,7 @@ class Model {
   double compute_dt();
   void integrate(double dt);
   void move_walls(double dt);
+  void apply_domain();
   bool rebuild_needed() const;
   // restoring: rebuild from the saved reference positions without resetting them.
   void rebuild(bool restoring = false);

@@ -4,7 +4,7 @@
 // Layout, format_version 1 (N balls, W walls, C contacts of a model):
 //   /                 attrs format, format_version, talus_version
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
-//                     reorder_every), state (time, step, dt, effective_skin, rebuild_count,
+//                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*)
 //                     datasets rng (string), group_names (strings),
 //                     rebuild_reference (R x 3), wall_travel (W)
@@ -338,6 +338,10 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "skin", m.skin);
   w.attr(M, "energy_tracking", m.energy_tracking);
   w.attr(M, "reorder_every", std::uint32_t(m.reorder_every));
+  w.attr(M, "domain_active", m.domain.active);
+  w.attr(M, "domain_lo", m.domain.lo);
+  w.attr(M, "domain_hi", m.domain.hi);
+  w.attr(M, "domain_condition", std::int32_t(m.domain.condition));
   w.attr(M, "time", m.time());
   w.attr(M, "step", std::uint64_t(m.step()));
   w.attr(M, "dt", m.dt());
@@ -529,6 +533,7 @@ struct Saved {
   double measured_dt = kInf, skin = 0;
   bool energy_tracking = false;
   std::uint32_t reorder_every = 0;
+  Domain domain;
   double time = 0, dt = 0, effective_skin = 0;
   std::uint64_t step = 0, seed = 0;
   std::uint32_t rebuild_count = 0;
@@ -637,6 +642,15 @@ Saved read_all(const Reader& r) {
   s.skin = r.attr<double>(M, "skin");
   s.energy_tracking = r.attr<bool>(M, "energy_tracking");
   s.reorder_every = r.attr<std::uint32_t>(M, "reorder_every");
+  if (r.has_attr(M, "domain_active")) {  // older checkpoints have no domain
+    s.domain.active = r.attr<bool>(M, "domain_active");
+    s.domain.lo = r.attr<Vec3>(M, "domain_lo");
+    s.domain.hi = r.attr<Vec3>(M, "domain_hi");
+    const std::int32_t c = r.attr<std::int32_t>(M, "domain_condition");
+    if (c != Domain::Destroy && c != Domain::Stop)
+      throw Error("attribute 'domain_condition' of '/model': invalid value " + std::to_string(c));
+    s.domain.condition = Domain::Condition(c);
+  }
   s.time = r.attr<double>(M, "time");
   s.step = r.attr<std::uint64_t>(M, "step");
   s.dt = r.attr<double>(M, "dt");
@@ -841,6 +855,7 @@ void apply(Model& m, Saved& s) {
   m.skin = s.skin;
   m.energy_tracking = s.energy_tracking;
   m.reorder_every = s.reorder_every;
+  m.domain = s.domain;
   {
     std::istringstream is(s.rng);
     is.imbue(std::locale::classic());

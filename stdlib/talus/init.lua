@@ -41,6 +41,7 @@ end
 talus.params = run.params      -- name=value pairs of `talus run FILE name=value ...`
 talus.script = run.script
 talus.out_dir = run.out_dir    -- --out DIR (default "out")
+talus.executable = run.executable or "talus"  -- path of the running talus command
 
 -- Path of a file in the output directory, which is created if missing.
 function talus.out(name)

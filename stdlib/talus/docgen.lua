@@ -1,0 +1,292 @@
+-- Writes docs/lua-reference.md, the reference of every Lua function, object, method and
+-- property, from the declarations the C++ bindings export as require("talus")._docs, plus
+-- the parts of the library written in Lua (listed below, and checked to be complete).
+--
+--   talus run stdlib/talus/docgen.lua out=docs/lua-reference.md     write the reference
+--   talus run stdlib/talus/docgen.lua check=docs/lua-reference.md   fail if it is stale
+--   talus run stdlib/talus/docgen.lua                               print it
+--
+-- As a module (require "talus.docgen") it returns { generate = function() -> text }.
+local talus = require "talus"
+local test = require "talus.test"
+
+local docs = talus._docs
+local REGEN = "build/talus run stdlib/talus/docgen.lua out=docs/lua-reference.md"
+
+-- ---------------------------------------------------------------- the Lua-side library
+-- What stdlib/talus/init.lua and test.lua define; not in _docs because it is not C++.
+local stdlib = {
+  { name = "vec", signature = "talus.vec(x, y, z) -> vec  or  talus.vec{x, y, z} -> vec",
+    doc = "A vector: a table {x, y, z} with v.x, v.y, v.z, arithmetic and the methods below. "
+      .. "Every vector the engine returns is one; any table {x, y, z} is accepted as input." },
+  { name = "out", signature = "talus.out([name]) -> path",
+    doc = "The path of a file in the output directory (talus.out_dir), which is created if missing; "
+      .. "without a name, the directory itself." },
+  { name = "param_table", signature = "talus.param_table{name = default, ...} -> table",
+    doc = "The scenario's parameters: each default, replaced by name=value from the command line "
+      .. "(of the same type). A command-line name that is not in the table is an error listing the known ones." },
+  { name = "help", signature = "talus.help([x])",
+    doc = "Prints help: with no argument, everything there is; with an object, function, contact model name "
+      .. "(\"linear\"), property (\"ball.radius\", \"linear.kn\") or method (\"model.cycle\"), its entry." },
+  { name = "help_text", signature = "talus.help_text([x]) -> string", doc = "The text talus.help prints." },
+  { name = "repr", signature = "talus.repr(value) -> string",
+    doc = "A readable one-line form of any value (tables shown to three levels, ten items each); the REPL prints with it." },
+}
+local stdlib_values = {
+  { name = "params", doc = "The name=value pairs of `talus run FILE name=value ...`: numbers, true/false or strings." },
+  { name = "script", doc = "The path of the running script (\"\" in the REPL)." },
+  { name = "out_dir", doc = "The output directory: `--out DIR`, default \"out\". Assign to it to change where talus.out points." },
+  { name = "executable", doc = "The path of the running talus command." },
+}
+local vec_ops = {
+  { "v.x, v.y, v.z", "The components (also v[1], v[2], v[3])." },
+  { "v + w, v - w, -v", "Sum, difference, negation." },
+  { "v * s, s * v, v * w", "Scaling by a number; with two vectors, the component-wise product." },
+  { "v / s", "Division by a number." },
+  { "v == w", "Component-wise equality." },
+  { "v:norm()", "Length." },
+  { "v:dot(w)", "Dot product." },
+  { "v:cross(w)", "Cross product (a vector)." },
+  { "v:unit()", "v divided by its length." },
+  { "tostring(v)", "\"{x, y, z}\" with 6 significant digits." },
+}
+local test_functions = {
+  { name = "case", signature = "test.case(name, function() ... end)",
+    doc = "Declares a test case; `talus test FILE` runs each and prints ok or FAIL with the message." },
+  { name = "near", signature = "test.near(a, b [, tol = 1e-9, what])",
+    doc = "Fails unless |a - b| <= tol * |b| (absolute when b is 0)." },
+  { name = "equal", signature = "test.equal(a, b [, what])", doc = "Fails unless a == b." },
+  { name = "is_true", signature = "test.is_true(v [, what])", doc = "Fails unless v is true (not nil or false)." },
+  { name = "raises", signature = "test.raises(function() ... end, text) -> message",
+    doc = "Fails unless the function raises an error whose message contains text (plain)." },
+  { name = "run_file", signature = "test.run_file(path) -> passed, failed",
+    doc = "Runs a test file's cases (what `talus test` does for each file)." },
+}
+-- Fields of the talus table that are plumbing, not API.
+local internal = {
+  _docs = "the declarations this page is generated from",
+  vec_metatable = "the metatable of vectors",
+  range_metatable = "the metatable of ranges",
+}
+
+-- Every field of the talus and talus.test tables must be documented somewhere here.
+local function check_complete()
+  local known = { range = true }
+  for _, f in ipairs(docs.functions) do known[f.name] = true end
+  for _, f in ipairs(stdlib) do known[f.name] = true end
+  for _, f in ipairs(stdlib_values) do known[f.name] = true end
+  for k in pairs(internal) do known[k] = true end
+  local missing = {}
+  for k in pairs(talus) do
+    if not known[k] then missing[#missing + 1] = "talus." .. tostring(k) end
+  end
+  local tknown = { _cases = true }
+  for _, f in ipairs(test_functions) do tknown[f.name] = true end
+  for k in pairs(test) do
+    if not tknown[k] then missing[#missing + 1] = "test." .. tostring(k) end
+  end
+  if #missing > 0 then
+    table.sort(missing)
+    error("docgen: " .. table.concat(missing, ", ") .. " not documented: add an entry to the lists in "
+      .. "stdlib/talus/docgen.lua (functions written in C++ are documented in their binding table)", 0)
+  end
+end
+
+-- ---------------------------------------------------------------- Markdown
+local function cell(s) return (tostring(s):gsub("|", "\\|"):gsub("\n", " ")) end
+local function num(x)
+  if x == math.huge then return "inf" elseif x == -math.huge then return "-inf" end
+  return string.format("%g", x)
+end
+
+local function generate()
+  check_complete()
+  local out = {}
+  local function w(s) out[#out + 1] = s or "" end
+  local function entry(signature, doc) w("- `" .. signature .. "`  \n  " .. doc) end
+
+  w("# Lua reference")
+  w()
+  w("Generated by `" .. REGEN .. "` from the declarations in the C++")
+  w("bindings (`lua/bind_*.cpp`) and the Lua library (`stdlib/talus/`); do not edit by hand")
+  w("(`make test` fails while it is out of date). [getting-started.md](getting-started.md) is the")
+  w("tutorial and [lua.md](lua.md) the guide; in the REPL, `help(x)` prints the entry of x.")
+  w()
+  w("Every script starts with `local talus = require \"talus\"`. Units are SI. In signatures,")
+  w("`[...]` marks optional arguments or options (with their defaults), `m` is a model, and")
+  w("`f{...}` is Lua's call with one table argument (options by name).")
+  w()
+  w("- [Module functions](#module-functions)")
+  w("- [Vectors](#vectors)")
+  w("- [Ranges](#ranges)")
+  local tnames = {}
+  for _, t in ipairs(docs.types) do tnames[#tnames + 1] = "[" .. t.name .. "](#" .. t.name .. ")" end
+  w("- [Objects](#objects): " .. table.concat(tnames, ", "))
+  w("- [Contact models](#contact-models)")
+  w("- [Tests: talus.test](#tests-talustest)")
+  w()
+
+  w("## Module functions")
+  w()
+  for _, f in ipairs(docs.functions) do entry(f.signature, f.doc) end
+  for _, f in ipairs(stdlib) do entry(f.signature, f.doc) end
+  w()
+  w("Values of the run:")
+  w()
+  for _, v in ipairs(stdlib_values) do entry("talus." .. v.name, v.doc) end
+  w()
+
+  w("## Vectors")
+  w()
+  w("`talus.vec(x, y, z)` makes one; positions, velocities and forces read from the engine are")
+  w("vectors. Wherever a vector is expected, a plain table `{x, y, z}` will do.")
+  w()
+  w("| expression | value |")
+  w("|---|---|")
+  for _, op in ipairs(vec_ops) do w("| `" .. cell(op[1]) .. "` | " .. cell(op[2]) .. " |") end
+  w()
+
+  w("## Ranges")
+  w()
+  w("A range selects balls by the position of their centre, by group or by a Lua test. Methods")
+  w("that take `[range]` accept a range, a group name (a string), or nothing (every ball).")
+  w()
+  for _, f in ipairs(docs.range) do entry(f.signature, f.doc) end
+  w()
+
+  w("## Objects")
+  w()
+  w("Objects are handles: a ball, wall or contact handle names its object by id, so it stays")
+  w("valid while the model changes, and using it after the object was deleted is an error.")
+  w("Read a property with `obj.name`, set a writable one with `obj.name = value`, call a method")
+  w("with `obj:name(...)`. A misspelt name is an error with close matches.")
+  for _, t in ipairs(docs.types) do
+    w()
+    w("### " .. t.name)
+    w()
+    w(t.doc)
+    if #t.properties > 0 then
+      w()
+      w("| property | unit | access | meaning |")
+      w("|---|---|---|---|")
+      for _, p in ipairs(t.properties) do
+        w(string.format("| `%s` | %s | %s | %s |", cell(p.name), cell(p.unit), cell(p.access), cell(p.doc)))
+      end
+    end
+    if t.name == "snapshots" and #t.properties == 0 then  -- not declared in the bindings (yet)
+      w()
+      w("| property | unit | access | meaning |")
+      w("|---|---|---|---|")
+      w("| `count` | - | read-only | Number of snapshots written. |")
+      w("| `xdmf` | - | read-only | Path of the .xdmf index to open in ParaView. |")
+    end
+    if t.name == "contact" then
+      w()
+      w("The contact model's own fields (below, and in [contact-models.md](contact-models.md)) read")
+      w("by name too, e.g. `c.kn` or `c.fn`; its properties can be set (`c.fric = 0.3`), checked")
+      w("against their range.")
+    end
+    if #t.methods > 0 then
+      w()
+      w("Methods:")
+      w()
+      for _, m in ipairs(t.methods) do entry(m.signature, m.doc) end
+    end
+  end
+  w()
+
+  w("## Contact models")
+  w()
+  w("Properties are set with `m:contact_model{model = name, <property> = value, ...}` (the")
+  w("default for new contacts) or `m:contact_rule{...}` (by group); a property left out takes")
+  w("its default or is inherited from the pieces' attributes. State variables are read-only.")
+  w("[contact-models.md](contact-models.md) gives the inheritance rules; `help(\"linear\")` prints")
+  w("a model's fields in the REPL.")
+  for _, cm in ipairs(docs.contact_models) do
+    w()
+    w("### `" .. cm.name .. "`")
+    w()
+    w(cm.doc)
+    w()
+    w("| field | unit | kind | access | default | range | meaning |")
+    w("|---|---|---|---|---|---|---|")
+    for _, f in ipairs(cm.fields) do
+      local kind = f.kind == "integer" and "whole number" or f.kind
+      local access, def, range = "read-only state", "", ""
+      if f.property then
+        access, def, range = "property", num(f.default), "[" .. num(f.lo) .. ", " .. num(f.hi) .. "]"
+      end
+      w(string.format("| `%s` | %s | %s | %s | %s | %s | %s |", cell(f.name), cell(f.unit), kind, access,
+        def, range, cell(f.doc)))
+    end
+  end
+  w()
+
+  w("## Tests: talus.test")
+  w()
+  w("`local test = require \"talus.test\"` in a file run by `talus test FILE...`.")
+  w()
+  for _, f in ipairs(test_functions) do entry(f.signature, f.doc) end
+  return table.concat(out, "\n") .. "\n"
+end
+
+-- ---------------------------------------------------------------- files
+local function read(path)
+  local f = io.open(path, "rb")
+  if not f then return nil end
+  local s = f:read("a")
+  f:close()
+  return s
+end
+
+-- Writes a temporary file beside the target, then renames it over the target.
+local function write_atomic(path, text)
+  local tmp = string.format("%s.tmp%d", path, math.floor(os.time() % 100000))
+  local f, err = io.open(tmp, "wb")
+  if not f then error("docgen: cannot write " .. tmp .. ": " .. tostring(err), 0) end
+  local ok, werr = f:write(text)
+  f:close()
+  if not ok then os.remove(tmp); error("docgen: cannot write " .. tmp .. ": " .. tostring(werr), 0) end
+  local rok, rerr = os.rename(tmp, path)
+  if not rok then os.remove(tmp); error("docgen: cannot rename " .. tmp .. " to " .. path .. ": " .. tostring(rerr), 0) end
+end
+
+local function first_difference(a, b)
+  local n = 1
+  for i = 1, math.min(#a, #b) do
+    local ca = a:sub(i, i)
+    if ca ~= b:sub(i, i) then return n end
+    if ca == "\n" then n = n + 1 end
+  end
+  return n
+end
+
+local function main(params)
+  for k in pairs(params) do
+    if k ~= "out" and k ~= "check" then
+      error("docgen: unknown parameter '" .. tostring(k) .. "' (use out=PATH or check=PATH)", 0)
+    end
+  end
+  if params.out and params.check then error("docgen: give out=PATH or check=PATH, not both", 0) end
+  local text = generate()
+  if params.check then
+    local path = tostring(params.check)
+    local old = read(path)
+    if old == nil then
+      error(path .. " is missing; generate it with " .. REGEN, 0)
+    elseif old ~= text then
+      error(string.format("%s is out of date; regenerate with %s (first difference at line %d)",
+        path, REGEN, first_difference(old, text)), 0)
+    end
+    print(path .. " is up to date")
+  elseif params.out then
+    write_atomic(tostring(params.out), text)
+    print("wrote " .. tostring(params.out))
+  else
+    io.write(text)
+  end
+end
+
+local args = ...
+if type(args) == "table" then main(args) end
+return { generate = generate }
