@@ -56,6 +56,9 @@ include(doctest)
 doctest_discover_tests(engine-tests PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME docs-contact-models-up-to-date
          COMMAND talus-docgen --check ${CMAKE_CURRENT_SOURCE_DIR}/docs/contact-models.md)
+add_test(NAME docs-lua-reference-up-to-date
+         COMMAND talus run stdlib/talus/docgen.lua check=docs/lua-reference.md
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Lua suites: one ctest test per file, run by `talus test` from the source tree.
 file(GLOB TALUS_LUA_TESTS CONFIGURE_DEPENDS tests/lua/test_*.lua)

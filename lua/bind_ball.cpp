@@ -134,14 +134,15 @@ const std::vector<Property<BallHandle>> kBallProps = {
     BALL_VEC("applied_force", applied_force, "N", "Force applied by the user, every step."),
     BALL_VEC("applied_moment", applied_moment, "N m", "Moment applied by the user, every step."),
     BALL_VEC_RO("disp", disp, "m", "Displacement since creation."),
-    {"fix", "-", "Fixed velocity and spin components, e.g. \"vx vy vz\" (\"\" when free).",
+    // Not "fix": that name is the method ball:fix(...), which a property would never reach.
+    {"fixed", "-", "Fixed velocity and spin components, e.g. \"vx vy vz\" (\"\" when free).",
      [](lua_State* L, BallHandle& h) {
        lua_pushstring(L, fix_string(model_of(h).balls.fix[ball_slot(L, h)]).c_str());
      },
      [](lua_State* L, BallHandle& h, int i) {
        const std::uint32_t s = ball_slot(L, h);
-       const std::string spec = check_string(L, i, "fix");
-       model_of(h).balls.fix[s] = spec.empty() ? 0 : parse_fix(L, spec, "ball.fix");
+       const std::string spec = check_string(L, i, "fixed");
+       model_of(h).balls.fix[s] = spec.empty() ? 0 : parse_fix(L, spec, "ball.fixed");
      }},
     {"groups", "-", "Names of the groups the ball belongs to.",
      [](lua_State* L, BallHandle& h) {
@@ -558,8 +559,9 @@ int m_group(lua_State* L) {
   LuaModel& lm = check_model(L, 1);
   const std::string g = check_string(L, 2, "model:group: name");
   if (g.empty()) raise(L, "model:group: empty group name");
-  auto r = opt_range(L, 3, 1);
+  // read before the range: compiling it may push values above the arguments
   const bool member = lua_isnoneornil(L, 4) ? true : check_boolean(L, 4, "model:group: member");
+  auto r = opt_range(L, 3, 1);
   const auto slots = range_slots(L, *lm.model, r.get(), 1);
   const GroupMask mk = lm.model->group_names.mask(g);
   for (auto s : slots) {
@@ -573,7 +575,7 @@ int m_group(lua_State* L) {
 
 int m_delete_balls(lua_State* L) {
   LuaModel& lm = check_model(L, 1);
-  if (lua_isnoneornil(L, 2)) raise(L, "model:delete_balls: give a range (deleting every ball needs talus.range.complement of an empty group or m:clear_balls)");
+  if (lua_isnoneornil(L, 2)) raise(L, "model:delete_balls: give a range (to delete every ball: m:delete_balls(-talus.range.group(\"none\")), the complement of an empty group)");
   auto r = opt_range(L, 2, 1);
   const auto slots = range_slots(L, *lm.model, r.get(), 1);
   std::vector<BallId> ids;

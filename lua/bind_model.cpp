@@ -25,15 +25,22 @@ Model& M(lua_State* L) { return *check_model(L, 1).model; }
 
 void push_timestep(lua_State* L, const TimestepMode& t) {
   if (t.kind == TimestepMode::Fixed) return lua_pushnumber(L, t.fixed);
-  if (t.kind == TimestepMode::Auto) {
+  const TimestepMode def;
+  if (t.kind == TimestepMode::Auto && t.safety == def.safety && t.max == def.max) {
     lua_pushstring(L, "auto");
     return;
   }
   lua_newtable(L);
-  lua_pushstring(L, "measure");
+  lua_pushstring(L, t.kind == TimestepMode::Auto ? "auto" : "measure");
   lua_setfield(L, -2, "mode");
-  lua_pushinteger(L, lua_Integer(t.measure_steps));
-  lua_setfield(L, -2, "steps");
+  if (t.kind == TimestepMode::Measure) {
+    lua_pushinteger(L, lua_Integer(t.measure_steps));
+    lua_setfield(L, -2, "steps");
+  }
+  lua_pushnumber(L, t.safety);
+  lua_setfield(L, -2, "safety");
+  lua_pushnumber(L, t.max);
+  lua_setfield(L, -2, "max");
 }
 
 // "auto", a number (fixed), or {mode = "auto" | "measure" | "fixed", steps, safety, max, dt}.

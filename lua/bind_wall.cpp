@@ -105,8 +105,9 @@ int w_attr(lua_State* L) {
   }
   auto it = w.attributes.find(name);
   if (it == w.attributes.end()) {
-    lua_pushnil(L);
-    return 1;
+    std::vector<std::string> names;
+    for (const auto& [k, v] : w.attributes) names.push_back(k);
+    throw_unknown("wall attribute", name, "wall '" + w.name + "'", names);
   }
   lua_pushnumber(L, it->second);
   return 1;

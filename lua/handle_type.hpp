@@ -4,6 +4,7 @@
 // properties); `obj.name = v` sets a writable property. Anything else is an error that
 // names the key and the close matches.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bindings.hpp"
@@ -104,6 +105,10 @@ void register_handle_type(lua_State* L, const TypeSpec<H>& s) {
   }
   lua_newtable(L);  // property name -> index
   for (std::size_t k = 0; k < s.props->size(); ++k) {
+    // obj.name finds a method first: a property named like a method could never be read.
+    for (const auto& m : *s.methods)
+      if (std::string_view(m.name) == (*s.props)[k].name)
+        luaL_error(L, "talus: %s property '%s' has the name of a method", s.what, m.name);
     lua_pushinteger(L, lua_Integer(k));
     lua_setfield(L, -2, (*s.props)[k].name);
   }

@@ -76,7 +76,7 @@ std::string check_string(lua_State* L, int idx, std::string_view what) {
 }
 
 bool is_vec3(lua_State* L, int idx) {
-  if (lua_type(L, idx) != LUA_TTABLE) return false;
+  if (lua_type(L, idx) != LUA_TTABLE || lua_rawlen(L, idx) != 3) return false;
   for (int k = 1; k <= 3; ++k) {
     const bool num = lua_rawgeti(L, idx, k) == LUA_TNUMBER;
     lua_pop(L, 1);

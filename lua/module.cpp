@@ -3,6 +3,8 @@
 // from which help() and the generated reference are made.
 #include <chrono>
 
+#include <cstring>
+
 #include "bindings.hpp"
 #include "lua_util.hpp"
 
@@ -14,6 +16,11 @@ void call_protected(lua_State* L, int nargs, int nresults, const char* where) {
   lua_pushcfunction(L, [](lua_State* S) -> int {
     const char* msg = lua_tostring(S, 1);
     if (!msg) msg = luaL_tolstring(S, 1, nullptr);
+    // An error from a callback already carries the callback's traceback.
+    if (std::strstr(msg, "\nstack traceback:")) {
+      lua_pushstring(S, msg);
+      return 1;
+    }
     luaL_traceback(S, S, msg, 1);
     return 1;
   });

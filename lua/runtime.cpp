@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "bindings.hpp"
@@ -73,6 +74,11 @@ int pcall_traceback(lua_State* L, int nargs, int nresults) {
   lua_pushcfunction(L, [](lua_State* S) -> int {
     const char* msg = lua_tostring(S, 1);
     if (!msg) msg = luaL_tolstring(S, 1, nullptr);
+    // An error from a callback already carries the callback's traceback.
+    if (std::strstr(msg, "\nstack traceback:")) {
+      lua_pushstring(S, msg);
+      return 1;
+    }
     luaL_traceback(S, S, msg, 1);
     return 1;
   });

@@ -295,12 +295,20 @@ void Model::narrow_phase() {
       const double d = (cp.p - x).norm();
       double gap = d - balls.radius[bf_.ball[p]];
       if (W.one_sided && (x - cp.p).dot(W.normal[f]) < 0) gap = kInf;
-      // An edge or vertex shared with a neighbour that is closer (or as close, with a
-      // lower index) belongs to that neighbour: one contact per feature.
+      // An edge or vertex shared with a neighbour belongs to the neighbour when it is
+      // closer, or as close and sees the point on a lower feature (face before edge
+      // before vertex: rounding can put a point on the shared edge for one facet and just
+      // inside the face for the other), or on the same feature with a lower index. One
+      // contact per feature, whichever facet asks.
       const double tol = 1e-12 * (d + balls.radius[bf_.ball[p]]);
+      auto rank = [](Feature ft) { return ft == Feature::Face ? 0 : ft <= Feature::Edge2 ? 1 : 2; };
       auto neighbour_owns = [&](std::uint32_t g) {
-        const double dg = (closest_on_triangle(x, W.vertex(g, 0), W.vertex(g, 1), W.vertex(g, 2)).p - x).norm();
-        return dg < d - tol || (dg <= d + tol && g < f);
+        const ClosestPoint cg = closest_on_triangle(x, W.vertex(g, 0), W.vertex(g, 1), W.vertex(g, 2));
+        const double dg = (cg.p - x).norm();
+        if (dg < d - tol) return true;
+        if (dg > d + tol) return false;
+        const int rg = rank(cg.feature), rf = rank(cp.feature);
+        return rg < rf || (rg == rf && g < f);
       };
       if (cp.feature >= Feature::Edge0 && cp.feature <= Feature::Edge2) {
         const std::int32_t g = W.edge_neighbor[f][int(cp.feature) - int(Feature::Edge0)];

@@ -18,6 +18,10 @@ vec.__index = function(v, k)
   elseif k == "z" then return rawget(v, 3) end
   return vec_methods[k]
 end
+local axis = { x = 1, y = 2, z = 3 }
+vec.__newindex = function(v, k, value)
+  if axis[k] then rawset(v, axis[k], value) else error("vec: only x, y and z (or 1, 2, 3) can be set, not '" .. tostring(k) .. "'", 2) end
+end
 vec.__add = function(a, b) return new_vec(a[1] + b[1], a[2] + b[2], a[3] + b[3]) end
 vec.__sub = function(a, b) return new_vec(a[1] - b[1], a[2] - b[2], a[3] - b[3]) end
 vec.__mul = function(a, b) return new_vec(comp(a, 1) * comp(b, 1), comp(a, 2) * comp(b, 2), comp(a, 3) * comp(b, 3)) end

@@ -38,8 +38,8 @@ TEST_CASE("a wall controller sets the velocity every step") {
   fixed_dt(m, 1e-3);
   m.cycle(100);
   CHECK(calls == 100);
-  CHECK(m.wall(w).disp.z() == doctest::Approx(0.05).epsilon(1e-9));
-  CHECK(m.wall(w).vertices[0].z() == doctest::Approx(0.05).epsilon(1e-9));
+  CHECK(m.wall(w).disp.z() == doctest::Approx(0.05).epsilon(1e-9).scale(0));
+  CHECK(m.wall(w).vertices[0].z() == doctest::Approx(0.05).epsilon(1e-9).scale(0));
 }
 
 TEST_CASE("balls created and deleted during cycling keep ids and contacts consistent") {
@@ -98,5 +98,5 @@ TEST_CASE("solve stops at its step cap when not converged") {
   CHECK_FALSE(r.converged);
   CHECK(r.steps == 250);
   CHECK(m.step() == 250);
-  CHECK(r.mean_ratio == doctest::Approx(1.0));
+  CHECK(r.mean_ratio == doctest::Approx(1.0).scale(0));
 }

@@ -62,7 +62,7 @@ TEST_CASE("rules choose the model by contact type and groups") {
   m.update_forces();
   CHECK(m.group(model_index("hertz")).size() == 1);
   CHECK(m.group(model_index("linear")).size() == 1);
-  CHECK(m.balls.force[m.balls.slot(c)].norm() == doctest::Approx(100.0 * 0.01).epsilon(1e-9));
+  CHECK(m.balls.force[m.balls.slot(c)].norm() == doctest::Approx(100.0 * 0.01).epsilon(1e-9).scale(0));
   (void)d;
 }
 
@@ -88,7 +88,7 @@ TEST_CASE("contact state survives rebuilds and storage reordering") {
   const ContactCommon& c = m.group(refs[0].model).common[refs[0].index];
   const double shear = (c.force - c.force.dot(c.normal) * c.normal).norm();
   // 100 steps of motion (the force is computed after each), each adding ks v dt.
-  CHECK(shear == doctest::Approx(1e5 * 1e-3 * 1e-3 * 100).epsilon(1e-6));
+  CHECK(shear == doctest::Approx(1e5 * 1e-3 * 1e-3 * 100).epsilon(1e-6).scale(0));
 }
 
 TEST_CASE("removing rules re-matches existing contacts") {

@@ -35,10 +35,10 @@ TEST_CASE("the stop condition ends the run with the ball, the step and its posit
   Model m;
   fixed_dt(m, 1e-3);
   m.domain = Domain{true, Vec3(-1, -1, -1), Vec3(1, 1, 1), Domain::Stop};
-  m.add_ball(ball_at(Vec3(0, 0, 0), 0.1, 2000, Vec3(0, 0, -20)));
+  m.add_ball(ball_at(Vec3(0, 0, 0), 0.1, 2000, Vec3(0, 0, -20.5)));
   const std::string msg = error_of([&] { m.cycle(100); });
-  CHECK(msg.find("ball 1 left the domain at step 51") != std::string::npos);
-  CHECK(m.step() == 50);
+  CHECK(msg.find("ball 1 left the domain at step 49") != std::string::npos);
+  CHECK(m.step() == 48);  // z = -1.0045 after step 49, -0.984 after step 48
 }
 
 TEST_CASE("the domain goes into checkpoints") {
@@ -70,8 +70,8 @@ TEST_CASE("the force servo holds a platen at the target load on an elastic ball"
   b.damp = 0.7;
   m.add_ball(b);
   m.cycle(20000);
-  CHECK(m.wall(t).force.z() == doctest::Approx(F).epsilon(1e-3));
-  CHECK(m.wall(t).disp.z() == doctest::Approx(-2 * F / kn).epsilon(1e-3));
+  CHECK(m.wall(t).force.z() == doctest::Approx(F).epsilon(1e-3).scale(0));
+  CHECK(m.wall(t).disp.z() == doctest::Approx(-2 * F / kn).epsilon(1e-3).scale(0));
   CHECK(error_of([&] { make_force_servo({Vec3::Zero(), F, 1, 1}); }).find("axis is zero") != std::string::npos);
 }
 

@@ -43,8 +43,8 @@ TEST_CASE("a ball on a face, an edge or a vertex of a box gets one contact") {
     setup(m, p.feature, p.dir);
     CHECK(m.contact_count() == 1);
     const Vec3 f = m.balls.force[0];
-    CHECK(f.norm() == doctest::Approx(kKn * kDelta).epsilon(1e-9));
-    CHECK(f.normalized().dot(p.dir.normalized()) == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(f.norm() == doctest::Approx(kKn * kDelta).epsilon(1e-9).scale(0));
+    CHECK(f.normalized().dot(p.dir.normalized()) == doctest::Approx(1.0).epsilon(1e-12).scale(0));
     CHECK((m.walls[0].force + f).norm() < 1e-9 * f.norm());
   }
 }
@@ -57,7 +57,7 @@ TEST_CASE("a ball in an inside corner of a box touches three faces") {
   m.add_ball(ball_at(Vec3(-1, -1, -1) + Vec3::Constant(kR - kDelta), kR));
   m.update_forces();
   CHECK(m.contact_count() == 3);
-  for (int k = 0; k < 3; ++k) CHECK(m.balls.force[0][k] == doctest::Approx(kKn * kDelta).epsilon(1e-9));
+  for (int k = 0; k < 3; ++k) CHECK(m.balls.force[0][k] == doctest::Approx(kKn * kDelta).epsilon(1e-9).scale(0));
 }
 
 TEST_CASE("a sliding ball keeps its contact and shear force across facet edges") {
@@ -86,8 +86,8 @@ TEST_CASE("a sliding ball keeps its contact and shear force across facet edges")
   const auto& c = m.group(refs[0].model).common[refs[0].index];
   const double shear_after = (c.force - c.force.dot(Vec3::UnitZ()) * Vec3::UnitZ()).norm();
   CHECK(facet_before != facet_after);  // it did cross onto the other facet
-  CHECK(shear_before == doctest::Approx(0.5 * kKn * kDelta).epsilon(1e-9));  // sliding
-  CHECK(shear_after == doctest::Approx(shear_before).epsilon(1e-9));
+  CHECK(shear_before == doctest::Approx(0.5 * kKn * kDelta).epsilon(1e-9).scale(0));  // sliding
+  CHECK(shear_after == doctest::Approx(shear_before).epsilon(1e-9).scale(0));
   CHECK(created == 1);  // once, at the start; moving to the next facet is not a new contact
   CHECK(deleted == 0);
 }

@@ -36,9 +36,9 @@ double sliding_acceleration(const char* model, const std::vector<NamedValue>& pr
 TEST_CASE("a sliding ball obeys Coulomb friction (linear and hertz)") {
   const double mu = 0.4, g = 9.81;
   const double lin = sliding_acceleration("linear", {{"kn", 1e5}, {"ks", 1e5}, {"fric", mu}, {"dp_nratio", 0.3}}, mu);
-  CHECK(lin == doctest::Approx(mu * g).epsilon(1e-3));  // (2 mu W - mu W)/m
+  CHECK(lin == doctest::Approx(mu * g).epsilon(1e-3).scale(0));  // (2 mu W - mu W)/m
   const double hz = sliding_acceleration("hertz", {{"hz_shear", 1e8}, {"hz_poiss", 0.25}, {"fric", mu}, {"dp_nratio", 0.3}}, mu);
-  CHECK(hz == doctest::Approx(mu * g).epsilon(1e-3));
+  CHECK(hz == doctest::Approx(mu * g).epsilon(1e-3).scale(0));
 }
 
 TEST_CASE("rolling resistance decelerates a rolling ball at 5/7 mu_r g") {
@@ -61,6 +61,6 @@ TEST_CASE("rolling resistance decelerates a rolling ball at 5/7 mu_r g") {
   const double a = (m.balls.vel[s].x() - v0) / (m.time() - t0);
   // Moment mu_r R Fn (Rbar = R against a wall) against a ball of inertia 2/5 m R^2:
   // a = -mu_r g / (1 + 2/5).
-  CHECK(a == doctest::Approx(-mur * 9.81 / 1.4).epsilon(2e-3));
+  CHECK(a == doctest::Approx(-mur * 9.81 / 1.4).epsilon(2e-3).scale(0));
   CHECK(m.balls.vel[s].x() > 0);
 }

@@ -70,9 +70,9 @@ TEST_CASE("hertz impacts: Chung and Ooi tests 1-3") {
   for (const HertzCase& c : cases) {
     CAPTURE(c.name);
     const Measured r = run(c);
-    CHECK(r.delta_max == doctest::Approx(c.delta_max).epsilon(0.01));
-    CHECK(r.f_max == doctest::Approx(c.f_max).epsilon(0.01));
-    CHECK(r.tc == doctest::Approx(c.tc).epsilon(0.01));
-    CHECK(r.rebound == doctest::Approx(c.v).epsilon(0.001));
+    CHECK(r.delta_max == doctest::Approx(c.delta_max).epsilon(0.01).scale(0));
+    CHECK(r.f_max == doctest::Approx(c.f_max).epsilon(0.01).scale(0));
+    CHECK(r.tc == doctest::Approx(c.tc).epsilon(0.01).scale(0));
+    CHECK(r.rebound == doctest::Approx(c.v).epsilon(0.001).scale(0));
   }
 }

@@ -185,15 +185,15 @@ TEST_CASE("history: a falling ball's height and speed at the multiples of every"
     const std::uint64_t n = 7 * (i + 1);
     CHECK(z.steps[i] == n);
     const double t = z.times[i];
-    CHECK(t == doctest::Approx(double(n) * dt).epsilon(1e-12));
+    CHECK(t == doctest::Approx(double(n) * dt).epsilon(1e-12).scale(0));
     // Central differences with the velocity half a step ahead: v_n = -g n dt and
     // z_n = z0 - g dt^2 n(n+1)/2 = z0 - g t^2/2 - g dt t/2. So the height is within
     // g dt t / 2 of the exact free fall (and lags it by that much).
     const double exact = z0 - 0.5 * g * t * t;
     CHECK(std::abs(z.values[i] - exact) <= 0.5 * g * dt * t * (1 + 1e-6) + 1e-12);
     CHECK(exact - z.values[i] >= 0.5 * g * dt * t * (1 - 1e-6) - 1e-12);
-    CHECK(z.values[i] == doctest::Approx(z0 - g * dt * dt * double(n * (n + 1)) / 2).epsilon(1e-12));
-    CHECK(vz.values[i] == doctest::Approx(-g * t).epsilon(1e-9));
+    CHECK(z.values[i] == doctest::Approx(z0 - g * dt * dt * double(n * (n + 1)) / 2).epsilon(1e-12).scale(0));
+    CHECK(vz.values[i] == doctest::Approx(-g * t).epsilon(1e-9).scale(0));
   }
   // The last sample is the ball's state after step 497.
   CHECK(z.steps.back() == 497);
@@ -219,7 +219,7 @@ TEST_CASE("history: a falling ball's height and speed at the multiples of every"
   REQUIRE(ke.steps.size() == 10);
   for (std::size_t i = 0; i < ke.steps.size(); ++i) {
     const double v = g * double(ke.steps[i]) * dt;
-    CHECK(ke.values[i] == doctest::Approx(0.5 * mass * v * v).epsilon(1e-9));
+    CHECK(ke.values[i] == doctest::Approx(0.5 * mass * v * v).epsilon(1e-9).scale(0));
   }
   CHECK(m.histories.get("balls").values == std::vector<double>(5, 1.0));
 
@@ -232,8 +232,8 @@ TEST_CASE("history: a falling ball's height and speed at the multiples of every"
   for (std::size_t i = 0; i < px.steps.size(); ++i) {
     CHECK(px.steps[i] == 20 * (i + 1));
     const double tt = px.times[i];
-    CHECK(px.values[i] == doctest::Approx(5 + 0.3 * tt).epsilon(1e-12));
-    CHECK(pd.values[i] == doctest::Approx(0.5 * tt).epsilon(1e-9));
+    CHECK(px.values[i] == doctest::Approx(5 + 0.3 * tt).epsilon(1e-12).scale(0));
+    CHECK(pd.values[i] == doctest::Approx(0.5 * tt).epsilon(1e-9).scale(0));
     CHECK(pv.values[i] == -0.4);
   }
 }
@@ -261,7 +261,7 @@ TEST_CASE("history: CSV output round-trips, with blank cells for unequal every")
     REQUIRE(row.size() == 5);
     CHECK(row[0] == std::to_string(steps[r]));
     const double t = number(row[1]);
-    CHECK(t == doctest::Approx(double(steps[r]) * 1e-3).epsilon(1e-12));
+    CHECK(t == doctest::Approx(double(steps[r]) * 1e-3).epsilon(1e-12).scale(0));
     for (int k = 0; k < 3; ++k) {
       const History& h = m.histories.get(names[k]);
       const bool due = steps[r] % h.every == 0;
@@ -280,7 +280,7 @@ TEST_CASE("history: CSV output round-trips, with blank cells for unequal every")
     }
   }
   CHECK(number(rows[3][4]) == 0.1 * 4 + 1.0 / 3);  // custom c at step 4
-  CHECK(number(rows[2][3]) == doctest::Approx(-9.81 * 3e-3).epsilon(1e-12));  // b at step 3
+  CHECK(number(rows[2][3]) == doctest::Approx(-9.81 * 3e-3).epsilon(1e-12).scale(0));  // b at step 3
 
   // A selection, in the order given: only the steps those histories were sampled at.
   const std::string path2 = dir.file("ba.csv");
@@ -404,7 +404,7 @@ TEST_CASE("history: a probe of a ball deleted before the save restores, then fai
   restore_checkpoint(b, path);
   const History& x2 = b.histories.get("x2");
   REQUIRE(x2.values.size() == 2);
-  CHECK(x2.values[1] == doctest::Approx(1 + 4e-4).epsilon(1e-12));
+  CHECK(x2.values[1] == doctest::Approx(1 + 4e-4).epsilon(1e-12).scale(0));
   b.cycle(1);  // step 5: x2 not due
   const std::string e = error_of([&] { b.cycle(1); });
   CHECK(contains(e, "history 'x2'"));

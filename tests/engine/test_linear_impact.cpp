@@ -56,9 +56,12 @@ TEST_CASE("linear impact: restitution and duration over the damping-ratio table"
                        {0.50, 0.163034, 1.154701}, {0.70, 0.045988, 1.400280}};
   for (const Row& row : table) {
     CAPTURE(row.zeta);
-    const Impact r = linear_impact(row.zeta, 200);
-    CHECK(r.en == doctest::Approx(row.en).epsilon(0.005));
-    CHECK(r.tc / r.tc_undamped == doctest::Approx(row.tc_ratio).epsilon(0.01));
+    // With dashpots the restitution converges only at first order in dt (the dashpot
+    // sees the half-step velocity and the contact ends on a step boundary): -3.3 % at
+    // zeta = 0.7 with tc/200, -0.3 % with tc/1600. See docs/verification.md.
+    const Impact r = linear_impact(row.zeta, 1600);
+    CHECK(r.en == doctest::Approx(row.en).epsilon(0.005).scale(0));
+    CHECK(r.tc / r.tc_undamped == doctest::Approx(row.tc_ratio).epsilon(0.01).scale(0));
   }
 }
 
@@ -102,7 +105,7 @@ TEST_CASE("linear impact: published cross-code displacement case") {
   m.assignment.set_default(ContactType::BallBall, "linear", {{"dp_nratio", 0.357857}});
   fixed_dt(m, 1e-5);
   m.cycle(5001);
-  CHECK(m.time() == doctest::Approx(0.05001).epsilon(1e-12));
+  CHECK(m.time() == doctest::Approx(0.05001).epsilon(1e-12).scale(0));
   const double disp = m.balls.disp[m.balls.slot(a)].x();
-  CHECK(disp == doctest::Approx(0.0666373).epsilon(1e-4));
+  CHECK(disp == doctest::Approx(0.0666373).epsilon(1e-4).scale(0));
 }

@@ -26,9 +26,9 @@ TEST_CASE("deformability: kn = pi r^2 E*/L, ks = kn/kratio") {
     const bool facet = g.common[i].type == ContactType::BallFacet;
     const double r = facet ? 1.0 : 0.5, L = facet ? 1.0 : 1.5;
     const double kn = kPi * r * r * 1e6 / L;
-    CHECK(g.get(i, field("kn"))[0] == doctest::Approx(kn).epsilon(1e-14));
-    CHECK(g.get(i, field("ks"))[0] == doctest::Approx(kn / 2).epsilon(1e-14));
-    CHECK(g.common[i].force.norm() == doctest::Approx(kn * 0.01).epsilon(1e-6));
+    CHECK(g.get(i, field("kn"))[0] == doctest::Approx(kn).epsilon(1e-14).scale(0));
+    CHECK(g.get(i, field("ks"))[0] == doctest::Approx(kn / 2).epsilon(1e-14).scale(0));
+    CHECK(g.common[i].force.norm() == doctest::Approx(kn * 0.01).epsilon(1e-6).scale(0));
   }
 }
 
@@ -43,7 +43,7 @@ TEST_CASE("incremental normal force starts from zero at creation") {
   m.update_forces();
   CHECK(m.balls.force[0].norm() == 0.0);  // an existing overlap of 0.1 makes no force
   m.cycle(10);  // then pressed 1e-4 further
-  CHECK(m.balls.force[m.balls.slot(b)].x() == doctest::Approx(1e4 * 1e-4).epsilon(1e-9));
+  CHECK(m.balls.force[m.balls.slot(b)].x() == doctest::Approx(1e4 * 1e-4).epsilon(1e-9).scale(0));
 }
 
 TEST_CASE("dashpot modes: the no-tension normal dashpot never pulls") {

@@ -22,7 +22,7 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   // The contact point is (almost) R from each centre: rotational stiffness k R^2.
   const double arm = R - 0.5e-5;
   const double expected = 0.8 * std::min(std::sqrt(mass / k), std::sqrt(I / (k * arm * arm)));
-  CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-12));
+  CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-12).scale(0));
 }
 
 TEST_CASE("automatic time step: kinematic limit for a fast free ball") {
@@ -30,7 +30,7 @@ TEST_CASE("automatic time step: kinematic limit for a fast free ball") {
   m.skin = 1e-3;
   m.add_ball(ball_at(Vec3::Zero(), 0.01, 2000, Vec3(10, 0, 0)));
   m.cycle(1);
-  CHECK(m.dt() == doctest::Approx(0.05 * 1e-3 / 10).epsilon(1e-12));
+  CHECK(m.dt() == doctest::Approx(0.05 * 1e-3 / 10).epsilon(1e-12).scale(0));
 }
 
 TEST_CASE("measured time step is frozen after the measuring steps") {
@@ -69,9 +69,9 @@ TEST_CASE("fixed components do not move; applied loads accelerate as F/m") {
   m.cycle(1000);
   const std::uint32_t sa = m.balls.slot(a), sb = m.balls.slot(b);
   CHECK(m.balls.pos[sa].z() == 0.0);
-  CHECK(m.balls.vel[sa].x() == doctest::Approx(2e-3 / m.balls.mass[sa] * m.time()).epsilon(1e-12));
-  CHECK(m.balls.spin[sb].z() == doctest::Approx(1e-6 / m.balls.inertia[sb] * m.time()).epsilon(1e-12));
-  CHECK(m.balls.vel[sb].z() == doctest::Approx(-9.81 * m.time()).epsilon(1e-12));
+  CHECK(m.balls.vel[sa].x() == doctest::Approx(2e-3 / m.balls.mass[sa] * m.time()).epsilon(1e-12).scale(0));
+  CHECK(m.balls.spin[sb].z() == doctest::Approx(1e-6 / m.balls.inertia[sb] * m.time()).epsilon(1e-12).scale(0));
+  CHECK(m.balls.vel[sb].z() == doctest::Approx(-9.81 * m.time()).epsilon(1e-12).scale(0));
 }
 
 TEST_CASE("local damping reduces a steady force by the factor (1 - alpha)") {
@@ -83,5 +83,5 @@ TEST_CASE("local damping reduces a steady force by the factor (1 - alpha)") {
   fixed_dt(m, 1e-3);
   m.cycle(101);
   // The first step starts at rest (no damping); then every step adds g (1 - alpha) dt.
-  CHECK(m.balls.vel[0].z() == doctest::Approx(-10 * 1e-3 * (1 + 100 * 0.3)).epsilon(1e-12));
+  CHECK(m.balls.vel[0].z() == doctest::Approx(-10 * 1e-3 * (1 + 100 * 0.3)).epsilon(1e-12).scale(0));
 }

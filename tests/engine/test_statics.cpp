@@ -18,9 +18,9 @@ TEST_CASE("free fall matches g t^2 / 2 and g t") {
   m.cycle(10000);
   const double t = m.time();
   const std::uint32_t s = m.balls.slot(id);
-  CHECK(t == doctest::Approx(1.0).epsilon(1e-12));
-  CHECK(m.balls.pos[s].z() == doctest::Approx(-0.5 * 9.81 * t * t).epsilon(1e-3));
-  CHECK(m.balls.vel[s].z() == doctest::Approx(-9.81 * t).epsilon(1e-3));
+  CHECK(t == doctest::Approx(1.0).epsilon(1e-12).scale(0));
+  CHECK(m.balls.pos[s].z() == doctest::Approx(-0.5 * 9.81 * t * t).epsilon(1e-3).scale(0));
+  CHECK(m.balls.vel[s].z() == doctest::Approx(-9.81 * t).epsilon(1e-3).scale(0));
   CHECK(m.balls.pos[s].x() == 0.0);
 }
 
@@ -50,7 +50,7 @@ TEST_CASE("floor force equals the weight of balls settled in a facet box") {
   const SolveResult r = m.solve(lim);
   REQUIRE(r.converged);
   MESSAGE("settled in " << r.steps << " steps, mean ratio " << r.mean_ratio);
-  CHECK(-m.wall("box.zmin").force.z() == doctest::Approx(weight).epsilon(1e-4));
+  CHECK(-m.wall("box.zmin").force.z() == doctest::Approx(weight).epsilon(1e-4).scale(0));
   CHECK(m.wall("box.zmax").force.norm() == 0.0);
 }
 
@@ -95,7 +95,7 @@ TEST_CASE("simple cubic lattice: E = kn/(2R), nu = 0") {
   const double stress = m.wall(top).force.z() / (h * h);  // compressive, positive
   const double E = stress / -eps_z;
   MESSAGE("E " << E << "  expected " << kn / (2 * R) << "  nu " << -eps_x / eps_z);
-  CHECK(m.wall(bottom).force.z() == doctest::Approx(-m.wall(top).force.z()).epsilon(1e-6));
-  CHECK(E == doctest::Approx(kn / (2 * R)).epsilon(0.005));
+  CHECK(m.wall(bottom).force.z() == doctest::Approx(-m.wall(top).force.z()).epsilon(1e-6).scale(0));
+  CHECK(E == doctest::Approx(kn / (2 * R)).epsilon(0.005).scale(0));
   CHECK(std::abs(eps_x / eps_z) < 1e-3);
 }

@@ -109,9 +109,9 @@ TEST_CASE("box: six walls, exact area, inward normals") {
     total += w.area();
   }
   const double exact = 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x());
-  CHECK(total == doctest::Approx(exact).epsilon(1e-14));
-  CHECK(walls[0].area() == doctest::Approx(e.y() * e.z()).epsilon(1e-14));
-  CHECK(walls[4].area() == doctest::Approx(e.x() * e.y()).epsilon(1e-14));
+  CHECK(total == doctest::Approx(exact).epsilon(1e-14).scale(0));
+  CHECK(walls[0].area() == doctest::Approx(e.y() * e.z()).epsilon(1e-14).scale(0));
+  CHECK(walls[4].area() == doctest::Approx(e.x() * e.y()).epsilon(1e-14).scale(0));
 }
 
 TEST_CASE("box: one_wall is a closed mesh of 12 facets on 8 shared vertices") {
@@ -122,7 +122,7 @@ TEST_CASE("box: one_wall is a closed mesh of 12 facets on 8 shared vertices") {
   CHECK(w.name == "crate");
   CHECK(w.facet_count() == 12);
   CHECK(w.vertices.size() == 8);
-  CHECK(w.area() == doctest::Approx(2 * (2 + 6 + 3)).epsilon(1e-14));
+  CHECK(w.area() == doctest::Approx(2 * (2 + 6 + 3)).epsilon(1e-14).scale(0));
   check_closed(w);
   check_vertex_facets(w);
   CHECK(w.vertex_facet.size() == 36);
@@ -152,17 +152,17 @@ TEST_CASE("plane: area size^2 and the given normal") {
   const Wall w = make_plane("slope", origin, Vec3(2, 4, 6), size);  // normalised inside
   CHECK(w.facet_count() == 2);
   CHECK(w.vertices.size() == 4);
-  CHECK(w.area() == doctest::Approx(size * size).epsilon(1e-14));
+  CHECK(w.area() == doctest::Approx(size * size).epsilon(1e-14).scale(0));
   for (const auto& nf : w.normal) CHECK((nf - n).norm() < 1e-14);
   for (const auto& v : w.vertices) {
     CHECK(std::abs(n.dot(v - origin)) < 1e-14);
-    CHECK((v - origin).norm() == doctest::Approx(size / std::sqrt(2.0)).epsilon(1e-14));
+    CHECK((v - origin).norm() == doctest::Approx(size / std::sqrt(2.0)).epsilon(1e-14).scale(0));
   }
   CHECK((w.centroid() - origin).norm() < 1e-14);
   // Axis-aligned normals too (the tangent basis picks a different helper axis).
   for (const Vec3& a : std::vector<Vec3>{Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitZ()}) {
     const Wall p = make_plane("p", Vec3::Zero(), a, 2);
-    CHECK(p.area() == doctest::Approx(4).epsilon(1e-14));
+    CHECK(p.area() == doctest::Approx(4).epsilon(1e-14).scale(0));
     for (const auto& nf : p.normal) CHECK((nf - a).norm() < 1e-15);
   }
   CHECK(contains(error_of([] { make_plane("flat", Vec3::Zero(), Vec3::Zero(), 1); }), "normal"));
@@ -193,12 +193,12 @@ TEST_CASE("cylinder: lateral area of the inscribed prism, normals and caps") {
     const Wall w = make_cylinder("vessel", s);
     CHECK(w.facet_count() == 2 * n);
     CHECK(w.vertices.size() == 2 * n);
-    CHECK(w.area() == doctest::Approx(lateral).epsilon(1e-13));
+    CHECK(w.area() == doctest::Approx(lateral).epsilon(1e-13).scale(0));
     for (std::size_t f = 0; f < w.facet_count(); ++f) {
       CHECK(std::abs(w.normal[f].dot(axis)) < 1e-14);
       CHECK(w.normal[f].dot(radial(facet_centroid(w, f))) < 0);  // towards the axis
     }
-    for (const auto& v : w.vertices) CHECK(radial(v).norm() == doctest::Approx(r).epsilon(1e-14));
+    for (const auto& v : w.vertices) CHECK(radial(v).norm() == doctest::Approx(r).epsilon(1e-14).scale(0));
     // Open ends: exactly 2n boundary edges (the rims), all the rest shared.
     int boundary = 0;
     for (const auto& e : w.edge_neighbor)
@@ -212,7 +212,7 @@ TEST_CASE("cylinder: lateral area of the inscribed prism, normals and caps") {
     const Wall w = make_cylinder("vessel", s);
     CHECK(w.facet_count() == 4 * n);
     CHECK(w.vertices.size() == 2 * n + 2);
-    CHECK(w.area() == doctest::Approx(lateral + 2 * cap).epsilon(1e-13));
+    CHECK(w.area() == doctest::Approx(lateral + 2 * cap).epsilon(1e-13).scale(0));
     const Vec3 mid = base + 0.5 * h * axis;
     for (std::size_t f = 2 * n; f < 4 * n; ++f) {
       const double along = (facet_centroid(w, f) - base).dot(axis);
@@ -229,7 +229,7 @@ TEST_CASE("cylinder: lateral area of the inscribed prism, normals and caps") {
     const Wall w = make_cylinder("post", s);
     CHECK(w.facet_count() == 3 * n);
     CHECK(w.vertices.size() == 2 * n + 1);
-    CHECK(w.area() == doctest::Approx(lateral + cap).epsilon(1e-13));
+    CHECK(w.area() == doctest::Approx(lateral + cap).epsilon(1e-13).scale(0));
     for (std::size_t f = 0; f < 2 * n; ++f)
       CHECK(w.normal[f].dot(radial(facet_centroid(w, f))) > 0);  // away from the axis
     for (std::size_t f = 2 * n; f < 3 * n; ++f) CHECK((w.normal[f] + axis).norm() < 1e-14);
@@ -241,7 +241,7 @@ TEST_CASE("cylinder: lateral area of the inscribed prism, normals and caps") {
     s.cap_top = s.cap_bottom = true;
     s.inner_facing = false;
     const Wall w = make_cylinder("prism", s);
-    CHECK(w.area() == doctest::Approx(3 * std::sqrt(3.0) + 2 * 0.75 * std::sqrt(3.0)).epsilon(1e-14));
+    CHECK(w.area() == doctest::Approx(3 * std::sqrt(3.0) + 2 * 0.75 * std::sqrt(3.0)).epsilon(1e-14).scale(0));
     check_closed(w);
   }
 
@@ -268,7 +268,7 @@ TEST_CASE("disk: area of the inscribed polygon and the given normal") {
   const Wall w = make_disk("lid", c, Vec3(0, -3, 4), r, n);
   CHECK(w.facet_count() == n);
   CHECK(w.vertices.size() == n + 1);
-  CHECK(w.area() == doctest::Approx(0.5 * n * r * r * std::sin(2 * kPi / n)).epsilon(1e-14));
+  CHECK(w.area() == doctest::Approx(0.5 * n * r * r * std::sin(2 * kPi / n)).epsilon(1e-14).scale(0));
   for (const auto& nf : w.normal) CHECK((nf - nrm).norm() < 1e-14);
   check_vertex_facets(w);
   // The centre is in every facet; the spokes are shared, the rim is the boundary.
@@ -285,7 +285,7 @@ TEST_CASE("polygon: a non-convex L is ear-clipped exactly") {
     const Wall w = make_polygon("L", L);
     CHECK(w.facet_count() == 4);
     CHECK(w.vertices.size() == 6);
-    CHECK(w.area() == doctest::Approx(3).epsilon(1e-15));
+    CHECK(w.area() == doctest::Approx(3).epsilon(1e-15).scale(0));
     for (const auto& nf : w.normal) CHECK((nf - Vec3::UnitZ()).norm() < 1e-15);
     // Every facet lies inside the L: its centroid is not in the missing square.
     for (std::size_t f = 0; f < w.facet_count(); ++f) {
@@ -298,7 +298,7 @@ TEST_CASE("polygon: a non-convex L is ear-clipped exactly") {
   SUBCASE("clockwise order flips the normal") {
     std::vector<Vec3> cw(L.rbegin(), L.rend());
     const Wall w = make_polygon("L", cw);
-    CHECK(w.area() == doctest::Approx(3).epsilon(1e-15));
+    CHECK(w.area() == doctest::Approx(3).epsilon(1e-15).scale(0));
     for (const auto& nf : w.normal) CHECK((nf + Vec3::UnitZ()).norm() < 1e-15);
   }
 
@@ -309,7 +309,7 @@ TEST_CASE("polygon: a non-convex L is ear-clipped exactly") {
     for (const auto& p : L) t.push_back(R * p + shift);
     const Wall w = make_polygon("tilted", t);
     CHECK(w.facet_count() == 4);
-    CHECK(w.area() == doctest::Approx(3).epsilon(1e-14));
+    CHECK(w.area() == doctest::Approx(3).epsilon(1e-14).scale(0));
     const Vec3 expected = R * Vec3::UnitZ();
     for (const auto& nf : w.normal) CHECK((nf - expected).norm() < 1e-14);
   }
@@ -321,7 +321,7 @@ TEST_CASE("polygon: a non-convex L is ear-clipped exactly") {
                               {1, 3, 0}, {0, 3, 0}};
     const Wall w = make_polygon("comb", comb);
     CHECK(w.facet_count() == comb.size() - 2);
-    CHECK(w.area() == doctest::Approx(11).epsilon(1e-15));
+    CHECK(w.area() == doctest::Approx(11).epsilon(1e-15).scale(0));
     for (const auto& nf : w.normal) CHECK((nf - Vec3::UnitZ()).norm() < 1e-15);
   }
 
@@ -394,7 +394,7 @@ TEST_CASE("STL: ASCII and binary round trips keep welded vertices and facets") {
     CHECK(r.name == "can2");
     check_same_facets(w, r, 0);
     check_closed(r);
-    CHECK(r.area() == doctest::Approx(w.area()).epsilon(1e-14));
+    CHECK(r.area() == doctest::Approx(w.area()).epsilon(1e-14).scale(0));
   }
 
   SUBCASE("binary, a box with float-exact corners, is exact") {
@@ -448,7 +448,7 @@ TEST_CASE("STL: welding merges raw triangles and drops degenerate ones") {
   const Wall w = load_stl("square", f.path);
   CHECK(w.facet_count() == 2);
   CHECK(w.vertices.size() == 4);  // the collinear triangle's midpoint is dropped too
-  CHECK(w.area() == doctest::Approx(1).epsilon(1e-12));
+  CHECK(w.area() == doctest::Approx(1).epsilon(1e-12).scale(0));
   CHECK(w.edge_neighbor[0][2] == 1);  // the diagonal is shared
   for (const auto& n : w.normal) CHECK((n - Vec3::UnitZ()).norm() < 1e-12);
 

@@ -44,14 +44,17 @@ local function lua_blocks(path)
   return blocks
 end
 
--- The output directory of the examples.
+-- The output directory of the examples: $TALUS_TEST_OUT/docs, else a fresh temporary
+-- directory (removed again by the last case). Emptied first: it is ours alone.
 local base = os.getenv("TALUS_TEST_OUT")
-if base and base ~= "" then
-  base = base .. "/docs"
-else
+local temporary = not (base and base ~= "")
+if temporary then
   base = os.tmpname()
   os.remove(base)
+else
+  base = base .. "/docs"
 end
+os.execute("rm -rf " .. shell_quote(base))
 assert(os.execute("mkdir -p " .. shell_quote(base)))
 
 local count = 0
@@ -86,4 +89,5 @@ end
 
 test.case("docs have lua examples", function()
   test.is_true(count > 0, "found no ```lua blocks in docs/*.md and README.md")
+  if temporary then os.execute("rm -rf " .. shell_quote(base)) end
 end)

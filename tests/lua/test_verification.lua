@@ -22,9 +22,10 @@ local function ball_mass(R, rho) return rho * 4 / 3 * pi * R ^ 3 end
 ---------------------------------------------------------------- linear normal impact
 
 -- Two equal balls approach head-on at 1 m/s each (kn = 1e5, R = 1 cm, rho = 2000) with
--- 200 steps per undamped contact duration.
+-- 1600 steps per undamped contact duration: with dashpots the restitution converges
+-- only at first order in dt (-3.3 % at zeta = 0.7 with tc/200; docs/verification.md).
 local function linear_impact(zeta)
-  local R, rho, kn, per_tc = 0.01, 2000, 1e5, 200
+  local R, rho, kn, per_tc = 0.01, 2000, 1e5, 1600
   local mstar = ball_mass(R, rho) / 2
   local tc0 = pi * math.sqrt(mstar / kn)
   local m = talus.model{timestep = tc0 / per_tc}
@@ -48,19 +49,27 @@ local function linear_impact(zeta)
 end
 
 test.case("linear impact: restitution and contact duration over the damping-ratio table", function()
+  -- verification.md: en within 0.5 %, tc within 1 % (met here at dt = tc/1600).
   local rows = {
     {0, 1.000000, 1.000000}, {0.05, 0.854468, 1.001252}, {0.10, 0.729248, 1.005038},
     {0.30, 0.372326, 1.048285}, {0.50, 0.163034, 1.154701}, {0.70, 0.045988, 1.400280},
   }
+  local bad = {}
   for _, row in ipairs(rows) do
     local zeta, en, tc = row[1], row[2], row[3]
     -- The table itself is the closed form: en = exp(-pi z / sqrt(1 - z^2)).
     test.near(math.exp(-pi * zeta / math.sqrt(1 - zeta * zeta)), en, 1e-5, "closed form en")
+    test.near(1 / math.sqrt(1 - zeta * zeta), tc, 1e-5, "closed form tc")
     local r = linear_impact(zeta)
-    test.near(r.en, en, 0.005, "en at zeta " .. zeta)
-    test.near(r.tc_ratio, tc, 0.01, "tc at zeta " .. zeta)
+    if math.abs(r.en / en - 1) > 0.005 then
+      bad[#bad + 1] = string.format("zeta %.2f: en %.6f, expected %.6f (%+.2f %%)", zeta, r.en, en, 100 * (r.en / en - 1))
+    end
+    if math.abs(r.tc_ratio / tc - 1) > 0.01 then
+      bad[#bad + 1] = string.format("zeta %.2f: tc ratio %.6f, expected %.6f", zeta, r.tc_ratio, tc)
+    end
     if zeta == 0 then test.near(r.ke_ratio, 1, 1e-4, "kinetic energy kept without damping") end
   end
+  test.is_true(#bad == 0, "outside the tolerances: " .. table.concat(bad, "; "))
 end)
 
 test.case("linear impact: published cross-code displacement 0.0666373 m", function()
@@ -162,6 +171,33 @@ test.case("a ball resting on a floor: contact force equals its weight", function
   local c = m:contacts()[1]
   test.near(c.normal_force, w, 1e-6, "normal force of the contact")
   test.near(-c.gap, w / kn, 1e-6, "overlap = m g / kn")
+end)
+
+test.case("balls settled in a closed box of facets: the floor carries their weight", function()
+  local g = 9.81
+  local m = talus.model{seed = 7, gravity = {0, 0, -g}}
+  local L = 0.01
+  local box = m:wall_box{name = "box", lo = {0, 0, 0}, hi = {L, L, 2 * L}}
+  m:contact_model{model = "linear", type = "ball-ball", kn = 1e4, ks = 1e4, fric = 0.3}
+  m:contact_model{model = "linear", type = "ball-facet", kn = 2e4, ks = 2e4}  -- frictionless walls
+  local weight = 0
+  for i = 0, 2 do
+    for j = 0, 2 do
+      for k = 0, 3 do
+        local b = m:ball{pos = {(i + 0.5) * L / 3, (j + 0.5) * L / 3, (k + 0.5) * L / 3},
+                         radius = 1.2e-3 + 0.3e-3 * m:random(), damp = 0.7}
+        weight = weight + b.mass * g
+      end
+    end
+  end
+  local r = m:solve{ratio = 1e-7, max_ratio = 1e-5, steps = 200000}
+  test.is_true(r.converged, "settled")
+  test.is_true(m.coordination > 1, "a packing, not isolated balls: coordination " .. m.coordination)
+  test.near(-box.zmin.force.z, weight, 1e-4, "floor force = sum of m g")
+  test.equal(box.zmax.force:norm(), 0, "the lid is not touched")
+  for _, side in ipairs{"xmin", "xmax", "ymin", "ymax"} do
+    test.is_true(math.abs(box[side].force.z) <= 1e-9 * weight, side .. " carries no weight")
+  end
 end)
 
 test.case("simple cubic lattice: E = kn/(2R) and nu = 0", function()
@@ -332,26 +368,26 @@ end)
 
 ---------------------------------------------------------------- determinism
 
--- A box of 72 balls with a moving side wall, storage reordered often.
+-- 96 slightly overlapping balls in a box with a moving side wall, storage reordered often.
 local function settle(threads)
   local m = talus.model{seed = 3, gravity = {0, 0, -9.81}}
   m.threads = threads
   m.reorder_every = 2
   local L = 0.01
-  local box = m:wall_box{name = "box", lo = {0, 0, 0}, hi = {L, L, 3 * L}}
+  local box = m:wall_box{name = "box", lo = {0, 0, 0}, hi = {L, L, 2 * L}}
   m:contact_model{model = "linear", type = "ball-ball", kn = 1e4, ks = 1e4, fric = 0.5, dp_nratio = 0.1}
   m:contact_model{model = "rrlinear", type = "ball-facet", kn = 2e4, ks = 2e4, fric = 0.3, rr_fric = 0.1}
-  for i = 0, 2 do
-    for j = 0, 2 do
-      for k = 0, 7 do
-        m:ball{pos = {(i + 0.5) * L / 3, (j + 0.5) * L / 3, (k + 0.5) * L / 3},
-               radius = 0.8e-3 + 0.6e-3 * m:random(), damp = 0.1,
-               vel = {0.1 * (m:random() - 0.5), 0.1 * (m:random() - 0.5), 0}}
+  for i = 0, 3 do
+    for j = 0, 3 do
+      for k = 0, 5 do
+        m:ball{pos = {(i + 0.5) * L / 4, (j + 0.5) * L / 4, (k + 0.5) * L / 4},
+               radius = 1.2e-3 + 0.15e-3 * m:random(), damp = 0.1,
+               vel = {0.2 * (m:random() - 0.5), 0.2 * (m:random() - 0.5), 0.2 * (m:random() - 0.5)}}
       end
     end
   end
   box.xmax.velocity = {-0.01, 0, 0}
-  m:cycle(1500)
+  m:cycle(400)
   local out = {time = m.time, ids = m:ids(), contacts = m.contact_count, walls = {}}
   for _, q in ipairs{"pos", "vel", "spin", "force", "moment"} do out[q] = m:get(q) end
   for _, w in ipairs(m:walls()) do out.walls[#out.walls + 1] = w.force end
