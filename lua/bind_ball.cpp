@@ -461,7 +461,9 @@ int m_get(lua_State* L) {
     push_ids(L, *lm.model, slots);
     return 1;
   }
-  if (const auto* col = B.find_attribute(q)) {
+  // a user attribute, as "attr.name" (the spelling m:set takes) or plain "name"
+  const std::string an = q.rfind("attr.", 0) == 0 ? q.substr(5) : q;
+  if (const auto* col = B.find_attribute(an)) {
     lua_createtable(L, int(slots.size()), 0);
     for (std::size_t k = 0; k < slots.size(); ++k) {
       lua_pushnumber(L, (*col)[slots[k]]);
@@ -614,7 +616,7 @@ const std::vector<Method> kModelBallMethods = {
     {"count", guarded<m_count>, "m:count([range]) -> n", "Number of balls (in a range)."},
     {"get", guarded<m_get>, "m:get(quantity [, range]) -> flat array",
      "Bulk query: pos, vel, spin, force, moment, applied_force, applied_moment, disp (3 numbers per "
-     "ball), radius, density, mass, inertia, damp, id or an attribute name (1 per ball), ordered as m:ids."},
+     "ball), radius, density, mass, inertia, damp, id or attr.<name> (1 per ball), ordered as m:ids."},
     {"set", guarded<m_set>, "m:set(quantity, value or flat array [, range]) -> n",
      "Bulk assignment of pos, vel, spin, applied_force, applied_moment, radius, density, damp or "
      "attr.<name>; one value for all or one per ball."},
