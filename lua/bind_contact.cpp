@@ -2,6 +2,7 @@
 // rules, with property tables checked against each model's declarations), contact
 // handles whose fields come from those declarations, and model-wide contact queries.
 #include <algorithm>
+#include <cmath>
 
 #include "bindings.hpp"
 #include "core/suggest.hpp"
@@ -303,6 +304,144 @@ int m_contacts(lua_State* L) {
   return 1;
 }
 
+// The option table of m:bond / m:unbond: gap = {lo, hi}, range, type.
+BondSelection read_selection(lua_State* L, const char* fn, double default_hi, int& range_top) {
+  BondSelection sel;
+  sel.gap_hi = default_hi;
+  if (lua_isnoneornil(L, 2)) return sel;
+  check_keys(L, 2, fn, {"gap", "range", "type"});
+  if (get_field(L, 2, "gap")) {
+    const int gi = lua_gettop(L);
+    if (lua_type(L, gi) != LUA_TTABLE || lua_rawlen(L, gi) != 2) type_error(L, "gap", "an interval {lo, hi}", gi);
+    lua_rawgeti(L, gi, 1);
+    sel.gap_lo = check_number(L, -1, "gap[1]");
+    lua_rawgeti(L, gi, 2);
+    sel.gap_hi = check_number(L, -1, "gap[2]");
+    lua_pop(L, 3);
+    if (std::isnan(sel.gap_lo) || std::isnan(sel.gap_hi) || sel.gap_lo > sel.gap_hi)
+      raise(L, std::string(fn) + ": gap must be an interval {lo, hi} with lo <= hi");
+  }
+  sel.type = parse_type(L, opt_string(L, 2, "type", "any"), fn, true);
+  range_top = lua_gettop(L);
+  return sel;
+}
+
+// m:bond{[gap = {-inf, 0}, range, type]} -> n
+int m_bond(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  int top = 0;
+  BondSelection sel = read_selection(L, "model:bond", 0, top);
+  std::shared_ptr<const Range> r;
+  if (!lua_isnoneornil(L, 2) && get_field(L, 2, "range")) r = opt_range(L, -1, 1);
+  sel.range = r.get();
+  lua_pushinteger(L, lua_Integer(lm.model->bond(sel)));
+  return 1;
+}
+
+// m:unbond{[gap = {lo, hi}, range, type]} -> n (every bond when no gap is given)
+int m_unbond(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  int top = 0;
+  BondSelection sel = read_selection(L, "model:unbond", kInf, top);
+  std::shared_ptr<const Range> r;
+  if (!lua_isnoneornil(L, 2) && get_field(L, 2, "range")) r = opt_range(L, -1, 1);
+  sel.range = r.get();
+  lua_pushinteger(L, lua_Integer(lm.model->unbond(sel)));
+  return 1;
+}
+
+// m:scatter{model = name, property = p, uniform = fraction | sd = s [, range]} -> n
+int m_scatter(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const char* fn = "model:scatter";
+  check_keys(L, 2, fn, {"model", "property", "uniform", "sd", "range"});
+  const std::string model = req_string(L, 2, "model", fn), prop = req_string(L, 2, "property", fn);
+  Scatter d;
+  const bool u = get_field(L, 2, "uniform");
+  if (u) lua_pop(L, 1);
+  const bool g = get_field(L, 2, "sd");
+  if (g) lua_pop(L, 1);
+  if (u == g) raise(L, std::string(fn) + ": give exactly one of 'uniform' (a fraction) or 'sd' (a standard deviation)");
+  d.kind = u ? Scatter::Uniform : Scatter::Gaussian;
+  d.width = req_finite(L, 2, u ? "uniform" : "sd", fn);
+  std::shared_ptr<const Range> r;
+  if (get_field(L, 2, "range")) r = opt_range(L, -1, 1);
+  lua_pushinteger(L, lua_Integer(lm.model->scatter(model, prop, d, r.get())));
+  return 1;
+}
+
+void push_crack(lua_State* L, const Crack& c, std::size_t index) {
+  lua_createtable(L, 0, 12);
+  lua_pushinteger(L, lua_Integer(index) + 1);
+  lua_setfield(L, -2, "index");
+  lua_pushnumber(L, c.time);
+  lua_setfield(L, -2, "time");
+  lua_pushinteger(L, lua_Integer(c.step));
+  lua_setfield(L, -2, "step");
+  push_vec3(L, c.pos);
+  lua_setfield(L, -2, "pos");
+  push_vec3(L, c.normal);
+  lua_setfield(L, -2, "normal");
+  lua_pushnumber(L, c.size);
+  lua_setfield(L, -2, "size");
+  lua_pushstring(L, c.mode == Crack::Tension ? "tension" : "shear");
+  lua_setfield(L, -2, "mode");
+  lua_pushstring(L, type_label(c.type));
+  lua_setfield(L, -2, "type");
+  lua_pushinteger(L, lua_Integer(c.ball1));
+  lua_setfield(L, -2, "ball1");
+  if (c.type == ContactType::BallBall) {
+    lua_pushinteger(L, lua_Integer(c.piece2));
+    lua_setfield(L, -2, "ball2");
+  } else {
+    lua_pushinteger(L, lua_Integer(key_wall(c.piece2)));
+    lua_setfield(L, -2, "wall");
+    lua_pushinteger(L, lua_Integer(key_facet(c.piece2)) + 1);
+    lua_setfield(L, -2, "facet");
+  }
+  if (c.element >= 0) {
+    lua_pushinteger(L, c.element + 1);
+    lua_setfield(L, -2, "element");
+  }
+  const auto name = contact_models()[c.model].name;
+  lua_pushlstring(L, name.data(), name.size());
+  lua_setfield(L, -2, "model");
+  lua_pushnumber(L, c.energy);
+  lua_setfield(L, -2, "energy");
+}
+
+// m:cracks{[mode = "tension" | "shear", range (geometric, by crack position), from = t0, to = t1]}
+int m_cracks(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const char* fn = "model:cracks";
+  int mode = 0;
+  double t0 = -kInf, t1 = kInf;
+  std::shared_ptr<const Range> r;
+  if (!lua_isnoneornil(L, 2)) {
+    check_keys(L, 2, fn, {"mode", "range", "from", "to"});
+    const std::string ms = opt_string(L, 2, "mode", "");
+    if (ms == "tension") mode = Crack::Tension;
+    else if (ms == "shear") mode = Crack::Shear;
+    else if (!ms.empty()) raise(L, std::string(fn) + ": mode must be \"tension\" or \"shear\", got \"" + ms + "\"");
+    t0 = opt_number(L, 2, "from", t0);
+    t1 = opt_number(L, 2, "to", t1);
+    if (get_field(L, 2, "range")) {
+      r = opt_range(L, -1, 1);
+      if (r && !r->geometric()) raise(L, std::string(fn) + ": the range must be geometric (cracks have no groups)");
+    }
+  }
+  const auto& cs = lm.model->cracks;
+  lua_newtable(L);
+  lua_Integer n = 0;
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    const Crack& c = cs[i];
+    if ((mode && c.mode != mode) || c.time < t0 || c.time > t1 || (r && !r->contains(c.pos))) continue;
+    push_crack(L, c, i);
+    lua_rawseti(L, -2, ++n);
+  }
+  return 1;
+}
+
 int t_contact_models(lua_State* L) {
   lua_newtable(L);
   lua_Integer n = 0;
@@ -331,6 +470,18 @@ const std::vector<Method> kModelContactMethods = {
     {"contact_apply", guarded<m_contact_apply>, "m:contact_apply() -> n",
      "Re-creates the existing contacts with the model and properties their rules now give (fresh state)."},
     {"contacts", guarded<m_contacts>, "m:contacts{[type = ..., model = ...]} -> {contact, ...}", "Contacts, filtered."},
+    {"bond", guarded<m_bond>, "m:bond{[gap = {-inf, 0}, range, type]} -> n",
+     "Installs bonds at the contacts of bonded models (linearpbond) whose gap lies in the interval (and whose "
+     "balls are in the range); the bond starts unloaded and the linear part switches to incremental mode at zero force. "
+     "Contacts exist from their rule's creation gap, so give the rule a gap to bond near neighbours."},
+    {"unbond", guarded<m_unbond>, "m:unbond{[gap = {lo, hi}, range, type]} -> n", "Removes bonds (all when no gap is given)."},
+    {"scatter", guarded<m_scatter>, "m:scatter{model = name, property = p, uniform = fraction | sd = s [, range]} -> n",
+     "Strength (or stiffness) scatter: redraws a property of each contact of the model around its current value, uniform "
+     "within +- fraction or Gaussian with standard deviation s (redrawn while negative), from the model's seeded generator "
+     "in a fixed contact order."},
+    {"cracks", guarded<m_cracks>, "m:cracks{[mode = \"tension\" | \"shear\", range, from = t0, to = t1]} -> {crack, ...}",
+     "Crack records (one per bond failure): index, time, step, pos, normal, size, mode, type, ball1, ball2 or wall and facet, "
+     "element (flat joints), model, energy."},
 };
 
 const std::vector<Method>& contact_module_functions() {

@@ -162,20 +162,23 @@ const std::vector<MP> kModelProps = {
      [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).kinetic_energy()); }, nullptr},
     {"strain_energy", "J", "Strain energy stored in the contacts.",
      [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).strain_energy()); }, nullptr},
-    {"energy", "J", "Table: kinetic, strain, body_work, boundary_work, local_damping, slip, dashpot.",
+    {"energy", "J", "Table: kinetic, strain, body_work, boundary_work, local_damping, slip, dashpot, bond_break.",
      [](lua_State* L, ModelBox& b) {
        const Energy& e = mb(b).energy();
        lua_createtable(L, 0, 7);
        const std::pair<const char*, double> kv[] = {
            {"kinetic", mb(b).kinetic_energy()}, {"strain", mb(b).strain_energy()},
            {"body_work", e.body_work}, {"boundary_work", e.boundary_work},
-           {"local_damping", e.local_damping}, {"slip", e.slip}, {"dashpot", e.dashpot}};
+           {"local_damping", e.local_damping}, {"slip", e.slip}, {"dashpot", e.dashpot},
+           {"bond_break", e.bond_break}};
        for (const auto& [k, v] : kv) {
          lua_pushnumber(L, v);
          lua_setfield(L, -2, k);
        }
      },
      nullptr},
+    {"crack_count", "-", "Number of crack records (bond failures) so far.",
+     [](lua_State* L, ModelBox& b) { lua_pushinteger(L, lua_Integer(mb(b).cracks.size())); }, nullptr},
     {"mean_ratio", "-", "Mean unbalanced-force ratio (sum |F unbalanced| / sum |loads|).",
      [](lua_State* L, ModelBox& b) { lua_pushnumber(L, mb(b).unbalanced_ratios().first); }, nullptr},
     {"max_ratio", "-", "Largest unbalanced-force ratio of any ball.",
@@ -333,7 +336,7 @@ int m_remove_callback(lua_State* L) {
   return 0;
 }
 
-const char* kEventNames[3] = {"contact_created", "contact_deleted", "slip_changed"};
+const char* kEventNames[4] = {"contact_created", "contact_deleted", "slip_changed", "bond_break"};
 
 void deliver(LuaModel& lm, const std::vector<ContactEvent>& evs) {
   lua_State* S = lm.L;
@@ -362,6 +365,21 @@ void deliver(LuaModel& lm, const std::vector<ContactEvent>& evs) {
     lua_setfield(S, -2, "model");
     lua_pushinteger(S, lua_Integer(lm.model->step()));
     lua_setfield(S, -2, "step");
+    if (e.kind == ContactEvent::BondBroken) {
+      const Crack& c = lm.model->cracks[e.crack];
+      lua_pushstring(S, c.mode == Crack::Tension ? "tension" : "shear");
+      lua_setfield(S, -2, "mode");
+      push_vec3(S, c.pos);
+      lua_setfield(S, -2, "pos");
+      lua_pushnumber(S, c.size);
+      lua_setfield(S, -2, "size");
+      lua_pushinteger(S, lua_Integer(e.crack) + 1);
+      lua_setfield(S, -2, "crack");
+      if (c.element >= 0) {
+        lua_pushinteger(S, c.element + 1);
+        lua_setfield(S, -2, "element");
+      }
+    }
     call_protected(S, 1, 0, kEventNames[e.kind]);
   }
 }
@@ -373,7 +391,7 @@ int m_on(lua_State* L) {
   const std::string ev = check_string(L, 2, "model:on: event");
   int k = -1;
   std::vector<std::string> names;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 4; ++i) {
     if (ev == kEventNames[i]) k = i;
     names.emplace_back(kEventNames[i]);
   }
@@ -385,7 +403,8 @@ int m_on(lua_State* L) {
     lua_pushvalue(L, 3);
     lm.event_ref[k] = luaL_ref(L, LUA_REGISTRYINDEX);
   }
-  const bool any = lm.event_ref[0] != LUA_NOREF || lm.event_ref[1] != LUA_NOREF || lm.event_ref[2] != LUA_NOREF;
+  bool any = false;
+  for (int r : lm.event_ref) any = any || r != LUA_NOREF;
   LuaModel* p = &lm;
   if (any) lm.model->on_contact_events = [p](Model&, const std::vector<ContactEvent>& e) { deliver(*p, e); };
   else lm.model->on_contact_events = nullptr;
@@ -436,9 +455,10 @@ const std::vector<Method> kModelOwnMethods = {
     {"every", guarded<m_every>, "m:every(n, function(m) ... end [, \"after\" | \"before\"]) -> handle",
      "Calls the function every n steps, after (default) or before the force computation."},
     {"remove_callback", guarded<m_remove_callback>, "m:remove_callback(handle)", "Removes a callback added with every."},
-    {"on", guarded<m_on>, "m:on(\"contact_created\" | \"contact_deleted\" | \"slip_changed\", function(ev) ... end)",
+    {"on", guarded<m_on>,
+     "m:on(\"contact_created\" | \"contact_deleted\" | \"slip_changed\" | \"bond_break\", function(ev) ... end)",
      "Calls the function for each event, after the step's forces; ev has event, type, ball1, ball2 or wall "
-     "and facet, model and step. nil removes it."},
+     "and facet, model and step (bond_break also mode, pos, size, crack index and element). nil removes it."},
 };
 
 ModelBox& model_box(lua_State* L) { return *static_cast<ModelBox*>(check_udata(L, 1, kModelT, "model")); }

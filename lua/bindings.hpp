@@ -26,7 +26,7 @@ struct LuaModel {
   std::unique_ptr<Model> model;
   lua_State* L = nullptr;  // the Lua thread now cycling: callbacks run on it
   std::vector<int> refs;   // registry references owned by this model (callbacks)
-  int event_ref[3] = {LUA_NOREF, LUA_NOREF, LUA_NOREF};  // created, deleted, slip_changed
+  int event_ref[4] = {LUA_NOREF, LUA_NOREF, LUA_NOREF, LUA_NOREF};  // created, deleted, slip_changed, bond_break
   bool progress = true;    // progress line on a terminal
 };
 

@@ -2,6 +2,8 @@
 // The contacts of one model, stored contiguously (common data and the model's State in
 // parallel arrays) so that the force law runs as a tight loop: one virtual call per
 // model per step, none per contact.
+#include <omp.h>
+
 #include <functional>
 #include <memory>
 #include <optional>
@@ -48,8 +50,15 @@ class ContactGroupBase {
   virtual Vec3 get(std::uint32_t i, std::size_t field) const = 0;
   virtual void set(std::uint32_t i, std::size_t field, const Vec3& v) = 0;
   virtual void resize(std::size_t n) = 0;
+  // Bonded models: install a bond at contact i (false if the model has no bond), or
+  // remove it.
+  virtual bool can_bond() const = 0;
+  virtual void bond(std::uint32_t i) = 0;
+  virtual void unbond(std::uint32_t i) = 0;
 
   std::vector<ContactCommon> common;
+  // Bond failures of the last compute, in contact order.
+  std::vector<BondBreak> breaks;
   // Per-contact results of the last compute, for energy bookkeeping and events.
   std::vector<double> e_strain, de_slip, de_dashpot;
   std::vector<std::uint8_t> slip_changed;
@@ -126,6 +135,13 @@ class ContactGroup final : public ContactGroupBase {
     return out;
   }
   void set(std::uint32_t i, std::size_t k, const Vec3& v) override { write(state[i], k, v); }
+  bool can_bond() const override { return requires(State& s) { M::bond(s); }; }
+  void bond(std::uint32_t i) override {
+    if constexpr (requires(State& s) { M::bond(s); }) M::bond(state[i]);
+  }
+  void unbond(std::uint32_t i) override {
+    if constexpr (requires(State& s) { M::unbond(s); }) M::unbond(state[i]);
+  }
   void resize(std::size_t n) override {
     common.resize(n);
     state.resize(n);
@@ -138,6 +154,7 @@ class ContactGroup final : public ContactGroupBase {
   std::vector<State> state;
 
  private:
+  std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
   static void write(State& s, std::size_t k, const Vec3& v) {
     std::visit(
         [&](auto m) {
@@ -159,6 +176,12 @@ void ContactGroup<M>::compute(ForceContext& x) {
   de_dashpot.resize(n);
   slip_changed.resize(n);
   const Balls& B = x.balls;
+  // Failures go to per-thread lists, concatenated in thread order afterwards: with the
+  // static schedule each thread owns one ascending block, so the result is in contact
+  // order whatever the thread count.
+  sink_.resize(std::size_t(omp_get_max_threads()));
+  for (auto& v : sink_) v.clear();
+  auto& sink = sink_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     ContactCommon& cc = common[i];
@@ -204,7 +227,11 @@ void ContactGroup<M>::compute(ForceContext& x) {
     k.first = cc.fresh;
     k.n_old = cc.fresh ? k.n : cc.normal;
     ForceResult out;
+    auto& mine = sink[omp_get_thread_num()];
+    const std::size_t before = mine.size();
+    out.breaks = &mine;
     M::force(state[i], k, out);
+    for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
     cc.fresh = false;
     cc.normal = k.n;
     cc.point = k.point;
@@ -221,6 +248,8 @@ void ContactGroup<M>::compute(ForceContext& x) {
     de_dashpot[i] = out.de_dashpot;
     slip_changed[i] = out.slip_changed;
   }
+  breaks.clear();
+  for (const auto& part : sink) breaks.insert(breaks.end(), part.begin(), part.end());
 }
 
 // The registry: every contact model, by name, with its declarations.

@@ -8,6 +8,7 @@ namespace talus {
 void Model::compute_forces() {
   ForceContext ctx{balls, walls, bb_, bf_, dt_};
   for (auto& g : groups_) g->compute(ctx);
+  collect_breaks();
   if (energy_tracking) {
     for (auto& g : groups_) {
       energy_.slip += det_sum<double>(g->size(), [&](std::size_t i) { return g->de_slip[i]; });

@@ -1,6 +1,7 @@
 #pragma once
 // What the engine hands a contact model's force law each step, and what it gets back.
 #include <cstdint>
+#include <vector>
 
 #include "core/vec.hpp"
 
@@ -25,6 +26,17 @@ struct Kinematics {
   bool first;      // created this step
 };
 
+// A bond, or one element of a flat joint, that failed this step: reported by the force
+// law, turned into a crack record and a bond-break event by the model.
+struct BondBreak {
+  std::uint32_t contact = 0;  // index in its model's group (stamped by the group)
+  std::int32_t element = -1;  // flat-joint element, -1 for a whole bond
+  std::uint8_t mode = 0;      // 1 tension, 2 shear
+  Vec3 point = Vec3::Zero();  // where it broke
+  double size = 0;            // radius of the broken area, for the crack disc
+  double energy = 0;          // strain energy released (J)
+};
+
 // What a force law returns: force and pure moment on piece 2 (minus on piece 1), the
 // stiffnesses the automatic time step needs, and energy increments of this step.
 struct ForceResult {
@@ -35,6 +47,7 @@ struct ForceResult {
   double e_strain = 0; // stored strain energy now
   double de_slip = 0, de_dashpot = 0;  // dissipated this step
   bool slip_changed = false;
+  std::vector<BondBreak>* breaks = nullptr;  // bonded models append their failures here
 };
 
 // What init() sees when a contact is created: the pieces' sizes and masses.

@@ -2,6 +2,7 @@
 #include "contact/contact_group.hpp"
 #include "contact/hertz.hpp"
 #include "contact/linear.hpp"
+#include "contact/linearpbond.hpp"
 #include "contact/rrlinear.hpp"
 #include "core/error.hpp"
 #include "core/suggest.hpp"
@@ -23,6 +24,7 @@ const std::vector<ModelEntry>& contact_models() {
       entry<LinearModel>(),
       entry<HertzModel>(),
       entry<RRLinearModel>(),
+      entry<LinearPBondModel>(),
   };
   return models;
 }

@@ -18,6 +18,8 @@
 #include "core/wall.hpp"
 #include "detect/broad_phase.hpp"
 #include "detect/pairs.hpp"
+#include "core/range.hpp"
+#include "measure/crack.hpp"
 #include "measure/energy.hpp"
 #include "measure/history.hpp"
 
@@ -59,11 +61,27 @@ struct SolveResult {
 };
 
 struct ContactEvent {
-  enum Kind : std::uint8_t { Created, Deleted, SlipChanged } kind;
+  enum Kind : std::uint8_t { Created, Deleted, SlipChanged, BondBroken } kind;
   ContactType type;
   BallId id1;
   std::uint64_t piece2;
   std::uint8_t model;
+  std::uint32_t crack = 0;  // BondBroken: index into Model::cracks
+};
+
+// Which contacts m.bond / m.unbond act on: those of bondable models whose gap lies in
+// [gap_lo, gap_hi] and, when `range` is set, whose balls are all inside it.
+struct BondSelection {
+  double gap_lo = -kInf, gap_hi = 0;
+  const Range* range = nullptr;
+  int type = -1;  // -1: any contact type
+};
+
+// A distribution for strength scatter: uniform within +- fraction of each contact's
+// value, or Gaussian with an absolute standard deviation, redrawn while negative.
+struct Scatter {
+  enum Kind : std::uint8_t { Uniform, Gaussian } kind = Uniform;
+  double width = 0;  // Uniform: fraction; Gaussian: standard deviation (property units)
 };
 
 // A handle to one contact, valid until contacts are next created or deleted.
@@ -125,6 +143,18 @@ class Model {
   const ContactGroupBase& group(std::uint8_t model) const { return *groups_[model]; }
   std::size_t model_count() const { return groups_.size(); }
   std::vector<ContactRef> contacts_of_ball(BallId id) const;
+  // Installs bonds (fresh, at zero force) at the selected contacts; returns how many.
+  std::size_t bond(const BondSelection& sel);
+  // Removes the bonds of the selected contacts (gap ignored unless set); returns how many.
+  std::size_t unbond(const BondSelection& sel);
+  // Draws a property of every contact of `model` (in a range, if given) from the
+  // distribution around its current value, in a fixed contact order from the model's
+  // generator: the same seed gives the same sample. Returns how many were drawn.
+  std::size_t scatter(std::string_view model, std::string_view field, const Scatter& d,
+                      const Range* range = nullptr);
+
+  // ---- crack records (one per bond or element failure, in order)
+  std::vector<Crack> cracks;
 
   // ---- cycling
   void cycle(std::uint64_t steps);
@@ -201,6 +231,7 @@ class Model {
   void create_contact(ContactType t, std::uint32_t pair);
   void delete_contact(std::uint8_t model, std::uint32_t index);
   void compute_forces();
+  void collect_breaks();
   void gather();
   void run_hooks(HookPoint at);
   void deliver_events();

@@ -2,7 +2,7 @@
 // Energy bookkeeping (when Model::energy_tracking is on): what is stored now and what has
 // been done or dissipated so far, so that conservation can be checked:
 //   kinetic + strain = kinetic0 + strain0 + body_work + boundary_work
-//                      - local_damping - slip - dashpot.
+//                      - local_damping - slip - dashpot - bond_break.
 namespace talus {
 
 struct Energy {
@@ -11,6 +11,7 @@ struct Energy {
   double local_damping = 0;  // dissipated by local damping
   double slip = 0;           // dissipated by frictional slip
   double dashpot = 0;        // dissipated by dashpots
+  double bond_break = 0;     // strain energy released by bonds that failed
 };
 
 }  // namespace talus

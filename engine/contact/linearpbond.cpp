@@ -1,0 +1,126 @@
+#include "contact/linearpbond.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace talus {
+
+namespace {
+
+void clear_bond(LinearPBondState& s) {
+  s.pb_fn = 0;
+  s.pb_fs.setZero();
+  s.pb_mt = 0;
+  s.pb_mb.setZero();
+  s.pb_sigma = s.pb_tau = 0;
+}
+
+// Bond geometry: radius, area, moment of inertia and polar moment of the disc.
+struct Disc {
+  double R, A, I, J;
+};
+Disc disc(const LinearPBondState& s, double r1, double r2, ContactType t) {
+  const double R = s.pb_rmul * (t == ContactType::BallFacet ? r1 : std::min(r1, r2));
+  const double R2 = R * R;
+  return {R, kPi * R2, kPi * R2 * R2 / 4, kPi * R2 * R2 / 2};
+}
+
+double over(double x, double k) { return k > 0 ? x / k : 0; }
+
+double bond_energy(const LinearPBondState& s, const Disc& d) {
+  return 0.5 * (over(s.pb_fn * s.pb_fn, s.pb_kn * d.A) + over(s.pb_fs.squaredNorm(), s.pb_ks * d.A) +
+                over(s.pb_mt * s.pb_mt, s.pb_ks * d.J) + over(s.pb_mb.squaredNorm(), s.pb_kn * d.I));
+}
+
+}  // namespace
+
+const std::vector<Field<LinearPBondState>>& LinearPBondModel::fields() {
+  using S = LinearPBondState;
+  static const std::vector<Field<S>> f = [] {
+    auto v = derived_fields<S>(linear_fields());
+    const std::vector<Field<S>> bond = {
+        prop(&S::pb_rmul, "pb_rmul", "-", 1, 1e-6, kInf, "bond radius multiplier: Rbar = pb_rmul min(R1, R2)"),
+        prop(&S::pb_kn, "pb_kn", "Pa/m", 0, 0, kInf, "bond normal stiffness per area"),
+        prop(&S::pb_ks, "pb_ks", "Pa/m", 0, 0, kInf, "bond shear stiffness per area"),
+        prop(&S::pb_emod, "pb_emod", "Pa", 0, 0, kInf,
+             "bond modulus E*; when > 0, pb_kn = E*/L (L = R1 + R2, facet: R) and pb_ks = pb_kn/pb_kratio"),
+        prop(&S::pb_kratio, "pb_kratio", "-", 1, 1e-12, kInf, "bond normal-to-shear stiffness ratio"),
+        prop(&S::pb_mcf, "pb_mcf", "-", 1, 0, 1, "moment contribution factor of the edge stresses"),
+        prop(&S::pb_ten, "pb_ten", "Pa", 0, 0, kInf, "tensile strength"),
+        prop(&S::pb_coh, "pb_coh", "Pa", 0, 0, kInf, "cohesion of the shear strength c - sigma tan(phi)"),
+        prop(&S::pb_fa, "pb_fa", "deg", 0, 0, 89.999, "friction angle of the shear strength"),
+        state_int(&S::pb_state, "pb_state", "0 unbonded, 1 broken in tension, 2 broken in shear, 3 bonded"),
+        state(&S::pb_fn, "pb_fn", "N", "bond normal force, compression positive"),
+        state_vec(&S::pb_fs, "pb_fs", "N", "bond shear force on piece 2"),
+        state(&S::pb_mt, "pb_mt", "N m", "bond twisting moment on piece 2 (along the normal)"),
+        state_vec(&S::pb_mb, "pb_mb", "N m", "bond bending moment on piece 2"),
+        state(&S::pb_sigma, "pb_sigma", "Pa", "edge normal stress, tension positive"),
+        state(&S::pb_tau, "pb_tau", "Pa", "edge shear stress"),
+    };
+    v.insert(v.end(), bond.begin(), bond.end());
+    return v;
+  }();
+  return f;
+}
+
+void LinearPBondModel::init(State& s, const InitContext& c) {
+  linear_init(s, c);
+  if (s.pb_emod > 0) {
+    const double L = c.type == ContactType::BallFacet ? c.r1 : c.r1 + c.r2;
+    s.pb_kn = s.pb_emod / L;
+    s.pb_ks = s.pb_kn / s.pb_kratio;
+  }
+}
+
+void LinearPBondModel::bond(State& s) {
+  clear_bond(s);
+  s.pb_state = Bonded;
+  s.lin_mode = 1;
+  s.fn = 0;
+  s.fs.setZero();
+}
+
+void LinearPBondModel::unbond(State& s) {
+  clear_bond(s);
+  s.pb_state = Unbonded;
+}
+
+void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
+  linear_force(s, k, out);
+  if (s.pb_state != Bonded) return;
+  const Disc d = disc(s, k.r1, k.r2, k.type);
+  const double vn = k.vrel.dot(k.n);
+  const Vec3 vs = k.vrel - vn * k.n;
+  const double wt = k.wrel.dot(k.n);
+  const Vec3 wb = k.wrel - wt * k.n;
+  // Incremental update in the rotating contact frame (physics.md).
+  s.pb_fn -= s.pb_kn * d.A * vn * k.dt;
+  s.pb_fs = rotate_into_plane(s.pb_fs, k) - s.pb_ks * d.A * k.dt * vs;
+  s.pb_mt -= s.pb_ks * d.J * wt * k.dt;
+  s.pb_mb = rotate_into_plane(s.pb_mb, k) - s.pb_kn * d.I * k.dt * wb;
+  // Edge stresses, tension positive.
+  const double axial = -s.pb_fn / d.A;
+  s.pb_sigma = axial + s.pb_mcf * s.pb_mb.norm() * d.R / d.I;
+  s.pb_tau = s.pb_fs.norm() / d.A + s.pb_mcf * std::abs(s.pb_mt) * d.R / d.J;
+  std::int64_t broke = Bonded;
+  if (s.pb_sigma >= s.pb_ten) {
+    broke = BrokenTension;
+  } else {
+    const double strength = s.pb_coh - axial * std::tan(s.pb_fa * kPi / 180);
+    if (s.pb_tau >= strength) broke = BrokenShear;
+  }
+  if (broke != Bonded) {
+    if (out.breaks)
+      out.breaks->push_back({0, -1, std::uint8_t(broke), k.point, d.R, bond_energy(s, d)});
+    clear_bond(s);
+    s.pb_state = broke;
+    return;
+  }
+  out.force += s.pb_fn * k.n + s.pb_fs;
+  out.moment += s.pb_mt * k.n + s.pb_mb;
+  out.e_strain += bond_energy(s, d);
+  out.k_tran += std::max(s.pb_kn, s.pb_ks) * d.A;
+  out.k_rot += std::max(s.pb_kn * d.I, s.pb_ks * d.J);
+}
+
+}  // namespace talus
