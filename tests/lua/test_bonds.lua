@@ -203,3 +203,48 @@ test.case("crack records match the failures: a bonded column pulled apart breaks
   test.equal(broken[1].ball1 + broken[1].ball2, ids[4] + ids[5], "between the last two balls")
   test.equal(broken[1].crack, 1)
 end)
+
+test.case("a bonded simple cubic lattice has E = pb_kn A / (2R) under uniaxial strain", function()
+  local n, kb, rate = 4, 1e10, 1e-3
+  local m = talus.model{ timestep = 1e-6 }
+  m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, pb_kn = kb, pb_ks = kb,
+                   pb_ten = 1e20, pb_coh = 1e20 }
+  local pos = {}
+  for k = 0, n - 1 do for j = 0, n - 1 do for i = 0, n - 1 do
+    pos[#pos + 1] = 2 * R * i; pos[#pos + 1] = 2 * R * j; pos[#pos + 1] = 2 * R * k
+  end end end
+  m:create_balls{ pos = pos, radius = R }
+  m:update_forces()
+  test.equal(m:bond{ gap = {-1, 1e-9} }, 3 * n * n * (n - 1))
+  -- an affine uniaxial strain rate, imposed on every ball: v_z = -rate z
+  m:fix("all")
+  for b in m:balls() do b.vel = {0, 0, -rate * b.pos.z} end
+  m:cycle(1000)
+  local top = talus.range.halfspace{ point = {0, 0, 2 * R * (n - 1) - 0.5 * R}, normal = {0, 0, 1} }
+  local fz = 0
+  for b in m:balls(top) do fz = fz + b.force.z end
+  local stress = fz / (n * 2 * R) ^ 2  -- compression positive: the bonds push the top layer up
+  local strain = rate * m.time
+  test.near(stress / strain, kb * A / (2 * R), 1e-6, "E of the lattice")
+end)
+
+test.case("energy: the strain energy a breaking bond releases is booked as bond_break", function()
+  -- dt small against the vibration: energy sampled at half-step velocities is off by
+  -- about F v dt, 3e-4 of the kinetic energy here
+  local m = talus.model{ timestep = 1e-8 }
+  m.energy_tracking = true
+  m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, pb_kn = 1e10, pb_ks = 1e10,
+                   pb_ten = 5e3, pb_coh = 1e20 }
+  local a = m:ball{ pos = {0, 0, 0}, radius = R, vel = {-0.01, 0, 0} }
+  local b = m:ball{ pos = {2 * R, 0, 0}, radius = R, vel = {0.01, 0, 0} }
+  m:update_forces()
+  m:bond{}
+  local ke0 = m.kinetic_energy
+  m:cycle(5000)
+  test.equal(m.crack_count, 1, "the bond broke")
+  local e = m.energy
+  local F = 5e3 * A
+  test.near(e.bond_break, F * F / (2 * 1e10 * A), 2e-3, "released energy F^2 / (2 k A)")
+  test.near(e.kinetic + e.strain + e.bond_break, ke0, 1e-3, "kinetic + strain + released = initial")
+  test.equal(e.strain, 0, "nothing stored once apart")
+end)
