@@ -176,6 +176,35 @@ int c_exists(lua_State* L) {
   return 1;
 }
 
+// contact:element(k) -> {state, fn, fs, ...}: element k (1-based) of a flat joint.
+int c_element(lua_State* L) {
+  ContactHandle& h = self(L);
+  const ContactRef r = locate(L, h);
+  const auto& G = h.lm->model->group(r.model);
+  const std::size_t n = G.element_count(r.index);
+  const std::int64_t k = check_integer(L, 2, "contact:element: index");
+  if (n == 0) raise(L, "contact:element: a " + std::string(G.name()) + " contact has no elements");
+  if (k < 1 || std::size_t(k) > n)
+    raise(L, "contact:element: index " + std::to_string(k) + " out of range 1.." + std::to_string(n));
+  const auto& fs = G.element_fields();
+  lua_createtable(L, 0, int(fs.size()));
+  for (std::size_t j = 0; j < fs.size(); ++j) {
+    const Vec3 v = G.get_element(r.index, std::size_t(k - 1), j);
+    if (fs[j].kind == FieldKind::Vector) push_vec3(L, v);
+    else if (fs[j].kind == FieldKind::Int) lua_pushinteger(L, lua_Integer(v[0]));
+    else lua_pushnumber(L, v[0]);
+    lua_setfield(L, -2, std::string(fs[j].name).c_str());
+  }
+  return 1;
+}
+
+int c_element_count(lua_State* L) {
+  ContactHandle& h = self(L);
+  const ContactRef r = locate(L, h);
+  lua_pushinteger(L, lua_Integer(h.lm->model->group(r.model).element_count(r.index)));
+  return 1;
+}
+
 int c_tostring(lua_State* L) {
   ContactHandle& h = self(L);
   if (h.type == ContactType::BallBall)
@@ -456,6 +485,10 @@ int t_contact_models(lua_State* L) {
 
 const std::vector<Method> kContactMethods = {
     {"exists", guarded<c_exists>, "contact:exists() -> boolean", "False once the contact was deleted."},
+    {"element", guarded<c_element>, "contact:element(k) -> {state, fn, fs, mb, gap, slip}",
+     "Element k (1-based, annulus-major) of a flat joint: state 0 unbonded, 1 broken in tension, 2 broken "
+     "in shear, 3 bonded; normal force (tension positive), shear force, bending moment, gap at the centroid, slip."},
+    {"element_count", guarded<c_element_count>, "contact:element_count() -> n", "Number of elements (0 for models without)."},
 };
 
 const std::vector<Method> kModelContactMethods = {

@@ -179,7 +179,8 @@ const std::vector<Method> kModelOutputMethods = {
     {"history", guarded<m_history>,
      "m:history{name = n, probe = \"...\" | fn = function(m) return x end [, every = 1]}",
      "Records a time series after every `every` steps. Probes: time, step, dt, kinetic_energy, strain_energy, "
-     "body_work, boundary_work, local_damping, slip, dashpot, mean_ratio, max_ratio, contacts, balls, "
+     "body_work, boundary_work, local_damping, slip, dashpot, bond_break, mean_ratio, max_ratio, contacts, balls, "
+     "cracks, cracks_tension, cracks_shear, "
      "\"ball <id> pos|vel|spin|force|disp x|y|z|mag\", \"wall <id or name> pos|vel|force|moment|disp x|y|z|mag\"."},
     {"history_data", guarded<m_history_data>, "m:history_data(name) -> {step = {...}, time = {...}, value = {...}}",
      "The samples of a history."},

@@ -27,6 +27,28 @@ struct ForceContext {
   double dt;
 };
 
+// Reads or writes a declared member (a number or a vector) of a struct as a Vec3.
+template <class T, class V>
+void read_member(const T& obj, const V& member, Vec3& out) {
+  std::visit(
+      [&](auto m) {
+        using U = typename member_type<decltype(m)>::type;
+        if constexpr (std::is_same_v<U, Vec3>) out = obj.*m;
+        else out[0] = double(obj.*m);
+      },
+      member);
+}
+template <class T, class V>
+void write_member(T& obj, const V& member, const Vec3& v) {
+  std::visit(
+      [&](auto m) {
+        using U = typename member_type<decltype(m)>::type;
+        if constexpr (std::is_same_v<U, Vec3>) obj.*m = v;
+        else obj.*m = U(v[0]);
+      },
+      member);
+}
+
 // Looks up a named attribute of a piece (ball or wall), for property inheritance.
 using PieceLookup = std::function<std::optional<double>(std::string_view)>;
 
@@ -55,6 +77,13 @@ class ContactGroupBase {
   virtual bool can_bond() const = 0;
   virtual void bond(std::uint32_t i) = 0;
   virtual void unbond(std::uint32_t i) = 0;
+  // Models whose contacts hold a variable number of elements (flat joints): their
+  // declarations and per-contact access (checkpoints, Lua). Empty for the others.
+  virtual const std::vector<FieldInfo>& element_fields() const = 0;
+  virtual std::size_t element_count(std::uint32_t i) const = 0;
+  virtual Vec3 get_element(std::uint32_t i, std::size_t e, std::size_t field) const = 0;
+  virtual void set_element(std::uint32_t i, std::size_t e, std::size_t field, const Vec3& v) = 0;
+  virtual void resize_elements(std::uint32_t i, std::size_t n) = 0;
 
   std::vector<ContactCommon> common;
   // Bond failures of the last compute, in contact order.
@@ -68,6 +97,7 @@ template <class M>
 class ContactGroup final : public ContactGroupBase {
  public:
   using State = typename M::State;
+  static constexpr bool kHasElements = requires { M::element_fields(); };
 
   std::string_view name() const override { return M::name; }
   const std::vector<FieldInfo>& fields() const override {
@@ -113,7 +143,7 @@ class ContactGroup final : public ContactGroupBase {
   void remove(std::uint32_t i) override {
     common[i] = common.back();
     common.pop_back();
-    state[i] = state.back();
+    state[i] = std::move(state.back());
     state.pop_back();
   }
 
@@ -141,6 +171,30 @@ class ContactGroup final : public ContactGroupBase {
   }
   void unbond(std::uint32_t i) override {
     if constexpr (requires(State& s) { M::unbond(s); }) M::unbond(state[i]);
+  }
+  const std::vector<FieldInfo>& element_fields() const override {
+    static const std::vector<FieldInfo> info = [] {
+      std::vector<FieldInfo> v;
+      if constexpr (kHasElements)
+        for (const auto& f : M::element_fields()) v.push_back(f.info);
+      return v;
+    }();
+    return info;
+  }
+  std::size_t element_count(std::uint32_t i) const override {
+    if constexpr (kHasElements) return state[i].el.size();
+    else return 0;
+  }
+  Vec3 get_element(std::uint32_t i, std::size_t e, std::size_t k) const override {
+    Vec3 out = Vec3::Zero();
+    if constexpr (kHasElements) read_member(state[i].el[e], M::element_fields()[k].member, out);
+    return out;
+  }
+  void set_element(std::uint32_t i, std::size_t e, std::size_t k, const Vec3& v) override {
+    if constexpr (kHasElements) write_member(state[i].el[e], M::element_fields()[k].member, v);
+  }
+  void resize_elements(std::uint32_t i, std::size_t n) override {
+    if constexpr (kHasElements) state[i].el.resize(n);
   }
   void resize(std::size_t n) override {
     common.resize(n);

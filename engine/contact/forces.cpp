@@ -5,8 +5,8 @@
 
 namespace talus {
 
-void Model::compute_forces() {
-  ForceContext ctx{balls, walls, bb_, bf_, dt_};
+void Model::compute_forces(double dt) {
+  ForceContext ctx{balls, walls, bb_, bf_, dt};
   for (auto& g : groups_) g->compute(ctx);
   collect_breaks();
   if (energy_tracking) {

@@ -1,5 +1,6 @@
 // The contact-model registry. Adding a model: write its file, add one line here.
 #include "contact/contact_group.hpp"
+#include "contact/flatjoint.hpp"
 #include "contact/hertz.hpp"
 #include "contact/linear.hpp"
 #include "contact/linearpbond.hpp"
@@ -14,8 +15,14 @@ template <class M>
 ModelEntry entry() {
   std::vector<FieldInfo> info;
   for (const auto& f : M::fields()) info.push_back(f.info);
-  return {M::name, M::doc, info, [] { return std::make_unique<ContactGroup<M>>(); },
-          sizeof(typename M::State), declared_bytes(M::fields())};
+  std::size_t bytes = sizeof(typename M::State), declared = declared_bytes(M::fields());
+  // Models with elements keep them in a vector member; the elements' own declarations
+  // must cover the element struct.
+  if constexpr (requires { M::element_fields(); }) {
+    bytes -= sizeof(std::vector<typename M::Element>);
+    if (sizeof(typename M::Element) != declared_bytes(M::element_fields())) declared = ~std::size_t{0};
+  }
+  return {M::name, M::doc, info, [] { return std::make_unique<ContactGroup<M>>(); }, bytes, declared};
 }
 }  // namespace
 
@@ -25,6 +32,7 @@ const std::vector<ModelEntry>& contact_models() {
       entry<HertzModel>(),
       entry<RRLinearModel>(),
       entry<LinearPBondModel>(),
+      entry<FlatJointModel>(),
   };
   return models;
 }

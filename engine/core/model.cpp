@@ -168,19 +168,23 @@ void Model::deliver_events() {
 
 // ---------------------------------------------------------------- cycling
 
-void Model::update_forces() {
+void Model::update_forces() { refresh_forces(0); }
+
+// `dt` is the time since the last force computation: the increments of incremental laws
+// (shear springs, bonds) are taken over it, so a refresh without a step adds nothing.
+void Model::refresh_forces(double dt) {
   if (rebuild_needed())
     rebuild();
   else if (rules_dirty_)
     match_rules();
   narrow_phase();
-  compute_forces();
+  compute_forces(dt);
   gather();
   forces_valid_ = true;
 }
 
 void Model::one_step() {
-  if (!forces_valid_) update_forces();
+  if (!forces_valid_) refresh_forces(0);
   const double dt = compute_dt();
   integrate(dt);
   // Positions have moved: should a wall controller or a hook throw before the forces
@@ -192,7 +196,7 @@ void Model::one_step() {
   ++step_;
   dt_ = dt;
   run_hooks(HookPoint::BeforeForces);
-  update_forces();
+  refresh_forces(dt);
   run_hooks(HookPoint::AfterForces);
   deliver_events();
   histories.sample(*this);

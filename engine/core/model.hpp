@@ -186,7 +186,8 @@ class Model {
 
   // Forces up to date with positions (false after balls or walls were edited).
   bool forces_valid() const { return forces_valid_; }
-  // Computes contact forces at the current positions without moving anything.
+  // Computes contact forces at the current positions without moving anything (and
+  // without incrementing incremental springs: no time passes).
   void update_forces();
 
   // ---- internals exposed for checkpoints and output
@@ -230,7 +231,8 @@ class Model {
   void narrow_phase();
   void create_contact(ContactType t, std::uint32_t pair);
   void delete_contact(std::uint8_t model, std::uint32_t index);
-  void compute_forces();
+  void refresh_forces(double dt);
+  void compute_forces(double dt);
   void collect_breaks();
   void gather();
   void run_hooks(HookPoint at);

@@ -5,7 +5,8 @@
 //   /                 attrs format, format_version, talus_version
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
-//                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*)
+//                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
+//                     energy_bond_break is optional: older files lack it, read as 0)
 //                     datasets rng (string), group_names (strings),
 //                     rebuild_reference (R x 3), wall_travel (W)
 //   /balls            attrs count, next_id; one dataset per column (N or N x 3),
@@ -18,10 +19,18 @@
 //                     value_data (K x 3)
 //   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
 //                     the common data, e_strain, de_slip, de_dashpot, slip_changed,
-//                     field_names, fields/<field> (C, or C x 3 for vectors)
+//                     field_names, fields/<field> (C, or C x 3 for vectors); models with
+//                     elements (flat joints) add element_count (C), element_names and
+//                     elements/<field>, flattened in contact order
 //   /histories        attr count; /histories/<k>: attrs name, probe ("" for a custom
 //                     sampler), every; datasets steps (uint64), times, values (S each).
 //                     Optional: files written before histories existed lack it.
+//   /cracks           attr count; datasets models (the contact-model names of the build
+//                     that wrote it), time, step (uint64), pos (K x 3), normal (K x 3),
+//                     size, mode (uint8), type (uint8), ball1 (uint64), piece2 (uint64),
+//                     element (int32), model (uint8, index into models: mapped back by
+//                     name, so a reordered registry restores the same models), energy
+//                     (K each). Optional: files written before crack records lack it.
 #include "io/checkpoint.hpp"
 
 #include <hdf5.h>
@@ -38,6 +47,7 @@
 #include "core/model.hpp"
 #include "io/atomic_file.hpp"
 #include "io/hdf5_handle.hpp"
+#include "measure/crack.hpp"
 #include "measure/history.hpp"
 
 namespace talus {
@@ -297,6 +307,20 @@ std::string rng_text(const std::mt19937_64& rng) {
   return os.str();
 }
 
+// A crack record the engine could have written: mode tension or shear, a known contact
+// type, a model index below `models`, an element index >= -1. `what` names the record.
+void check_crack(const Crack& c, std::size_t i, std::size_t models, const std::string& what) {
+  const std::string item = what + " " + std::to_string(i);
+  if (c.mode != Crack::Tension && c.mode != Crack::Shear)
+    throw Error(item + ": invalid mode " + std::to_string(int(c.mode)) + " (1 tension, 2 shear)");
+  if (int(c.type) >= kContactTypes)
+    throw Error(item + ": invalid contact type " + std::to_string(int(c.type)));
+  if (c.model >= models)
+    throw Error(item + ": invalid model index " + std::to_string(int(c.model)) + " (" +
+                std::to_string(models) + " models)");
+  if (c.element < -1) throw Error(item + ": invalid element " + std::to_string(c.element));
+}
+
 // ------------------------------------------------------------------ save
 
 void save_rule(Writer& w, const std::string& path, const ContactRule& r) {
@@ -357,6 +381,7 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "energy_local_damping", e.local_damping);
   w.attr(M, "energy_slip", e.slip);
   w.attr(M, "energy_dashpot", e.dashpot);
+  w.attr(M, "energy_bond_break", e.bond_break);
   w.strings(M + "/rng", {rng_text(m.rng)});
   w.strings(M + "/group_names", m.group_names.names());
   w.column(M + "/rebuild_reference", m.rebuild_reference());
@@ -504,6 +529,39 @@ void save_all(hid_t file, const Model& m) {
       }
     }
     w.strings(C + "/field_names", fnames);
+    // Elements (flat joints): a count per contact, then each element field flattened in
+    // contact order.
+    const auto& efields = G.element_fields();
+    if (!efields.empty()) {
+      std::vector<std::uint64_t> count(n);
+      std::size_t total = 0;
+      for (std::size_t i = 0; i < n; ++i) total += count[i] = G.element_count(std::uint32_t(i));
+      w.column(C + "/element_count", count);
+      w.group(C + "/elements");
+      std::vector<std::string> enames;
+      for (std::size_t k = 0; k < efields.size(); ++k) {
+        const FieldInfo& f = efields[k];
+        require_link_name("element field", f.name);
+        enames.emplace_back(f.name);
+        std::vector<Vec3> v;
+        v.reserve(total);
+        for (std::size_t i = 0; i < n; ++i)
+          for (std::size_t e = 0; e < count[i]; ++e) v.push_back(G.get_element(std::uint32_t(i), e, k));
+        const std::string path = C + "/elements/" + std::string(f.name);
+        if (f.kind == FieldKind::Vector) {
+          w.column(path, v);
+        } else if (f.kind == FieldKind::Int) {
+          std::vector<std::int64_t> x(total);
+          for (std::size_t j = 0; j < total; ++j) x[j] = std::int64_t(v[j][0]);
+          w.column(path, x);
+        } else {
+          std::vector<double> x(total);
+          for (std::size_t j = 0; j < total; ++j) x[j] = v[j][0];
+          w.column(path, x);
+        }
+      }
+      w.strings(C + "/element_names", enames);
+    }
   }
   w.strings("/contacts/models", models);
 
@@ -522,6 +580,41 @@ void save_all(hid_t file, const Model& m) {
     w.column(H + "/times", h.times);
     w.column(H + "/values", h.values);
   }
+
+  // ---- crack records, in order; models by name (an index into this build's names)
+  const std::string K = "/cracks";
+  const auto& ks = m.cracks;
+  const std::size_t nk = ks.size();
+  std::vector<std::string> knames;
+  for (const auto& e : contact_models()) knames.emplace_back(e.name);
+  std::vector<double> ktime(nk), ksize(nk), kenergy(nk);
+  std::vector<std::uint64_t> kstep(nk), kball1(nk), kpiece2(nk);
+  std::vector<Vec3> kpos(nk), knormal(nk);
+  std::vector<std::uint8_t> kmode(nk), ktype(nk), kmodel(nk);
+  std::vector<std::int32_t> kelement(nk);
+  for (std::size_t i = 0; i < nk; ++i) {
+    const Crack& c = ks[i];
+    check_crack(c, i, knames.size(), "crack record");
+    ktime[i] = c.time, kstep[i] = c.step, kpos[i] = c.pos, knormal[i] = c.normal;
+    ksize[i] = c.size, kmode[i] = c.mode, ktype[i] = std::uint8_t(c.type);
+    kball1[i] = c.ball1, kpiece2[i] = c.piece2, kelement[i] = c.element;
+    kmodel[i] = c.model, kenergy[i] = c.energy;
+  }
+  w.group(K);
+  w.attr(K, "count", std::uint64_t(nk));
+  w.strings(K + "/models", knames);
+  w.column(K + "/time", ktime);
+  w.column(K + "/step", kstep);
+  w.column(K + "/pos", kpos);
+  w.column(K + "/normal", knormal);
+  w.column(K + "/size", ksize);
+  w.column(K + "/mode", kmode);
+  w.column(K + "/type", ktype);
+  w.column(K + "/ball1", kball1);
+  w.column(K + "/piece2", kpiece2);
+  w.column(K + "/element", kelement);
+  w.column(K + "/model", kmodel);
+  w.column(K + "/energy", kenergy);
 }
 
 // ------------------------------------------------------------------ restore
@@ -578,10 +671,13 @@ struct Saved {
     std::vector<double> e_strain, de_slip, de_dashpot;
     std::vector<std::uint8_t> slip_changed;
     std::vector<std::pair<std::size_t, std::vector<Vec3>>> fields;  // field index, values
+    std::vector<std::uint64_t> element_count;                         // models with elements
+    std::vector<std::pair<std::size_t, std::vector<Vec3>>> elements;  // element field, flattened
   };
   std::vector<ContactData> contacts;
 
   std::vector<History> histories;  // samplers empty (rebuilt when applied)
+  std::vector<Crack> cracks;       // models mapped to this build's indices
 };
 
 std::uint8_t find_model(const std::string& name, const std::string& item) {
@@ -665,6 +761,8 @@ Saved read_all(const Reader& r) {
   s.energy.local_damping = r.attr<double>(M, "energy_local_damping");
   s.energy.slip = r.attr<double>(M, "energy_slip");
   s.energy.dashpot = r.attr<double>(M, "energy_dashpot");
+  if (r.has_attr(M, "energy_bond_break"))  // older checkpoints have no bond breaks
+    s.energy.bond_break = r.attr<double>(M, "energy_bond_break");
   s.rng = r.strings(M + "/rng", 1)[0];
   s.group_names = r.strings(M + "/group_names");
   if (s.group_names.size() > std::size_t(GroupNames::kMax))
@@ -808,6 +906,29 @@ Saved read_all(const Reader& r) {
       }
       cd.fields.emplace_back(k, std::move(v));
     }
+    const auto& efields = contact_models()[cd.model].make()->element_fields();
+    if (!efields.empty()) {
+      cd.element_count = r.column<std::uint64_t>(C + "/element_count", nc);
+      std::size_t total = 0;
+      for (auto c : cd.element_count) total += c;
+      for (const auto& ename : r.strings(C + "/element_names")) {
+        bool known = false;
+        for (const auto& f : efields) known = known || f.name == ename;
+        if (!known) throw Error("contacts '" + C + "': unknown element field '" + ename + "'");
+      }
+      for (std::size_t k = 0; k < efields.size(); ++k) {
+        const std::string path = C + "/elements/" + std::string(efields[k].name);
+        std::vector<Vec3> v;
+        if (efields[k].kind == FieldKind::Vector) {
+          v = r.vectors(path, total);
+        } else if (efields[k].kind == FieldKind::Int) {
+          for (auto q : r.column<std::int64_t>(path, total)) v.emplace_back(double(q), 0, 0);
+        } else {
+          for (auto q : r.column<double>(path, total)) v.emplace_back(q, 0, 0);
+        }
+        cd.elements.emplace_back(k, std::move(v));
+      }
+    }
     s.contacts.push_back(std::move(cd));
   }
 
@@ -837,6 +958,39 @@ Saved read_all(const Reader& r) {
       h.times = r.column<double>(H + "/times", h.steps.size());
       h.values = r.column<double>(H + "/values", h.steps.size());
       s.histories.push_back(std::move(h));
+    }
+  }
+
+  // ---- crack records (absent from files written before they existed)
+  if (r.exists("/cracks")) {
+    const std::string K = "/cracks";
+    const std::size_t nk = r.attr<std::uint64_t>(K, "count");
+    const auto names = r.strings(K + "/models");
+    const auto time = r.column<double>(K + "/time", nk);
+    const auto step = r.column<std::uint64_t>(K + "/step", nk);
+    const auto pos = r.vectors(K + "/pos", nk);
+    const auto normal = r.vectors(K + "/normal", nk);
+    const auto size = r.column<double>(K + "/size", nk);
+    const auto mode = r.column<std::uint8_t>(K + "/mode", nk);
+    const auto type = r.column<std::uint8_t>(K + "/type", nk);
+    const auto ball1 = r.column<std::uint64_t>(K + "/ball1", nk);
+    const auto piece2 = r.column<std::uint64_t>(K + "/piece2", nk);
+    const auto element = r.column<std::int32_t>(K + "/element", nk);
+    const auto model = r.column<std::uint8_t>(K + "/model", nk);
+    const auto energy = r.column<double>(K + "/energy", nk);
+    // Saved model index -> this build's index; only the names in use must be known.
+    std::vector<int> map(names.size(), -1);
+    s.cracks.resize(nk);
+    for (std::size_t i = 0; i < nk; ++i) {
+      Crack& c = s.cracks[i];
+      c.time = time[i], c.step = step[i], c.pos = pos[i], c.normal = normal[i];
+      c.size = size[i], c.mode = mode[i], c.type = ContactType(type[i]);
+      c.ball1 = ball1[i], c.piece2 = piece2[i], c.element = element[i];
+      c.model = model[i], c.energy = energy[i];
+      check_crack(c, i, names.size(), "crack record '" + K + "'");
+      int& g = map[c.model];
+      if (g < 0) g = find_model(names[c.model], "crack record '" + K + "' " + std::to_string(i));
+      c.model = std::uint8_t(g);
     }
   }
 
@@ -931,6 +1085,14 @@ void apply(Model& m, Saved& s) {
     G.common = std::move(cd.common);
     for (const auto& [k, v] : cd.fields)
       for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, v[i]);
+    if (!cd.element_count.empty()) {
+      for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), cd.element_count[i]);
+      for (const auto& [k, v] : cd.elements) {
+        std::size_t j = 0;
+        for (std::size_t i = 0; i < nc; ++i)
+          for (std::size_t e = 0; e < cd.element_count[i]; ++e) G.set_element(std::uint32_t(i), e, k, v[j++]);
+      }
+    }
     G.e_strain = std::move(cd.e_strain);
     G.de_slip = std::move(cd.de_slip);
     G.de_dashpot = std::move(cd.de_dashpot);
@@ -948,6 +1110,7 @@ void apply(Model& m, Saved& s) {
   // The restore's detection pass clears the pending flag; the run that was saved would
   // have done a full rebuild (reorder, new reference) at its next force computation.
   if (s.rebuild_pending) m.rules_changed();
+  m.cracks = std::move(s.cracks);
   // After the walls, so that walls named in probes resolve to their ids.
   m.histories.restore(m, std::move(s.histories));
 }
@@ -967,11 +1130,12 @@ void save_checkpoint(const Model& model, const std::string& path) {
 void restore_checkpoint(Model& model, const std::string& path) {
   const std::string where = "checkpoint '" + path + "'";
   if (model.balls.size() > 0 || !model.walls.empty() || model.contact_count() > 0 ||
-      !model.histories.empty())
+      !model.histories.empty() || !model.cracks.empty())
     throw Error(where + ": restore needs a freshly constructed model (this one has " +
                 std::to_string(model.balls.size()) + " balls, " +
-                std::to_string(model.walls.size()) + " walls and " +
-                std::to_string(model.histories.size()) + " histories)");
+                std::to_string(model.walls.size()) + " walls, " +
+                std::to_string(model.histories.size()) + " histories and " +
+                std::to_string(model.cracks.size()) + " crack records)");
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(where + ": cannot open: " + (ec ? ec.message() : std::string("no such file")));

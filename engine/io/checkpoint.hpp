@@ -3,12 +3,13 @@
 // from it continues bit-identically to the run that wrote it.
 //
 // Saved: the settings (gravity, time step mode, skin, energy tracking, reorder period, domain),
-// time, step, time step, the skin in use, rebuild count, energy, random-number generator,
-// group names, every ball column in slot order with the named attributes, the detection
-// reference (ball positions at the last rebuild and wall travel since), every wall, the
-// contact-model assignment (defaults and rules, models and fields by name), every
-// contact with its common data and all declared fields of its model, and every history
-// (name, probe spec, every, and the steps, times and values sampled so far).
+// time, step, time step, the skin in use, rebuild count, energy (bond_break included),
+// random-number generator, group names, every ball column in slot order with the named
+// attributes, the detection reference (ball positions at the last rebuild and wall
+// travel since), every wall, the contact-model assignment (defaults and rules, models
+// and fields by name), every contact with its common data and all declared fields of its
+// model, every history (name, probe spec, every, and the steps, times and values sampled
+// so far), and every crack record (Model::cracks, in order; its contact model by name).
 //
 // Not saved, because they are code rather than data: wall controllers, hooks, the contact
 // event callback, the samplers of custom histories and the thread count. Set them again
@@ -18,9 +19,10 @@
 //
 // Layout (format_version 1): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
-// /assignment, /contacts/<model name>, /histories/<index> (see checkpoint.cpp).
-// /histories was added later without a version change: files without it restore with
-// no histories.
+// /assignment, /contacts/<model name>, /histories/<index>, /cracks (see checkpoint.cpp).
+// /histories, /cracks and the model attribute energy_bond_break were added later without
+// a version change: files without them restore with no histories, no crack records and
+// no bond-break energy.
 #include <string>
 
 namespace talus {
@@ -33,11 +35,11 @@ inline constexpr int kCheckpointFormatVersion = 1;
 // talus::Error naming the file on failure.
 void save_checkpoint(const Model& model, const std::string& path);
 
-// Restores a checkpoint into a freshly constructed model (no balls, walls, contacts or
-// histories).
+// Restores a checkpoint into a freshly constructed model (no balls, walls, contacts,
+// histories or crack records).
 // Throws talus::Error naming the file and the item on a missing or unreadable file, a
-// file that is not a Talus checkpoint, a missing dataset or an unknown contact model or
-// field. Everything is read and checked before the model is changed; should applying
+// file that is not a Talus checkpoint, a missing dataset, an unknown contact model or
+// field, or an invalid crack record. Everything is read and checked before the model is changed; should applying
 // still fail (a saved ball or wall that no longer validates), discard the model.
 void restore_checkpoint(Model& model, const std::string& path);
 

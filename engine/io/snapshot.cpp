@@ -136,6 +136,42 @@ void SnapshotWriter::write(const Model& m) {
   }
   fr.contacts = cf.size();
 
+  // Cracks: a disc per record, a fan of triangles around its centre. The rim is spanned
+  // by two unit vectors orthogonal to the normal and to each other.
+  const std::size_t nk = m.cracks.size(), ns = kCrackSegments;
+  std::vector<Vec3> kv;
+  std::vector<std::int64_t> ktri;
+  std::vector<std::int32_t> kmode;
+  std::vector<double> ktime;
+  std::vector<std::uint64_t> kindex;
+  kv.reserve(nk * (ns + 1));
+  ktri.reserve(3 * nk * ns);
+  for (std::size_t i = 0; i < nk; ++i) {
+    const Crack& c = m.cracks[i];
+    const double len = c.normal.norm();
+    const Vec3 n = len > 0 && std::isfinite(len) ? Vec3(c.normal / len) : Vec3(Vec3::UnitX());
+    // The axis least aligned with n gives a well-conditioned first in-plane direction.
+    Eigen::Index a = 0;
+    n.cwiseAbs().minCoeff(&a);
+    const Vec3 u = n.cross(Vec3::Unit(a)).normalized();
+    const Vec3 v = n.cross(u);
+    const std::int64_t base = std::int64_t(kv.size());
+    kv.push_back(c.pos);
+    for (std::size_t k = 0; k < ns; ++k) {
+      const double t = 2 * kPi * double(k) / double(ns);
+      kv.push_back(c.pos + c.size * (std::cos(t) * u + std::sin(t) * v));
+    }
+    for (std::size_t k = 0; k < ns; ++k) {
+      ktri.push_back(base);
+      ktri.push_back(base + 1 + std::int64_t(k));
+      ktri.push_back(base + 1 + std::int64_t((k + 1) % ns));
+      kmode.push_back(c.mode);
+      ktime.push_back(c.time);
+      kindex.push_back(i);
+    }
+  }
+  fr.cracks = nk;
+
   const std::string h5 = h5_path(frames_.size());
   write_atomically(h5, [&](const std::string& tmp) {
     QuietHdf5 quiet;
@@ -163,6 +199,12 @@ void SnapshotWriter::write(const Model& m) {
     put_vectors(f.get(), "/contacts/force", cf);
     put(f.get(), "/contacts/normal_force", H5T_NATIVE_DOUBLE, fn.data(), fn.size());
     put(f.get(), "/contacts/model", H5T_NATIVE_INT32, cmodel.data(), cmodel.size());
+    make_group(f.get(), "/cracks");
+    put_vectors(f.get(), "/cracks/vertices", kv);
+    put(f.get(), "/cracks/connectivity", H5T_NATIVE_INT64, ktri.data(), kmode.size(), 3);
+    put(f.get(), "/cracks/mode", H5T_NATIVE_INT32, kmode.data(), kmode.size());
+    put(f.get(), "/cracks/time", H5T_NATIVE_DOUBLE, ktime.data(), ktime.size());
+    put(f.get(), "/cracks/index", H5T_NATIVE_UINT64, kindex.data(), kindex.size());
     if (!f.close()) throw Error("cannot close HDF5 file '" + tmp + "'");
   });
   frames_.push_back(fr);
@@ -239,6 +281,20 @@ std::string SnapshotWriter::xdmf_text() const {
       attribute(file, "force", true, true, nc, "Float", 8, "/contacts/force");
       attribute(file, "normal_force", false, true, nc, "Float", 8, "/contacts/normal_force");
       attribute(file, "model", false, true, nc, "Int", 4, "/contacts/model");
+      x += "        </Grid>\n";
+    }
+    if (f.cracks > 0) {
+      const std::string nt = std::to_string(f.cracks * kCrackSegments),
+                        nv = std::to_string(f.cracks * (kCrackSegments + 1));
+      x += "        <Grid Name=\"cracks\" GridType=\"Uniform\">\n";
+      x += "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"" + nt + "\">\n";
+      item(file, nt + " 3", "Int", 8, "/cracks/connectivity");
+      x += "          </Topology>\n          <Geometry GeometryType=\"XYZ\">\n";
+      item(file, nv + " 3", "Float", 8, "/cracks/vertices");
+      x += "          </Geometry>\n";
+      attribute(file, "mode", false, true, nt, "Int", 4, "/cracks/mode");
+      attribute(file, "time", false, true, nt, "Float", 8, "/cracks/time");
+      attribute(file, "index", false, true, nt, "UInt", 8, "/cracks/index");
       x += "        </Grid>\n";
     }
     x += "      </Grid>\n";

@@ -54,7 +54,7 @@ std::vector<Token> tokenize(std::string_view s) {
 
 enum class Scalar {
   Time, Step, Dt, KineticEnergy, StrainEnergy, BodyWork, BoundaryWork, LocalDamping, Slip,
-  Dashpot, MeanRatio, MaxRatio, Contacts, Balls
+  Dashpot, BondBreak, MeanRatio, MaxRatio, Contacts, Balls, Cracks, CracksTension, CracksShear
 };
 
 const std::vector<std::pair<std::string, Scalar>>& scalar_probes() {
@@ -69,10 +69,14 @@ const std::vector<std::pair<std::string, Scalar>>& scalar_probes() {
       {"local_damping", Scalar::LocalDamping},
       {"slip", Scalar::Slip},
       {"dashpot", Scalar::Dashpot},
+      {"bond_break", Scalar::BondBreak},
       {"mean_ratio", Scalar::MeanRatio},
       {"max_ratio", Scalar::MaxRatio},
       {"contacts", Scalar::Contacts},
       {"balls", Scalar::Balls},
+      {"cracks", Scalar::Cracks},
+      {"cracks_tension", Scalar::CracksTension},
+      {"cracks_shear", Scalar::CracksShear},
   };
   return v;
 }
@@ -187,6 +191,11 @@ Probe parse_probe(std::string_view spec) {
 
 double component(const Vec3& v, int c) { return c == 3 ? v.norm() : v[c]; }
 
+double count_cracks(const Model& m, std::uint8_t mode) {
+  return double(std::count_if(m.cracks.begin(), m.cracks.end(),
+                              [mode](const Crack& c) { return c.mode == mode; }));
+}
+
 std::string wall_label(const Probe& p) {
   return p.wall ? "wall " + std::to_string(p.wall) : "wall '" + p.wall_name + "'";
 }
@@ -209,10 +218,16 @@ std::function<double(const Model&)> make_sampler(const Probe& p, const Model& m,
         case Scalar::LocalDamping: return [](const Model& x) { return x.energy().local_damping; };
         case Scalar::Slip: return [](const Model& x) { return x.energy().slip; };
         case Scalar::Dashpot: return [](const Model& x) { return x.energy().dashpot; };
+        case Scalar::BondBreak: return [](const Model& x) { return x.energy().bond_break; };
         case Scalar::MeanRatio: return [](const Model& x) { return x.unbalanced_ratios().first; };
         case Scalar::MaxRatio: return [](const Model& x) { return x.unbalanced_ratios().second; };
         case Scalar::Contacts: return [](const Model& x) { return double(x.contact_count()); };
         case Scalar::Balls: return [](const Model& x) { return double(x.balls.size()); };
+        case Scalar::Cracks: return [](const Model& x) { return double(x.cracks.size()); };
+        case Scalar::CracksTension:
+          return [](const Model& x) { return count_cracks(x, Crack::Tension); };
+        case Scalar::CracksShear:
+          return [](const Model& x) { return count_cracks(x, Crack::Shear); };
       }
       break;
     case Probe::BallProbe: {

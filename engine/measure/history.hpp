@@ -6,10 +6,12 @@
 // Built-in probe specs (words separated by spaces):
 //   time | step | dt
 //   kinetic_energy | strain_energy                        (computed from the model)
-//   body_work | boundary_work | local_damping | slip | dashpot   (Model::energy(); zero
-//                                                          unless energy_tracking is on)
+//   body_work | boundary_work | local_damping | slip | dashpot | bond_break
+//                                                         (Model::energy(); zero unless
+//                                                          energy_tracking is on)
 //   mean_ratio | max_ratio                                (Model::unbalanced_ratios())
 //   contacts | balls                                      (counts)
+//   cracks | cracks_tension | cracks_shear                (crack records: all, or of a mode)
 //   ball <id> <pos|vel|spin|force|disp> <x|y|z|mag>       (force: contact force)
 //   wall <id|name|'name'> <pos|vel|force|moment|disp> <x|y|z|mag>   (pos: the pivot)
 // Balls and walls are looked up by id at each sample (a wall given by name is resolved

@@ -1,0 +1,287 @@
+#include "contact/flatjoint.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "contact/linear.hpp"
+
+namespace talus {
+
+namespace {
+
+constexpr int kGauss = 32;  // radial points per smooth piece of a partly open element
+
+// Gauss-Legendre nodes and weights on [-1, 1] (Newton on the Legendre polynomial).
+struct GaussLegendre {
+  std::array<double, kGauss> x{}, w{};
+  GaussLegendre() {
+    for (int i = 0; i < kGauss; ++i) {
+      double z = std::cos(kPi * (i + 0.75) / (kGauss + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int k = 2; k <= kGauss; ++k) {
+          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = kGauss * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[i] = z;
+      w[i] = 2 / ((1 - z * z) * dp * dp);
+    }
+  }
+};
+const GaussLegendre& gauss() {
+  static const GaussLegendre g;
+  return g;
+}
+
+// Angular integrals over [u, v] of (g + beta r cos(phi - phib)) times 1, cos phi, sin phi.
+void arc_integrals(double u, double v, double g, double br, double phib, double out[3]) {
+  out[0] += g * (v - u) + br * (std::sin(v - phib) - std::sin(u - phib));
+  out[1] += g * (std::sin(v) - std::sin(u)) +
+            br * 0.5 * (0.5 * (std::sin(2 * v - phib) - std::sin(2 * u - phib)) + (v - u) * std::cos(phib));
+  out[2] += g * (std::cos(u) - std::cos(v)) +
+            br * 0.5 * (0.5 * (std::cos(2 * u - phib) - std::cos(2 * v - phib)) + (v - u) * std::sin(phib));
+}
+
+// The inner (angular) integrals at radius r over the sector, clipped to sigma < 0 if asked.
+void inner(double r, double phi1, double phi2, double g, double beta, double phib, bool clip, double out[3]) {
+  out[0] = out[1] = out[2] = 0;
+  const double br = beta * r;
+  if (!clip) return arc_integrals(phi1, phi2, g, br, phib, out);
+  if (br <= 0) {
+    if (g < 0) arc_integrals(phi1, phi2, g, br, phib, out);
+    return;
+  }
+  const double c = -g / br;  // compressed where cos(phi - phib) < c
+  if (c >= 1) return arc_integrals(phi1, phi2, g, br, phib, out);
+  if (c <= -1) return;
+  const double a = std::acos(c);
+  const double s = phib + a, e = phib + 2 * kPi - a;
+  for (int k = -2; k <= 2; ++k) {
+    const double lo = std::max(phi1, s + 2 * kPi * k), hi = std::min(phi2, e + 2 * kPi * k);
+    if (hi > lo) arc_integrals(lo, hi, g, br, phib, out);
+  }
+}
+
+}  // namespace
+
+SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
+                                double b1, double b2, bool compressed_only) {
+  const double beta = std::hypot(b1, b2), phib = std::atan2(b2, b1);
+  // Break points in radius where the integrand is not smooth: where the zero line touches
+  // a circle (r = |g|/beta) and where it crosses the sector's straight sides.
+  std::vector<double> cuts = {r1, r2};
+  if (compressed_only && beta > 0) {
+    const double rs = std::abs(g) / beta;
+    if (rs > r1 && rs < r2) cuts.push_back(rs);
+    for (double phi : {phi1, phi2}) {
+      const double cs = std::cos(phi - phib);
+      if (cs != 0) {
+        const double r = -g / (beta * cs);
+        if (r > r1 && r < r2) cuts.push_back(r);
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+  }
+  const auto& gl = gauss();
+  const int npts = compressed_only ? kGauss : 3;  // unclipped: cubic in r, 3 points are exact
+  static const double x3[3] = {-std::sqrt(0.6), 0, std::sqrt(0.6)}, w3[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+  SectorIntegral out{0, 0, 0};
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
+    const double a = cuts[p], b = cuts[p + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    if (half <= 0) continue;
+    for (int i = 0; i < npts; ++i) {
+      const double xi = compressed_only ? gl.x[i] : x3[i], wi = (compressed_only ? gl.w[i] : w3[i]) * half;
+      const double r = mid + half * xi;
+      double in[3];
+      inner(r, phi1, phi2, g, beta, phib, compressed_only, in);
+      out.force += wi * r * in[0];
+      out.p1 += wi * r * r * in[1];
+      out.p2 += wi * r * r * in[2];
+    }
+  }
+  out.force *= kn;
+  out.p1 *= kn;
+  out.p2 *= kn;
+  return out;
+}
+
+const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
+  using S = FlatJointState;
+  static const std::vector<Field<S>> f = {
+      prop_int(&S::fj_nr, "fj_nr", 1, 1, 100, "elements in the radial direction (annuli)"),
+      prop_int(&S::fj_nal, "fj_nal", 1, 1, 360, "elements around the circumference (sectors)"),
+      prop(&S::fj_rmul, "fj_rmul", "-", 1, 1e-6, kInf, "interface radius multiplier: R = fj_rmul min(R1, R2)"),
+      prop(&S::fj_kn, "fj_kn", "Pa/m", 0, 0, kInf, "normal stiffness per area"),
+      prop(&S::fj_ks, "fj_ks", "Pa/m", 0, 0, kInf, "shear stiffness per area"),
+      prop(&S::fj_emod, "fj_emod", "Pa", 0, 0, kInf,
+           "modulus E*; when > 0, fj_kn = E*/L (L = R1 + R2, facet: R) and fj_ks = fj_kn/fj_kratio"),
+      prop(&S::fj_kratio, "fj_kratio", "-", 1, 1e-12, kInf, "normal-to-shear stiffness ratio"),
+      prop(&S::fj_fric, "fj_fric", "-", 0, 0, kInf, "friction coefficient of unbonded elements"),
+      prop(&S::fj_ten, "fj_ten", "Pa", 0, 0, kInf, "tensile strength of bonded elements"),
+      prop(&S::fj_coh, "fj_coh", "Pa", 0, 0, kInf, "cohesion of bonded elements: shear strength c - sigma tan(phi)"),
+      prop(&S::fj_fa, "fj_fa", "deg", 0, 0, 89.999, "friction angle of the shear strength"),
+      prop(&S::fj_cohres, "fj_cohres", "Pa", 0, 0, kInf, "residual cohesion of broken elements"),
+      prop(&S::fj_gap0, "fj_gap0", "m", 0, 0, kInf,
+           "initial gap of unbonded interfaces (added to the gap at creation; set by unbond: slit 0, gapped > 0)"),
+      state(&S::fj_gap, "fj_gap", "m", "interface gap at the centre"),
+      state_vec(&S::fj_thetab, "fj_thetab", "rad", "relative bend rotation"),
+      state_vec(&S::fj_t1, "fj_t1", "-", "in-plane reference direction of the element layout"),
+      state_vec(&S::fj_force, "fj_force", "N", "interface force on piece 2"),
+      state_vec(&S::fj_moment, "fj_moment", "N m", "interface moment on piece 2 about the contact point"),
+      state_int(&S::fj_nbond, "fj_nbond", "number of bonded elements"),
+      state(&S::fj_radius, "fj_radius", "m", "interface radius"),
+  };
+  return f;
+}
+
+const std::vector<Field<FlatJointElement>>& FlatJointModel::element_fields() {
+  using E = FlatJointElement;
+  static const std::vector<Field<E>> f = {
+      state_int(&E::state, "state", "0 unbonded, 1 broken in tension, 2 broken in shear, 3 bonded"),
+      state(&E::fn, "fn", "N", "normal force, tension positive"),
+      state_vec(&E::fs, "fs", "N", "shear force on piece 2"),
+      state_vec(&E::mb, "mb", "N m", "bending moment of the element's stresses about its centroid"),
+      state(&E::gap, "gap", "m", "gap at the centroid"),
+      state_int(&E::slip, "slip", "1 while the (unbonded) element slides"),
+  };
+  return f;
+}
+
+void FlatJointModel::init(State& s, const InitContext& c) {
+  if (s.fj_emod > 0) {
+    const double L = c.type == ContactType::BallFacet ? c.r1 : c.r1 + c.r2;
+    s.fj_kn = s.fj_emod / L;
+    s.fj_ks = s.fj_kn / s.fj_kratio;
+  }
+  s.el.assign(std::size_t(s.fj_nr * s.fj_nal), FlatJointElement{});
+}
+
+void FlatJointModel::bond(State& s) {
+  for (auto& e : s.el) e = FlatJointElement{Bonded};
+  s.fj_gap = 0;
+  s.fj_thetab.setZero();
+  s.fj_nbond = std::int64_t(s.el.size());
+}
+
+void FlatJointModel::unbond(State& s) {
+  for (auto& e : s.el) e = FlatJointElement{};
+  s.fj_gap = s.fj_gap0;
+  s.fj_thetab.setZero();
+  s.fj_nbond = 0;
+}
+
+void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
+  const std::size_t ne = std::size_t(s.fj_nr * s.fj_nal);
+  if (s.el.size() != ne) s.el.assign(ne, FlatJointElement{});  // layout changed: fresh, unbonded
+  const Vec3& n = k.n;
+  const double R = s.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
+  s.fj_radius = R;
+  // The element layout turns with the contact plane (tilt and twist), like shear forces.
+  if (s.fj_t1.squaredNorm() == 0) {
+    const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    s.fj_t1 = n.cross(axis).normalized();
+  } else {
+    s.fj_t1 = rotate_into_plane(s.fj_t1, k);
+    s.fj_t1 -= s.fj_t1.dot(n) * n;
+    s.fj_t1.normalize();
+  }
+  const Vec3 t1 = s.fj_t1, t2 = n.cross(t1);
+  const double vn = k.vrel.dot(n);
+  const Vec3 vs = k.vrel - vn * n;
+  const double wt = k.wrel.dot(n);
+  const Vec3 wb = k.wrel - wt * n;
+  if (k.first) {
+    if (s.fj_nbond == 0) s.fj_gap = k.gap + s.fj_gap0;  // a new unbonded interface meets at its gap
+  } else {
+    s.fj_gap += vn * k.dt;
+    s.fj_thetab = rotate_into_plane(s.fj_thetab, k) + wb * k.dt;
+  }
+  // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with b = n x thetab.
+  const Vec3 b = n.cross(s.fj_thetab);
+  const double b1 = b.dot(t1), b2 = b.dot(t2);
+  const double kn = s.fj_kn, ks = s.fj_ks;
+  const double tanfa = std::tan(s.fj_fa * kPi / 180);
+  const double nr = double(s.fj_nr), nal = double(s.fj_nal), dphi = 2 * kPi / nal;
+  Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+  std::int64_t nbond = 0;
+  bool slip_changed = false;
+  for (std::int64_t ia = 0; ia < s.fj_nr; ++ia) {
+    const double r1 = R * double(ia) / nr, r2 = R * double(ia + 1) / nr;
+    const double area_ring = kPi * (r2 * r2 - r1 * r1);
+    for (std::int64_t js = 0; js < s.fj_nal; ++js) {
+      FlatJointElement& E = s.el[std::size_t(ia * s.fj_nal + js)];
+      const double phi1 = dphi * double(js), phi2 = phi1 + dphi, phim = phi1 + 0.5 * dphi;
+      const double Ae = area_ring / nal;
+      const double half = 0.5 * dphi;
+      const double rc = (2.0 / 3.0) * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1) *
+                        (s.fj_nal == 1 ? 0.0 : std::sin(half) / half);
+      const double xc1 = rc * std::cos(phim), xc2 = rc * std::sin(phim);
+      const Vec3 xe = xc1 * t1 + xc2 * t2;
+      auto normal_part = [&](bool bonded) {
+        const SectorIntegral I = integrate_sector(r1, r2, phi1, phi2, kn, s.fj_gap, b1, b2, !bonded);
+        E.fn = I.force;
+        const Vec3 P = I.p1 * t1 + I.p2 * t2;
+        E.mb = (P - E.fn * xe).cross(n);
+      };
+      const bool was_bonded = E.state == Bonded;
+      normal_part(was_bonded);
+      E.gap = s.fj_gap + b1 * xc1 + b2 * xc2;
+      const Vec3 dus = (vs + wt * n.cross(xe)) * k.dt;
+      const std::int64_t slip0 = E.slip;
+      E.slip = 0;
+      if (was_bonded) {
+        shear_with_friction(E.fs, k, dus, ks * Ae, kInf, out);
+        const double sigma = E.fn / Ae, tau = E.fs.norm() / Ae;
+        std::int64_t mode = Bonded;
+        if (sigma >= s.fj_ten) mode = BrokenTension;
+        else if (tau >= s.fj_coh - sigma * tanfa) mode = BrokenShear;
+        if (mode != Bonded) {
+          const double energy = (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) +
+                                (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
+          if (out.breaks)
+            out.breaks->push_back({0, std::int32_t(ia * s.fj_nal + js), std::uint8_t(mode), k.point + xe,
+                                   std::sqrt(Ae / kPi), energy});
+          E.state = mode;
+          normal_part(false);  // it keeps only its compressed part
+        }
+      } else {
+        const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? s.fj_cohres * Ae : 0;
+        E.slip = shear_with_friction(E.fs, k, dus, ks * Ae, s.fj_fric * std::max(0.0, -E.fn) + cohres, out);
+      }
+      if (E.state == Bonded) {
+        ++nbond;
+      } else if (was_bonded) {
+        // broken this step: its shear force is limited by friction from now on
+        const double limit = s.fj_fric * std::max(0.0, -E.fn) + s.fj_cohres * Ae;
+        const double mag = E.fs.norm();
+        if (mag > limit) {
+          E.fs *= limit / mag;
+          E.slip = 1;
+        }
+      }
+      slip_changed = slip_changed || E.slip != slip0;
+      const Vec3 fe = -E.fn * n + E.fs;
+      F += fe;
+      M += xe.cross(fe) - E.mb;
+      out.e_strain += (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
+    }
+  }
+  s.fj_nbond = nbond;
+  s.fj_force = F;
+  s.fj_moment = M;
+  out.force = F;
+  out.moment = M;
+  out.slip_changed = slip_changed;
+  const double R2 = R * R;
+  out.k_tran = std::max(kn, ks) * kPi * R2;
+  out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
+}
+
+}  // namespace talus

@@ -1,0 +1,70 @@
+#pragma once
+// `flatjoint`: PFC's flat-joint model. Two notional faces meet at an interface disc of
+// radius fj_rmul * min(R1, R2), cut into fj_nr annuli times fj_nal sectors. Each element
+// is bonded (carries tension, fails in tension or shear) or unbonded (carries only the
+// compressed part of its area, with friction), so a joint can be partly broken and still
+// resists rotation while compressed (physics.md, "Flat joint").
+#include <vector>
+
+#include "contact/field.hpp"
+#include "contact/model_api.hpp"
+
+namespace talus {
+
+struct FlatJointElement {
+  std::int64_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
+  double fn = 0;              // normal force, tension positive
+  Vec3 fs = Vec3::Zero();     // shear force on piece 2
+  Vec3 mb = Vec3::Zero();     // bending moment of the element's stresses about its centroid
+  double gap = 0;             // gap at the centroid
+  std::int64_t slip = 0;      // 1 while an unbonded element slides
+};
+
+struct FlatJointState {
+  // properties
+  std::int64_t fj_nr = 1, fj_nal = 1;
+  double fj_rmul = 1, fj_kn = 0, fj_ks = 0, fj_emod = 0, fj_kratio = 1;
+  double fj_fric = 0, fj_ten = 0, fj_coh = 0, fj_fa = 0, fj_cohres = 0, fj_gap0 = 0;
+  // interface state
+  double fj_gap = 0;               // surface gap at the centre
+  Vec3 fj_thetab = Vec3::Zero();   // relative bend rotation (in the contact plane)
+  Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
+  Vec3 fj_force = Vec3::Zero();    // interface force on piece 2
+  Vec3 fj_moment = Vec3::Zero();   // interface moment on piece 2 (about the contact point)
+  std::int64_t fj_nbond = 0;       // bonded elements
+  double fj_radius = 0;            // interface radius
+  std::vector<FlatJointElement> el;  // fj_nr * fj_nal elements, annulus-major
+};
+
+struct FlatJointModel {
+  using State = FlatJointState;
+  using Element = FlatJointElement;
+  static constexpr std::string_view name = "flatjoint";
+  static constexpr std::string_view doc =
+      "Flat joint: an interface of bonded or frictional elements that fail one by one (PFC's flatjoint).";
+  enum ElementState : std::int64_t { Unbonded = 0, BrokenTension = 1, BrokenShear = 2, Bonded = 3 };
+  static const std::vector<Field<State>>& fields();
+  static const std::vector<Field<Element>>& element_fields();
+  static void init(State& s, const InitContext& c);
+  static void force(State& s, const Kinematics& k, ForceResult& out);
+  static bool persistent(const State& s) { return s.fj_nbond > 0; }
+  // Bonded type: every element bonded, gap and rotation zero, no stress. Unbonding makes
+  // every element unbonded with the interface gap fj_gap0: slit when 0, gapped when > 0.
+  static void bond(State& s);
+  static void unbond(State& s);
+};
+
+// The normal force (tension positive) and first moment of the stress sigma(x) = kn (g + b.x)
+// over the annular sector r1..r2, phi1..phi2 (polar coordinates in the plane, x =
+// r (cos phi, sin phi)); with `compressed_only`, over the part where sigma < 0. Exact in
+// angle; Gauss-Legendre in radius, split where the zero line touches a circle or crosses
+// a side of the sector: about 5e-9 relative for a partly open element (exact when closed).
+// Exposed for tests.
+struct SectorIntegral {
+  double force;       // integral of sigma dA
+  double p1, p2;      // integral of sigma x dA, components along the two plane axes
+};
+SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn,
+                                double g, double b1, double b2, bool compressed_only);
+
+}  // namespace talus

@@ -1,0 +1,72 @@
+// The flat joint's element integral: the compressed part of a linear stress field over an
+// annular sector, against closed forms for the disc and exact additivity over layouts.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "contact/flatjoint.hpp"
+
+using namespace talus;
+
+namespace {
+
+// Closed form over the disc of radius R for sigma = kn (g + beta x1), compressed part
+// (sigma < 0, i.e. x1 < c = -g/beta for beta > 0): F = kn int (g + beta x) 2 sqrt(R^2 - x^2) dx
+// and P1 = kn int x (g + beta x) 2 sqrt(R^2 - x^2) dx from -R to c.
+struct Disc {
+  double F, P1;
+};
+Disc disc_closed_form(double R, double kn, double g, double beta) {
+  const double c = std::clamp(-g / beta, -R, R);
+  auto S0 = [&](double x) { return x * std::sqrt(R * R - x * x) + R * R * std::asin(x / R); };
+  auto S1 = [&](double x) { return -(2.0 / 3.0) * std::pow(R * R - x * x, 1.5); };
+  // int 2 x^2 sqrt(R^2 - x^2) dx = (x (2x^2 - R^2) sqrt(R^2 - x^2) + R^4 asin(x/R)) / 4
+  auto S2 = [&](double x) {
+    return (x * (2 * x * x - R * R) * std::sqrt(R * R - x * x) + R * R * R * R * std::asin(x / R)) / 4;
+  };
+  return {kn * (g * (S0(c) - S0(-R)) + beta * (S1(c) - S1(-R))),
+          kn * (g * (S1(c) - S1(-R)) + beta * (S2(c) - S2(-R)))};
+}
+
+}  // namespace
+
+TEST_CASE("flat-joint element integral: a partly open disc matches the closed form to 1e-7") {
+  // (observed: 5e-9 relative; the spec asks for 1e-6)
+  const double R = 0.01, kn = 1e12;
+  for (double g : {0.0, -3e-7, 2e-7, 6e-7}) {
+    CAPTURE(g);
+    const double beta = 1e-4;  // sigma changes sign at x1 = -g/beta, inside the disc
+    const auto I = integrate_sector(0, R, 0, 2 * kPi, kn, g, beta, 0, true);
+    const Disc d = disc_closed_form(R, kn, g, beta);
+    CHECK(I.force == doctest::Approx(d.F).epsilon(1e-7).scale(0));
+    CHECK(I.p1 == doctest::Approx(d.P1).epsilon(1e-7).scale(0));
+    CHECK(std::abs(I.p2) < 1e-12 * std::abs(d.P1));  // symmetric about the x1 axis
+  }
+}
+
+TEST_CASE("flat-joint element integral: elements add up to the disc for any layout") {
+  const double R = 0.01, kn = 1e12, g = 1.5e-7, b1 = -6e-5, b2 = 8e-5;
+  for (bool clip : {false, true}) {
+    const auto whole = integrate_sector(0, R, 0, 2 * kPi, kn, g, b1, b2, clip);
+    for (auto [nr, nal] : {std::pair{1, 1}, {3, 1}, {1, 7}, {10, 5}}) {
+      CAPTURE(nr);
+      CAPTURE(nal);
+      double F = 0, p1 = 0, p2 = 0;
+      for (int i = 0; i < nr; ++i)
+        for (int j = 0; j < nal; ++j) {
+          const auto e = integrate_sector(R * i / nr, R * (i + 1) / nr, 2 * kPi * j / nal, 2 * kPi * (j + 1) / nal,
+                                          kn, g, b1, b2, clip);
+          F += e.force;
+          p1 += e.p1;
+          p2 += e.p2;
+        }
+      CHECK(F == doctest::Approx(whole.force).epsilon(1e-9).scale(0));
+      CHECK(p1 == doctest::Approx(whole.p1).epsilon(1e-9).scale(0));
+      CHECK(p2 == doctest::Approx(whole.p2).epsilon(1e-9).scale(0));
+    }
+  }
+  // unclipped: the linear field integrates exactly: F = kn g pi R^2, P = kn b pi R^4 / 4
+  const auto full = integrate_sector(0, R, 0, 2 * kPi, kn, g, b1, b2, false);
+  CHECK(full.force == doctest::Approx(kn * g * kPi * R * R).epsilon(1e-12).scale(0));
+  CHECK(full.p1 == doctest::Approx(kn * b1 * kPi * std::pow(R, 4) / 4).epsilon(1e-12).scale(0));
+}

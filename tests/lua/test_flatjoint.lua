@@ -1,0 +1,186 @@
+-- The flat joint (flatjoint) on single contacts against hand calculation (physics.md,
+-- "Flat joint"): uniform tension and shear, progressive bending and the residual moment
+-- of a broken joint under compression, slit and gapped joints, twist, and the same
+-- elastic response for any element layout.
+local talus = require "talus"
+local test = require "talus.test"
+local pi = math.pi
+
+local R = 0.01
+local A = pi * R ^ 2
+local I = pi * R ^ 4 / 4
+local KN = 1e12
+
+-- Two touching balls with a flat joint, bonded unless told otherwise; both held, ball 2
+-- driven by fixed velocity and spin.
+local function pair(props, bonded)
+  local m = talus.model{ timestep = 1e-6 }
+  local p = { model = "flatjoint", type = "ball-ball", gap = 1e-9, fj_kn = KN, fj_ks = KN,
+              fj_ten = 1e12, fj_coh = 1e12 }
+  for k, v in pairs(props or {}) do p[k] = v end
+  m:contact_model(p)
+  local a = m:ball{ pos = {0, 0, 0}, radius = R, fix = "all" }
+  local b = m:ball{ pos = {2 * R, 0, 0}, radius = R, fix = "all" }
+  m:update_forces()
+  if bonded ~= false then test.equal(m:bond{}, 1, "joint bonded") end
+  return m, a, b, m:contacts()[1]
+end
+
+-- Cycles until `stop(c)` or `max` steps; returns the largest `measure(c)` seen before.
+local function run_until(m, c, stop, measure, max)
+  local peak = 0
+  for _ = 1, max do
+    m:cycle(1)
+    if stop(c) then return peak end
+    peak = math.max(peak, measure(c))
+  end
+  error("condition not reached within " .. max .. " steps")
+end
+
+local function tension(c) return -c.fj_force.x end  -- pulling ball 2 back towards ball 1
+
+test.case("uniform tension fails every element at once at sigma_c A, for 1x1, 3x1 and 10x5", function()
+  local ten = 1e6
+  for _, layout in ipairs{ {1, 1}, {3, 1}, {10, 5} } do
+    local m, a, b, c = pair{ fj_ten = ten, fj_nr = layout[1], fj_nal = layout[2] }
+    test.equal(c:element_count(), layout[1] * layout[2], "elements")
+    b.vel = {1e-3, 0, 0}
+    local peak = run_until(m, c, function(k) return k.fj_nbond < k:element_count() end, tension, 5000)
+    test.near(peak, ten * A, 1e-3, "peak tension " .. layout[1] .. "x" .. layout[2])
+    test.equal(c.fj_nbond, 0, "all elements broke in the same step")
+    test.equal(#m:cracks{ mode = "tension" }, layout[1] * layout[2], "one tension crack per element")
+    test.equal(c:element(1).state, 1, "element state: broken in tension")
+    test.near(c.fj_force:norm(), 0, 1e-12, "no force once open")
+    m:cycle(10)
+    test.is_true(not c:exists(), "an open, unbonded joint is deleted like any contact")
+  end
+end)
+
+test.case("pure normal load: 1x1, 3x1 and 10x5 layouts give the same elastic response kn A d", function()
+  local forces = {}
+  for _, layout in ipairs{ {1, 1}, {3, 1}, {10, 5} } do
+    local m, a, b, c = pair{ fj_nr = layout[1], fj_nal = layout[2] }
+    b.vel = {-1e-3, 0, 0}
+    m:cycle(1000)  -- closes 1e-6 m
+    forces[#forces + 1] = c.fj_force.x
+    test.near(c.fj_force.x, KN * A * 1e-6, 1e-9, "compression " .. layout[1] .. "x" .. layout[2])
+    test.near(c.fj_moment:norm(), 0, 1e-9, "no moment")
+  end
+  test.near(forces[2], forces[1], 1e-12)
+  test.near(forces[3], forces[1], 1e-12)
+end)
+
+test.case("shear under constant normal stress fails at (c - sigma tan phi) A", function()
+  local coh, fa, sigma = 2e6, 30, -1e6
+  local m, a, b, c = pair{ fj_coh = coh, fj_fa = fa, fj_fric = 0.3 }
+  b.vel = {-1e-3, 0, 0}
+  m:cycle(math.floor(-sigma / KN / 1e-9 + 0.5))
+  test.near(-c.fj_force.x / A, sigma, 1e-6, "normal stress")
+  b.vel = {0, 1e-3, 0}
+  local peak = run_until(m, c, function(k) return k.fj_nbond == 0 end,
+                         function(k) return math.abs(k.fj_force.y) end, 20000)
+  test.near(peak, (coh - sigma * math.tan(fa * pi / 180)) * A, 2e-3, "peak shear")
+  test.equal(m:cracks()[1].mode, "shear")
+  -- afterwards the element slides with friction: |Fs| = mu |Fn|
+  m:cycle(100)
+  local e = c:element(1)
+  test.near(e.fs:norm(), 0.3 * math.abs(e.fn), 1e-9, "Coulomb friction after failure")
+  test.equal(e.slip, 1, "sliding")
+end)
+
+test.case("bending breaks the tensile half first; the compressed half holds", function()
+  local ten = 1e6
+  -- two half-disc elements; ball 2 turns about z, so one half opens and the other closes
+  local m, a, b, c = pair{ fj_ten = ten, fj_nal = 2 }
+  b.spin = {0, 0, 1e-2}
+  local peak = run_until(m, c, function(k) return k.fj_nbond < 2 end,
+                         function(k) return k.fj_moment:norm() end, 100000)
+  -- the open half fails when its mean stress kn theta (2R^3/3) / (pi R^2 / 2) reaches
+  -- sigma_c, while the whole joint carries M = kn I theta: M = sigma_c 3 pi^2 R^3 / 16
+  test.near(peak, ten * 3 * pi * pi * R ^ 3 / 16, 2e-3, "moment at the first failure")
+  test.equal(c.fj_nbond, 1, "one element left")
+  local broken = m:cracks()[1].element
+  test.is_true(c:element(broken).state == 1 and c:element(3 - broken).state == 3, "the other half still bonded")
+  test.is_true(c:element(3 - broken).fn < 0, "the bonded half is compressed")
+end)
+
+test.case("a fully broken joint still resists rotation while compressed: M = kn I theta", function()
+  local m, a, b, c = pair({ fj_nr = 2, fj_nal = 4 }, false)  -- slit: no bond at all
+  b.vel = {-1e-3, 0, 0}
+  m:cycle(1000)            -- compressed by 1e-6 m
+  b.vel = {0, 0, 0}
+  b.spin = {0, 0, 1e-3}    -- theta R stays below 1e-6 for 100 steps: the disc stays closed
+  m:cycle(50)
+  local theta = 50 * 1e-6 * 1e-3
+  test.near(c.fj_moment:norm(), KN * I * theta, 1e-6, "bending resistance of the closed disc")
+  -- rotate further: part of the disc opens, the moment grows more slowly than kn I theta
+  m:cycle(1000)
+  local theta2 = 1050 * 1e-9
+  test.is_true(c.fj_moment:norm() < KN * I * theta2, "an opening joint is softer")
+  test.is_true(c.fj_moment:norm() > 0.2 * KN * I * theta2, "but still resists")
+end)
+
+test.case("a slit joint carries compression and no tension", function()
+  local m, a, b, c = pair({ gap = 1e-6 }, false)  -- the contact lives while the gap < 1e-6
+  b.vel = {-1e-3, 0, 0}
+  m:cycle(500)
+  test.near(c.fj_force.x, KN * A * 5e-7, 1e-9, "compression")
+  b.vel = {1e-3, 0, 0}
+  m:cycle(600)  -- now open by 1e-7
+  test.near(c.fj_gap, 1e-7, 1e-6, "open")
+  test.near(c.fj_force:norm(), 0, 1e-12, "no tension")
+  test.equal(m.crack_count, 0, "nothing to break")
+end)
+
+test.case("a gapped joint carries nothing until its gap closes", function()
+  local g0 = 3e-7
+  local m, a, b, c = pair({ fj_gap0 = g0 }, false)
+  m:unbond{}  -- unbonded with the interface gap fj_gap0
+  test.near(c.fj_gap, g0, 1e-12, "initial gap")
+  b.vel = {-1e-3, 0, 0}
+  m:cycle(250)  -- closes 2.5e-7 < g0
+  test.near(c.fj_force:norm(), 0, 1e-12, "gap still open")
+  m:cycle(750)  -- closed 1e-6: overlap 7e-7 beyond the gap
+  test.near(c.fj_force.x, KN * A * (1e-6 - g0), 1e-9, "force after closing")
+end)
+
+test.case("twist: elements shear around the axis and fail together at M_t = 4 c R^3 / 3", function()
+  local coh = 1e6
+  local m, a, b, c = pair{ fj_coh = coh, fj_nal = 2 }
+  b.spin = {1e-2, 0, 0}
+  local peak = run_until(m, c, function(k) return k.fj_nbond < 2 end,
+                         function(k) return math.abs(k.fj_moment.x) end, 100000)
+  -- each half disc shears by theta rc at its centroid rc = 4R/(3 pi): failure when
+  -- ks theta rc = c, with M = 2 (c A/2) rc
+  test.near(peak, 4 * coh * R ^ 3 / 3, 2e-3, "twisting moment at failure")
+  test.equal(c.fj_nbond, 0, "both halves failed in shear")
+  test.equal(#m:cracks{ mode = "shear" }, 2)
+end)
+
+test.case("a partly broken 3x4 joint saves and restores bit-identically, elements included", function()
+  local dir = (os.getenv("TALUS_TEST_OUT") or "/tmp") .. "/flatjoint"
+  os.execute("mkdir -p '" .. dir .. "'")
+  local path = dir .. "/partly_broken.h5"
+  local m, a, b, c = pair{ fj_ten = 1e6, fj_nr = 3, fj_nal = 4, fj_fric = 0.5 }
+  b.spin = {0, 0.6e-2, 1e-2}
+  run_until(m, c, function(k) return k.fj_nbond <= 8 end, function() return 0 end, 100000)
+  test.is_true(c.fj_nbond > 0 and c.fj_nbond < 12, "partly broken")
+  m:save(path)
+  local function trace(model)
+    local out = {}
+    for _ = 1, 200 do
+      model:cycle(1)
+      local k = model:contacts()[1]
+      out[#out + 1] = string.format("%.17g %.17g %.17g %d %.17g", k.fj_moment.x, k.fj_moment.y, k.fj_moment.z,
+                                    k.fj_nbond, k:element(7).fn)
+    end
+    return table.concat(out, "\n")
+  end
+  local cracks_before = m.crack_count
+  local t1 = trace(m)
+  local r = talus.restore(path)
+  test.equal(r.crack_count, cracks_before, "crack records restored")
+  test.equal(r:contacts()[1]:element_count(), 12, "elements restored")
+  test.equal(trace(r), t1, "restored run continues bit-identically")
+  os.remove(path)
+end)
