@@ -184,3 +184,37 @@ test.case("a partly broken 3x4 joint saves and restores bit-identically, element
   test.equal(trace(r), t1, "restored run continues bit-identically")
   os.remove(path)
 end)
+
+test.case("bending a 3x4 joint breaks elements one by one, outer tensile elements first", function()
+  local m, a, b, c = pair{ fj_ten = 1e6, fj_nr = 3, fj_nal = 4 }
+  local order = {}
+  m:on("bond_break", function(ev) order[#order + 1] = { element = ev.element, step = ev.step } end)
+  b.spin = {0, 1.2e-2, 3e-2}  -- bend about an axis between the sectors' centres
+  m:cycle(30000)
+  test.is_true(#order >= 3, "several elements broke (" .. #order .. ")")
+  local steps = {}
+  for _, o in ipairs(order) do steps[o.step] = true end
+  local distinct = 0
+  for _ in pairs(steps) do distinct = distinct + 1 end
+  test.is_true(distinct >= 3, "at different steps (" .. distinct .. ")")
+  test.is_true(order[1].element > 8, "the first to fail is in the outer annulus (element " .. order[1].element .. ")")
+  for _, cr in ipairs(m:cracks()) do test.equal(cr.mode, "tension", "bending opens the joint") end
+  test.is_true(c.fj_nbond > 0, "the compressed side still holds")
+end)
+
+test.case("contacts that form during cycling get the rule's model: an unbonded flat joint", function()
+  local m = talus.model{ timestep = 1e-6 }
+  m:contact_model{ model = "flatjoint", type = "ball-ball", fj_kn = KN, fj_ks = KN, fj_nal = 3, fj_fric = 0.5 }
+  m:ball{ pos = {0, 0, 0}, radius = R, fix = "all" }
+  local b = m:ball{ pos = {2 * R + 1e-6, 0, 0}, radius = R, fix = "all" }
+  b.vel = {-1e-3, 0, 0}
+  m:cycle(500)                           -- 5e-7 m closer: still apart, no contact
+  test.equal(m.contact_count, 0, "not yet touching")
+  m:cycle(1500)                          -- 1.5e-6 m closer: 5e-7 m overlap
+  local c = m:contacts()[1]
+  test.equal(c.model, "flatjoint")
+  test.equal(c.fj_nbond, 0, "unbonded")
+  test.equal(c:element_count(), 3)
+  test.near(c.fj_gap, c.gap, 1e-6, "the interface gap follows the contact gap")
+  test.near(c.fj_force.x, KN * A * -c.gap, 1e-3, "compression kn A overlap")
+end)
