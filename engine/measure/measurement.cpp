@@ -1,0 +1,158 @@
+#include "measure/measurement.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/model.hpp"
+
+namespace talus {
+
+Region Region::sphere(const Vec3& center, double radius) {
+  require_finite("measurement sphere", "center", center);
+  require_positive("measurement sphere", "radius", radius);
+  return {Sphere, center, Vec3::Zero(), radius};
+}
+
+Region Region::box(const Vec3& lo, const Vec3& hi) {
+  require_finite("measurement box", "lo", lo);
+  require_finite("measurement box", "hi", hi);
+  if (!(hi.array() > lo.array()).all())
+    throw Error("measurement box: hi " + format_value(hi) + " must exceed lo " + format_value(lo));
+  return {Box, lo, hi, 0};
+}
+
+Region Region::cylinder(const Vec3& base, const Vec3& top, double radius) {
+  require_finite("measurement cylinder", "base", base);
+  require_finite("measurement cylinder", "top", top);
+  require_positive("measurement cylinder", "radius", radius);
+  if ((top - base).norm() == 0) throw Error("measurement cylinder: base and top are the same point");
+  return {Cylinder, base, top, radius};
+}
+
+double Region::volume() const {
+  switch (kind) {
+    case Sphere: return 4.0 / 3.0 * kPi * radius * radius * radius;
+    case Box: return (b - a).prod();
+    case Cylinder: return kPi * radius * radius * (b - a).norm();
+  }
+  return 0;
+}
+
+bool Region::contains(const Vec3& p) const {
+  switch (kind) {
+    case Sphere: return (p - a).squaredNorm() <= radius * radius;
+    case Box: return (p.array() >= a.array()).all() && (p.array() <= b.array()).all();
+    case Cylinder: {
+      const Vec3 ax = b - a;
+      const double t = (p - a).dot(ax) / ax.squaredNorm();
+      return t >= 0 && t <= 1 && (p - a - t * ax).squaredNorm() <= radius * radius;
+    }
+  }
+  return false;
+}
+
+double sphere_sphere_overlap(const Vec3& c, double r, const Vec3& C, double R) {
+  const double d = (c - C).norm();
+  if (d >= r + R) return 0;
+  if (d <= std::abs(R - r)) return 4.0 / 3.0 * kPi * std::pow(std::min(r, R), 3);
+  // the lens of two spheres (sum of two caps)
+  return kPi * (R + r - d) * (R + r - d) * (d * d + 2 * d * r - 3 * r * r + 2 * d * R + 6 * r * R - 3 * R * R) /
+         (12 * d);
+}
+
+namespace {
+
+// Volume of the lens of two overlapping balls (0 when apart).
+double lens_volume(double r1, double r2, double d) {
+  if (d >= r1 + r2) return 0;
+  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * kPi * std::pow(std::min(r1, r2), 3);
+  return sphere_sphere_overlap(Vec3::Zero(), r1, Vec3(d, 0, 0), r2);
+}
+
+}  // namespace
+
+Measurement measure(const Model& m, const Region& r) {
+  Measurement out;
+  out.volume = r.volume();
+  const Balls& B = m.balls;
+  // balls inside (by centre), in slot order
+  std::vector<std::uint32_t> inside;
+  for (std::uint32_t s = 0; s < B.size(); ++s)
+    if (r.contains(B.pos[s])) inside.push_back(s);
+  out.balls = inside.size();
+
+  // stress and coordination from the contacts
+  std::vector<std::uint32_t> touching(B.size(), 0);
+  for (std::uint8_t g = 0; g < m.model_count(); ++g)
+    for (const ContactCommon& c : m.group(g).common) {
+      const bool carries = c.force.squaredNorm() > 0;
+      const std::uint32_t s1 = B.slot(c.id1);
+      if (carries) {
+        ++touching[s1];
+        if (c.type == ContactType::BallBall) ++touching[B.slot(BallId(c.piece2))];
+      }
+      if (!r.contains(c.point)) continue;
+      ++out.contacts;
+      const Vec3 L = c.type == ContactType::BallBall ? Vec3(B.pos[B.slot(BallId(c.piece2))] - B.pos[s1])
+                                                     : Vec3(c.point - B.pos[s1]);
+      out.stress -= c.force * L.transpose();
+    }
+  out.stress /= out.volume;
+  if (!inside.empty()) {
+    double n = 0;
+    for (auto s : inside) n += touching[s];
+    out.coordination = n / double(inside.size());
+  }
+
+  // strain rate: least-squares velocity gradient about the means
+  if (inside.size() >= 4) {
+    Vec3 xm = Vec3::Zero(), vm = Vec3::Zero();
+    for (auto s : inside) xm += B.pos[s], vm += B.vel[s];
+    xm /= double(inside.size());
+    vm /= double(inside.size());
+    Eigen::Matrix3d VX = Eigen::Matrix3d::Zero(), XX = Eigen::Matrix3d::Zero();
+    for (auto s : inside) {
+      const Vec3 x = B.pos[s] - xm, v = B.vel[s] - vm;
+      VX += v * x.transpose();
+      XX += x * x.transpose();
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(XX);
+    if (lu.isInvertible()) {
+      const Eigen::Matrix3d grad = VX * lu.inverse();
+      out.strain_rate = 0.5 * (grad + grad.transpose());
+    }
+  }
+
+  // porosity (spheres)
+  if (r.kind != Region::Sphere) {
+    out.porosity = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  double solid = 0;
+  std::vector<double> frac(B.size(), 0.0);
+  for (std::uint32_t s = 0; s < B.size(); ++s) {
+    const double v = sphere_sphere_overlap(B.pos[s], B.radius[s], r.a, r.radius);
+    if (v > 0) frac[s] = v / sphere_volume(B.radius[s]);
+    solid += v;
+  }
+  for (std::uint8_t g = 0; g < m.model_count(); ++g)
+    for (const ContactCommon& c : m.group(g).common) {
+      if (c.type != ContactType::BallBall) continue;
+      const std::uint32_t s1 = B.slot(c.id1), s2 = B.slot(BallId(c.piece2));
+      // The lens lies within both balls: wholly outside when either ball is, wholly
+      // inside when either ball is wholly inside.
+      if (frac[s1] == 0 || frac[s2] == 0) continue;
+      const double d = (B.pos[s2] - B.pos[s1]).norm();
+      const double lens = lens_volume(B.radius[s1], B.radius[s2], d);
+      if (lens == 0) continue;
+      const bool whole = frac[s1] >= 1 - 1e-15 || frac[s2] >= 1 - 1e-15;
+      solid -= lens * (whole ? 1.0 : 0.5 * (frac[s1] + frac[s2]));
+    }
+  out.porosity = 1 - solid / out.volume;
+  return out;
+}
+
+}  // namespace talus
