@@ -31,6 +31,11 @@ local stdlib = {
   { name = "help_text", signature = "talus.help_text([x]) -> string", doc = "The text talus.help prints." },
   { name = "repr", signature = "talus.repr(value) -> string",
     doc = "A readable one-line form of any value (tables shown to three levels, ten items each); the REPL prints with it." },
+  { name = "gauge", signature = "talus.gauge.sensors(m, {point, ...} [, range]) / talus.gauge.grid(m, lo, hi, {nx, ny, nz} [, range])",
+    doc = "Sensor balls and gauge grains: the balls nearest to points or to a regular grid. On the result g: "
+      .. "g:ball(i), g:displacement(i) (since placing), g:axial_strain(i, j) ((L - L0)/L0, tension positive), "
+      .. "and for grids g:grid_strain(axis) (first to last row along axis 1, 2 or 3, averaged) and "
+      .. "g:volumetric_strain()." },
 }
 local stdlib_values = {
   { name = "params", doc = "The name=value pairs of `talus run FILE name=value ...`: numbers, true/false or strings." },

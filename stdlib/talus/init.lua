@@ -208,4 +208,6 @@ end
 
 function talus.help(x) print(talus.help_text(x)) end
 
+talus.gauge = require "talus.gauge"
+
 return talus

@@ -1,0 +1,91 @@
+-- Sensor balls and gauge grains: the balls nearest to chosen points (or to a regular grid
+-- of points), their displacements, and strains between pairs or rows of them, as a lab
+-- extensometer or strain gauge would read them.
+--   local g = talus.gauge.sensors(m, { {0, 0, 0.03}, {0, 0, -0.03} })
+--   ... m:cycle(...) ...
+--   print(g:axial_strain(1, 2))   -- change of length / initial length, tension positive
+local gauge = {}
+gauge.__index = gauge
+
+-- The id of the ball whose centre is nearest to p (ties: the lower id), by a pass over
+-- the bulk arrays (no Lua call per ball).
+local function nearest(ids, pos, p)
+  local best, bd = nil, math.huge
+  for k = 1, #ids do
+    local dx, dy, dz = pos[3 * k - 2] - p[1], pos[3 * k - 1] - p[2], pos[3 * k] - p[3]
+    local d = dx * dx + dy * dy + dz * dz
+    if d < bd or (d == bd and ids[k] < best) then best, bd = ids[k], d end
+  end
+  return best
+end
+
+-- Sensors at the balls nearest to the given points; `range` restricts the candidates.
+function gauge.sensors(m, points, range)
+  assert(type(points) == "table" and #points > 0, "gauge.sensors(m, {point, ...}): needs at least one point")
+  local ids, pos = m:ids(range), m:get("pos", range)
+  if #ids == 0 then error("gauge.sensors: no balls to choose from", 2) end
+  local g = setmetatable({ model = m, ids = {}, x0 = {} }, gauge)
+  for i, p in ipairs(points) do
+    local id = nearest(ids, pos, p)
+    g.ids[i] = id
+    g.x0[i] = m:find_ball(id).pos
+  end
+  return g
+end
+
+-- Gauge grains on a regular grid: n = {nx, ny, nz} points spanning lo..hi (inclusive).
+function gauge.grid(m, lo, hi, n, range)
+  local pts = {}
+  for k = 0, n[3] - 1 do for j = 0, n[2] - 1 do for i = 0, n[1] - 1 do
+    local f = { n[1] > 1 and i / (n[1] - 1) or 0.5, n[2] > 1 and j / (n[2] - 1) or 0.5, n[3] > 1 and k / (n[3] - 1) or 0.5 }
+    pts[#pts + 1] = { lo[1] + f[1] * (hi[1] - lo[1]), lo[2] + f[2] * (hi[2] - lo[2]), lo[3] + f[3] * (hi[3] - lo[3]) }
+  end end end
+  local g = gauge.sensors(m, pts, range)
+  g.n = n
+  return g
+end
+
+function gauge:ball(i)
+  local b = self.model:find_ball(self.ids[i])
+  if not b then error("gauge: sensor ball " .. tostring(self.ids[i]) .. " was deleted", 2) end
+  return b
+end
+
+-- Displacement of sensor i since the gauge was placed.
+function gauge:displacement(i) return self:ball(i).pos - self.x0[i] end
+
+-- Strain between sensors i and j: (L - L0) / L0 along the line joining them (tension positive).
+function gauge:axial_strain(i, j)
+  local L0 = (self.x0[j] - self.x0[i]):norm()
+  return ((self:ball(j).pos - self:ball(i).pos):norm() - L0) / L0
+end
+
+-- Mean strain along axis (1, 2, 3) of a grid gauge: between the first and last rows of
+-- grains along that axis, averaged over the other two directions.
+function gauge:grid_strain(axis)
+  local n = assert(self.n, "gauge:grid_strain needs a gauge made by gauge.grid")
+  assert(n[axis] >= 2, "gauge:grid_strain: the grid needs two rows along that axis")
+  local function index(c) return 1 + c[1] + n[1] * (c[2] + n[2] * c[3]) end
+  local sum, count = 0, 0
+  local other = {}
+  for a = 1, 3 do if a ~= axis then other[#other + 1] = a end end
+  for u = 0, n[other[1]] - 1 do
+    for v = 0, n[other[2]] - 1 do
+      local c1, c2 = {}, {}
+      c1[other[1]], c1[other[2]], c1[axis] = u, v, 0
+      c2[other[1]], c2[other[2]], c2[axis] = u, v, n[axis] - 1
+      local i, j = index(c1), index(c2)
+      local L0 = self.x0[j][axis] - self.x0[i][axis]
+      sum = sum + ((self:ball(j).pos[axis] - self:ball(i).pos[axis]) - L0) / L0
+      count = count + 1
+    end
+  end
+  return sum / count
+end
+
+-- Volumetric strain of a grid gauge: the sum of the three axial strains (small strain).
+function gauge:volumetric_strain()
+  return self:grid_strain(1) + self:grid_strain(2) + self:grid_strain(3)
+end
+
+return gauge
