@@ -36,6 +36,13 @@ local stdlib = {
       .. "g:ball(i), g:displacement(i) (since placing), g:axial_strain(i, j) ((L - L0)/L0, tension positive), "
       .. "and for grids g:grid_strain(axis) (first to last row along axis 1, 2 or 3, averaged) and "
       .. "g:volumetric_strain()." },
+  { name = "genesis", signature = "talus.genesis.vessel{model, shape, ...} / talus.genesis.pack{model, vessel, psd, pressure, ...} / talus.genesis.pressure(m, vessel)",
+    doc = "Material genesis by grain scaling: a vessel of frictionless walls (shape \"cylinder\": radius, height, base; "
+      .. "\"box\": lo, hi; \"hollow_cylinder\": inner_radius, outer_radius, height; modulus gives the wall contact "
+      .. "stiffness), then pack: a cloud at cloud_porosity (0.35) drawn by volume from psd:sample_volume, frictionless "
+      .. "rearrangement, and uniform radius scaling (secant steps of at most 3 %) until the isotropic pressure in the "
+      .. "vessel's measurement region is within tolerance (0.05) of pressure; optional removal of floaters "
+      .. "(min_contacts). Returns {balls, pressure, converged, iterations, scale, porosity, coordination, history}." },
 }
 local stdlib_values = {
   { name = "params", doc = "The name=value pairs of `talus run FILE name=value ...`: numbers, true/false or strings." },

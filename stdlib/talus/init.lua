@@ -209,5 +209,6 @@ end
 function talus.help(x) print(talus.help_text(x)) end
 
 talus.gauge = require "talus.gauge"
+talus.genesis = require "talus.genesis"
 
 return talus

@@ -1,0 +1,166 @@
+-- Material genesis by grain scaling (Potyondy 2016, the procedure of PFC's material-
+-- modeling package; physics.md "Material genesis"): a vessel of frictionless walls, a
+-- cloud of grains drawn from a PSD at a cloud porosity, frictionless rearrangement, and
+-- uniform radius scaling until the isotropic pressure reaches the material pressure.
+--   local v = talus.genesis.vessel{ model = m, shape = "cylinder", radius = 0.01905, height = 0.0762 }
+--   local r = talus.genesis.pack{ model = m, vessel = v, psd = talus.psd.bentheimer():coarsen(6),
+--                                 pressure = 0.1e6 }
+local genesis = {}
+
+local function need(t, key, fn)
+  if t[key] == nil then error(fn .. ": missing option '" .. key .. "'", 3) end
+  return t[key]
+end
+
+local function check_options(t, fn, allowed)
+  if type(t) ~= "table" then error(fn .. ": expected an option table", 3) end
+  local ok = {}
+  for _, k in ipairs(allowed) do ok[k] = true end
+  for k in pairs(t) do
+    if not ok[k] then
+      table.sort(allowed)
+      error(string.format("%s: unknown option '%s' (known: %s)", fn, tostring(k), table.concat(allowed, ", ")), 3)
+    end
+  end
+end
+
+-- A vessel: frictionless walls in group "vessel", with a linear ball-facet contact whose
+-- stiffness follows from the vessel modulus. shape: "cylinder" (radius, height, base),
+-- "box" (lo, hi) or "hollow_cylinder" (inner_radius, outer_radius, height, base).
+function genesis.vessel(t)
+  local fn = "genesis.vessel"
+  check_options(t, fn, { "model", "shape", "radius", "height", "base", "lo", "hi", "inner_radius",
+                         "outer_radius", "modulus", "resolution" })
+  local m = need(t, "model", fn)
+  local shape = t.shape or "cylinder"
+  local E = t.modulus or 1e9
+  local v = { model = m, shape = shape }
+  local base = t.base or {0, 0, 0}
+  if shape == "cylinder" or shape == "hollow_cylinder" then
+    local h = need(t, "height", fn)
+    local R = shape == "cylinder" and need(t, "radius", fn) or need(t, "outer_radius", fn)
+    local Ri = shape == "hollow_cylinder" and need(t, "inner_radius", fn) or 0
+    if not (R > Ri and h > 0) then error(fn .. ": needs radius > inner radius >= 0 and height > 0", 2) end
+    local res = t.resolution or 64
+    v.walls = { m:wall_cylinder{ name = "vessel.side", base = base, radius = R, height = h, resolution = res, group = "vessel" },
+                m:wall_disk{ name = "vessel.bottom", center = base, normal = {0, 0, 1}, radius = R * 1.01, resolution = res, group = "vessel" },
+                m:wall_disk{ name = "vessel.top", center = {base[1], base[2], base[3] + h}, normal = {0, 0, -1},
+                             radius = R * 1.01, resolution = res, group = "vessel" } }
+    if Ri > 0 then
+      v.walls[#v.walls + 1] = m:wall_cylinder{ name = "vessel.core", base = base, radius = Ri, height = h,
+                                               resolution = res, inner_facing = false, group = "vessel" }
+    end
+    v.volume = math.pi * (R * R - Ri * Ri) * h
+    -- where a grain of radius r may be centred
+    function v.inside(p, r)
+      local dx, dy = p[1] - base[1], p[2] - base[2]
+      local rr = math.sqrt(dx * dx + dy * dy)
+      return rr <= R - r and rr >= Ri + r and p[3] >= base[3] + r and p[3] <= base[3] + h - r
+    end
+    function v.random_point(u)
+      return { base[1] + R * (2 * u() - 1), base[2] + R * (2 * u() - 1), base[3] + h * u() }
+    end
+    v.region = { cylinder = { base = {base[1], base[2], base[3] + 0.1 * h}, top = {base[1], base[2], base[3] + 0.9 * h},
+                              radius = 0.8 * R } }
+  elseif shape == "box" then
+    local lo, hi = need(t, "lo", fn), need(t, "hi", fn)
+    local box = m:wall_box{ name = "vessel", lo = lo, hi = hi, group = "vessel" }
+    v.walls = {}
+    for _, w in pairs(box) do v.walls[#v.walls + 1] = w end
+    v.volume = (hi[1] - lo[1]) * (hi[2] - lo[2]) * (hi[3] - lo[3])
+    function v.inside(p, r)
+      for a = 1, 3 do if p[a] < lo[a] + r or p[a] > hi[a] - r then return false end end
+      return true
+    end
+    function v.random_point(u)
+      return { lo[1] + (hi[1] - lo[1]) * u(), lo[2] + (hi[2] - lo[2]) * u(), lo[3] + (hi[3] - lo[3]) * u() }
+    end
+    local c, d = {}, {}
+    for a = 1, 3 do c[a] = 0.5 * (lo[a] + hi[a]); d[a] = 0.4 * (hi[a] - lo[a]) end
+    v.region = { box = { lo = {c[1] - d[1], c[2] - d[2], c[3] - d[3]}, hi = {c[1] + d[1], c[2] + d[2], c[3] + d[3]} } }
+  else
+    error(fn .. ": unknown shape '" .. tostring(shape) .. "' (cylinder, box or hollow_cylinder)", 2)
+  end
+  m:contact_rule{ name = "grain-vessel", type = "ball-facet", model = "linear", emod = E, kratio = 1, fric = 0 }
+  return v
+end
+
+-- Isotropic pressure (compression positive) in the vessel's measurement region.
+function genesis.pressure(m, v)
+  local s = m:measure(v.region).stress
+  return -(s[1][1] + s[2][2] + s[3][3]) / 3
+end
+
+-- Packs grains into a vessel. Options: model, vessel, psd (an object with
+-- sample_volume(volume, uniform)), pressure (target, Pa), cloud_porosity (0.35), emod and
+-- kratio of the grain contacts (linear, frictionless during packing), density (2650),
+-- tolerance (0.05 relative), min_contacts (remove floaters with fewer; nil keeps all),
+-- max_iterations (30), group ("grains").
+function genesis.pack(t)
+  local fn = "genesis.pack"
+  check_options(t, fn, { "model", "vessel", "psd", "pressure", "cloud_porosity", "emod", "kratio", "density",
+                         "tolerance", "min_contacts", "max_iterations", "group", "damp" })
+  local m, v, psd = need(t, "model", fn), need(t, "vessel", fn), need(t, "psd", fn)
+  local target = need(t, "pressure", fn)
+  local nc = t.cloud_porosity or 0.35
+  local tol = t.tolerance or 0.05
+  local group = t.group or "grains"
+  local u = function() return m:random() end
+  -- 1. the cloud: radii by volume, centres uniform where the grain fits (overlaps allowed)
+  local radii = psd:sample_volume((1 - nc) * v.volume, u)
+  local pos = {}
+  for i = 1, #radii do
+    local p
+    repeat p = v.random_point(u) until v.inside(p, radii[i])
+    pos[#pos + 1] = p[1]; pos[#pos + 1] = p[2]; pos[#pos + 1] = p[3]
+  end
+  m:contact_rule{ name = "grain-grain", type = "ball-ball", model = "linear", emod = t.emod or 1e9,
+                  kratio = t.kratio or 1, fric = 0 }
+  m:create_balls{ pos = pos, radius = radii, density = t.density or 2650, damp = t.damp or 0.7, group = group }
+  -- 2. frictionless rearrangement, then 3. radius scaling to the target pressure
+  local function settle() return m:solve{ ratio = 1e-3, max_ratio = 1, steps = 20000 } end
+  settle()
+  local p = genesis.pressure(m, v)
+  local history = { { 1, p } }
+  local alpha, prev_alpha, prev_p = 1, nil, nil
+  local iterations = 0
+  while math.abs(p - target) > tol * target and iterations < (t.max_iterations or 30) do
+    iterations = iterations + 1
+    local next_alpha
+    if prev_p and p ~= prev_p then
+      next_alpha = alpha + (target - p) * (alpha - prev_alpha) / (p - prev_p)  -- secant
+    else
+      next_alpha = alpha * (p < target and 1.01 or 0.99)
+    end
+    next_alpha = math.max(alpha * 0.97, math.min(alpha * 1.03, next_alpha))  -- small steps
+    local r = m:get("radius", group)
+    local f = next_alpha / alpha
+    for i = 1, #r do r[i] = r[i] * f end
+    m:set("radius", r, group)
+    prev_alpha, prev_p, alpha = alpha, p, next_alpha
+    settle()
+    p = genesis.pressure(m, v)
+    history[#history + 1] = { alpha, p }
+  end
+  -- 4. floaters
+  local removed = 0
+  if t.min_contacts then
+    local ids = m:ids(group)
+    for _, id in ipairs(ids) do
+      local b = m:find_ball(id)
+      local n = 0
+      for _, c in ipairs(b:contacts()) do if c.force:norm() > 0 then n = n + 1 end end
+      if n < t.min_contacts then b:delete(); removed = removed + 1 end
+    end
+  end
+  local x = m:measure(v.region)
+  local solid = 0
+  for _, r in ipairs(m:get("radius", group)) do solid = solid + 4 / 3 * math.pi * r ^ 3 end
+  return {
+    balls = m:count(group), pressure = p, target = target, converged = math.abs(p - target) <= tol * target,
+    iterations = iterations, scale = alpha, porosity = 1 - solid / v.volume, coordination = x.coordination,
+    floaters_removed = removed, history = history,
+  }
+end
+
+return genesis
