@@ -69,38 +69,37 @@ void inner(double r, double phi1, double phi2, double g, double beta, double phi
   }
 }
 
-}  // namespace
-
-SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
-                                double b1, double b2, bool compressed_only) {
+SectorIntegral integrate_partly_open(double r1, double r2, double phi1, double phi2, double kn, double g,
+                                     double b1, double b2) {
   const double beta = std::hypot(b1, b2), phib = std::atan2(b2, b1);
+  // (a partly open element: the zero line of sigma crosses it)
   // Break points in radius where the integrand is not smooth: where the zero line touches
   // a circle (r = |g|/beta) and where it crosses the sector's straight sides.
-  std::vector<double> cuts = {r1, r2};
-  if (compressed_only && beta > 0) {
+  std::array<double, 5> cut{r1, r2};
+  std::size_t ncut = 2;
+  if (beta > 0) {
     const double rs = std::abs(g) / beta;
-    if (rs > r1 && rs < r2) cuts.push_back(rs);
+    if (rs > r1 && rs < r2) cut[ncut++] = rs;
     for (double phi : {phi1, phi2}) {
       const double cs = std::cos(phi - phib);
       if (cs != 0) {
         const double r = -g / (beta * cs);
-        if (r > r1 && r < r2) cuts.push_back(r);
+        if (r > r1 && r < r2) cut[ncut++] = r;
       }
     }
-    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t i = 1; i < ncut; ++i)  // at most five: insertion sort
+      for (std::size_t j = i; j > 0 && cut[j] < cut[j - 1]; --j) std::swap(cut[j], cut[j - 1]);
   }
   const auto& gl = gauss();
-  const int npts = compressed_only ? kGauss : 3;  // unclipped: cubic in r, 3 points are exact
-  static const double x3[3] = {-std::sqrt(0.6), 0, std::sqrt(0.6)}, w3[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
   SectorIntegral out{0, 0, 0};
-  for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
-    const double a = cuts[p], b = cuts[p + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
+  for (std::size_t p = 0; p + 1 < ncut; ++p) {
+    const double a = cut[p], b = cut[p + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
     if (half <= 0) continue;
-    for (int i = 0; i < npts; ++i) {
-      const double xi = compressed_only ? gl.x[i] : x3[i], wi = (compressed_only ? gl.w[i] : w3[i]) * half;
+    for (int i = 0; i < kGauss; ++i) {
+      const double xi = gl.x[i], wi = gl.w[i] * half;
       const double r = mid + half * xi;
       double in[3];
-      inner(r, phi1, phi2, g, beta, phib, compressed_only, in);
+      inner(r, phi1, phi2, g, beta, phib, true, in);
       out.force += wi * r * in[0];
       out.p1 += wi * r * r * in[1];
       out.p2 += wi * r * r * in[2];
@@ -110,6 +109,28 @@ SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, 
   out.p1 *= kn;
   out.p2 *= kn;
   return out;
+}
+
+}  // namespace
+
+SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
+                                double b1, double b2, bool compressed_only) {
+  const double beta = std::hypot(b1, b2);
+  if (compressed_only) {
+    if (g - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
+    if (g + beta * r2 > 0) return integrate_partly_open(r1, r2, phi1, phi2, kn, g, b1, b2);
+  }
+  // Closed everywhere (or bonded): the linear field integrates in closed form from the
+  // sector's area A, first moment Q and second moments S: F = kn (g A + b.Q), P = kn (g Q + S b).
+  const double c1 = std::cos(phi1), s1 = std::sin(phi1), c2 = std::cos(phi2), s2 = std::sin(phi2);
+  const double A = 0.5 * (phi2 - phi1) * (r2 * r2 - r1 * r1);
+  const double q = (r2 * r2 * r2 - r1 * r1 * r1) / 3;
+  const double Q1 = q * (s2 - s1), Q2 = q * (c1 - c2);
+  const double w = (r2 * r2 * r2 * r2 - r1 * r1 * r1 * r1) / 4, dphi = phi2 - phi1;
+  const double Sxx = w * (0.5 * dphi + 0.25 * (2 * s2 * c2 - 2 * s1 * c1));
+  const double Syy = w * (0.5 * dphi - 0.25 * (2 * s2 * c2 - 2 * s1 * c1));
+  const double Sxy = w * 0.5 * (s2 * s2 - s1 * s1);
+  return {kn * (g * A + b1 * Q1 + b2 * Q2), kn * (g * Q1 + Sxx * b1 + Sxy * b2), kn * (g * Q2 + Sxy * b1 + Syy * b2)};
 }
 
 const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {

@@ -113,9 +113,11 @@ test.case("a fully broken joint still resists rotation while compressed: M = kn 
   m:cycle(50)
   local theta = 50 * 1e-6 * 1e-3
   test.near(c.fj_moment:norm(), KN * I * theta, 1e-6, "bending resistance of the closed disc")
-  -- rotate further: part of the disc opens, the moment grows more slowly than kn I theta
-  m:cycle(1000)
-  local theta2 = 1050 * 1e-9
+  -- rotate further, faster: theta R exceeds the closure, part of the disc opens, and the
+  -- moment falls behind kn I theta
+  b.spin = {0, 0, 1}
+  m:cycle(300)
+  local theta2 = theta + 300 * 1e-6
   test.is_true(c.fj_moment:norm() < KN * I * theta2, "an opening joint is softer")
   test.is_true(c.fj_moment:norm() > 0.2 * KN * I * theta2, "but still resists")
 end)
