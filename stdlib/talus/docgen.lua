@@ -43,6 +43,9 @@ local stdlib = {
       .. "rearrangement, and uniform radius scaling (secant steps of at most 3 %) until the isotropic pressure in the "
       .. "vessel's measurement region is within tolerance (0.05) of pressure; optional removal of floaters "
       .. "(min_contacts). Returns {balls, pressure, converged, iterations, scale, porosity, coordination, history}." },
+  { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
+    doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
+      .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },
 }
 local stdlib_values = {
   { name = "params", doc = "The name=value pairs of `talus run FILE name=value ...`: numbers, true/false or strings." },
@@ -74,6 +77,68 @@ local test_functions = {
   { name = "run_file", signature = "test.run_file(path) -> passed, failed",
     doc = "Runs a test file's cases (what `talus test` does for each file)." },
 }
+-- talus.psd (stdlib/talus/psd.lua): its functions, values and the methods of a PSD.
+local psd_functions = {
+  { name = "curve", signature = "talus.psd.curve{diameters = {d1, ..., dm}, passing = {P1, ..., Pm}} -> psd",
+    doc = "A measured cumulative curve: diameters in metres, ascending (two equal ones make a step: grains of that one "
+      .. "size), cumulative percent passing by volume (= mass), 0..100, non-decreasing. Between points the curve is "
+      .. "linear in log(d). It is taken between its end points: passing is rescaled so the first point is 0 % and the "
+      .. "last 100 %. Bad input is an error naming the entry (\"passing[3] = 120 is outside 0..100\")." },
+  { name = "bins", signature = "talus.psd.bins{diameters = {d0, d1, ..., dn}, fractions = {f1, ..., fn}} -> psd",
+    doc = "Size bins: bin i holds the volume fraction f_i between d_{i-1} and d_i, spread uniformly in log(d); the "
+      .. "fractions are normalised (any non-negative numbers)." },
+  { name = "from_csv", signature = "talus.psd.from_csv(path) -> psd",
+    doc = "A curve from a file of two columns, diameter_m and passing_percent (comma, semicolon, tab or space "
+      .. "separated; one header line, blank lines and # comments allowed). Errors name the file and line." },
+  { name = "lognormal", signature = "talus.psd.lognormal{median, sigma, d_min, d_max [, points = 64]} -> psd",
+    doc = "A volume log-normal in diameter (ln d normal with mean ln(median) and standard deviation sigma), "
+      .. "truncated to [d_min, d_max], renormalised and tabulated at `points` diameters evenly spaced in log(d)." },
+  { name = "bentheimer", signature = "talus.psd.bentheimer([{replace_fines = true}]) -> psd",
+    doc = "The built-in Bentheimer sandstone curve: lognormal{median = 0.35 mm, sigma = 0.37, d_min = 18 um, "
+      .. "d_max = 500 um} with its finest 8 % (the grains below 0.2 mm) replaced by 0.2 mm grains, as the thesis did; "
+      .. "{replace_fines = false} gives the curve before the replacement. At porosity 0.22 it fills the 1.5 in x 3 in "
+      .. "core with 5.55 million grains at CF 1 (thesis: 5.6 million); docs/genesis.md says how it was made." },
+  { name = "is_psd", signature = "talus.psd.is_psd(x) -> boolean", doc = "Whether x is a PSD." },
+}
+local psd_values = {
+  { name = "bentheimer_porosity", doc = "0.22: the Bentheimer porosity (Al-Yaseri et al. 2014, 21-23 %, same batch as the thesis's cores) at which bentheimer() reproduces the thesis's counts." },
+}
+local psd_internal = { _methods = "the method table of PSD objects" }
+local psd_methods = {
+  { name = "coarsen", signature = "psd:coarsen(cf) -> psd",
+    doc = "Every diameter multiplied by the coarsening factor cf > 0: the same shape, mean sizes times cf, counts times cf^-3." },
+  { name = "replace_fines", signature = "psd:replace_fines(fraction, diameter) -> psd",
+    doc = "The finest `fraction` (0..1) of the volume replaced by the same volume of grains of one diameter "
+      .. "(thesis: replace_fines(0.08, 0.2e-3)); the rest of the curve is unchanged." },
+  { name = "drop_fines", signature = "psd:drop_fines(fraction) -> psd",
+    doc = "The finest `fraction` of the volume removed and the rest renormalised (the common practice of ignoring the finest 5 %)." },
+  { name = "passing", signature = "psd:passing(d [, weight = \"volume\"]) -> fraction",
+    doc = "The fraction (0..1) of the volume in grains of diameter <= d, linear in log(d) between points; "
+      .. "with weight \"number\", the fraction of the number of grains." },
+  { name = "quantile", signature = "psd:quantile(p) -> d",
+    doc = "The inverse of passing by volume: the smallest diameter with passing(d) >= p, p in [0, 1]." },
+  { name = "d50", signature = "psd:d50() -> d", doc = "The median diameter by volume, quantile(0.5)." },
+  { name = "range", signature = "psd:range() -> d_min, d_max", doc = "The finest and coarsest diameters." },
+  { name = "points", signature = "psd:points() -> diameters, passing",
+    doc = "Copies of the curve's points: diameters in metres and cumulative percent passing." },
+  { name = "mean_volume", signature = "psd:mean_volume() -> m^3",
+    doc = "The expected volume of one grain: the mean of the number distribution (number density = volume density / d^3)." },
+  { name = "mean_diameter", signature = "psd:mean_diameter([weight = \"number\"]) -> d",
+    doc = "The mean diameter over grains (\"number\") or over volume (\"volume\")." },
+  { name = "expected_count", signature = "psd:expected_count(vessel_volume, porosity) -> count",
+    doc = "(1 - porosity) * vessel_volume / mean_volume(): the number of grains a vessel will hold, known before generating." },
+  { name = "sample", signature = "psd:sample(n, uniform) -> {r1, ..., rn}",
+    doc = "n radii drawn from the number distribution; uniform() returns numbers in [0, 1), e.g. function() return m:random() end." },
+  { name = "sample_volume", signature = "psd:sample_volume(volume, uniform [, max_count = 2e7]) -> radii, total_volume",
+    doc = "Radii drawn one at a time from the number distribution until their sphere volume reaches `volume` (m^3 of "
+      .. "solid), so the volume follows the curve (as PFC's ball distribute does); the same uniform sequence gives the "
+      .. "same radii. An error when more than max_count grains would be needed (a units check)." },
+  { name = "write_csv", signature = "psd:write_csv(path) -> path",
+    doc = "Writes the points as diameter_m,passing_percent with a header, which from_csv reads back exactly." },
+  { name = "describe", signature = "psd:describe() -> string",
+    doc = "A one-line summary: range, steps, d10, d50, d90, mean diameters and mean grain volume (also tostring(psd))." },
+}
+
 -- Fields of the talus table that are plumbing, not API.
 local internal = {
   _docs = "the declarations this page is generated from",
@@ -91,6 +156,18 @@ local function check_complete()
   local missing = {}
   for k in pairs(talus) do
     if not known[k] then missing[#missing + 1] = "talus." .. tostring(k) end
+  end
+  local pknown = {}
+  for _, f in ipairs(psd_functions) do pknown[f.name] = true end
+  for _, f in ipairs(psd_values) do pknown[f.name] = true end
+  for k in pairs(psd_internal) do pknown[k] = true end
+  for k in pairs(talus.psd) do
+    if not pknown[k] then missing[#missing + 1] = "talus.psd." .. tostring(k) end
+  end
+  local mknown = {}
+  for _, f in ipairs(psd_methods) do mknown[f.name] = true end
+  for k in pairs(talus.psd._methods) do
+    if not mknown[k] and not tostring(k):match("^__") then missing[#missing + 1] = "psd:" .. tostring(k) end
   end
   local tknown = { _cases = true }
   for _, f in ipairs(test_functions) do tknown[f.name] = true end
@@ -135,6 +212,7 @@ local function generate()
   for _, t in ipairs(docs.types) do tnames[#tnames + 1] = "[" .. t.name .. "](#" .. t.name .. ")" end
   w("- [Objects](#objects): " .. table.concat(tnames, ", "))
   w("- [Contact models](#contact-models)")
+  w("- [Particle-size distributions: talus.psd](#particle-size-distributions-taluspsd)")
   w("- [Tests: talus.test](#tests-talustest)")
   w()
 
@@ -232,6 +310,20 @@ local function generate()
         def, range, cell(f.doc)))
     end
   end
+  w()
+
+  w("## Particle-size distributions: talus.psd")
+  w()
+  w("A PSD is a cumulative curve of volume passing against diameter (metres), linear in log(d)")
+  w("between its points; every method returns a new PSD. [genesis.md](genesis.md) explains them")
+  w("with examples and how the Bentheimer curve was made.")
+  w()
+  for _, f in ipairs(psd_functions) do entry(f.signature, f.doc) end
+  for _, v in ipairs(psd_values) do entry("talus.psd." .. v.name, v.doc) end
+  w()
+  w("Methods of a PSD:")
+  w()
+  for _, f in ipairs(psd_methods) do entry(f.signature, f.doc) end
   w()
 
   w("## Tests: talus.test")

@@ -210,5 +210,6 @@ function talus.help(x) print(talus.help_text(x)) end
 
 talus.gauge = require "talus.gauge"
 talus.genesis = require "talus.genesis"
+talus.psd = require "talus.psd"
 
 return talus
