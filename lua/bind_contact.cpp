@@ -198,6 +198,20 @@ int c_element(lua_State* L) {
   return 1;
 }
 
+// contact:bond() / contact:unbond(): one contact, as m:bond / m:unbond do for a selection.
+int bond_one(lua_State* L, bool on) {
+  ContactHandle& h = self(L);
+  const ContactRef r = locate(L, h);
+  auto& G = h.lm->model->group(r.model);
+  if (!G.can_bond()) raise(L, "contact:" + std::string(on ? "bond" : "unbond") + ": a " + std::string(G.name()) + " contact has no bond");
+  if (on) G.bond(r.index);
+  else G.unbond(r.index);
+  h.lm->model->geometry_changed();  // forces are stale
+  return 0;
+}
+int c_bond(lua_State* L) { return bond_one(L, true); }
+int c_unbond(lua_State* L) { return bond_one(L, false); }
+
 int c_element_count(lua_State* L) {
   ContactHandle& h = self(L);
   const ContactRef r = locate(L, h);
@@ -488,6 +502,9 @@ const std::vector<Method> kContactMethods = {
     {"element", guarded<c_element>, "contact:element(k) -> {state, fn, fs, mb, gap, slip}",
      "Element k (1-based, annulus-major) of a flat joint: state 0 unbonded, 1 broken in tension, 2 broken "
      "in shear, 3 bonded; normal force (tension positive), shear force, bending moment, gap at the centroid, slip."},
+    {"bond", guarded<c_bond>, "contact:bond()", "Installs the bond of this contact (unloaded), as m:bond does."},
+    {"unbond", guarded<c_unbond>, "contact:unbond()",
+     "Removes the bond of this contact (a flat joint becomes slit, or gapped with fj_gap0 > 0)."},
     {"element_count", guarded<c_element_count>, "contact:element_count() -> n", "Number of elements (0 for models without)."},
 };
 

@@ -19,6 +19,38 @@ int m_save(lua_State* L) {
   return 0;
 }
 
+// m:meta(key) -> string or nil; m:meta(key, value) sets it (value: string, number or
+// boolean, kept as text); m:meta() -> {key = value, ...}.
+int m_meta(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  auto& md = lm.model->metadata;
+  if (lua_isnoneornil(L, 2)) {
+    lua_createtable(L, 0, int(md.size()));
+    for (const auto& [k, v] : md) {
+      lua_pushlstring(L, v.data(), v.size());
+      lua_setfield(L, -2, k.c_str());
+    }
+    return 1;
+  }
+  const std::string key = check_string(L, 2, "model:meta: key");
+  if (lua_gettop(L) >= 3) {
+    if (lua_isnil(L, 3)) {
+      md.erase(key);
+    } else {
+      const int t = lua_type(L, 3);
+      if (t != LUA_TSTRING && t != LUA_TNUMBER && t != LUA_TBOOLEAN)
+        type_error(L, "model:meta: value", "a string, number or boolean", 3);
+      md[key] = luaL_tolstring(L, 3, nullptr);
+      lua_pop(L, 1);
+    }
+    return 0;
+  }
+  auto it = md.find(key);
+  if (it == md.end()) lua_pushnil(L);
+  else lua_pushlstring(L, it->second.data(), it->second.size());
+  return 1;
+}
+
 int t_restore(lua_State* L) {
   const std::string path = check_string(L, 1, "talus.restore: path");
   auto m = std::make_unique<Model>();
@@ -176,6 +208,9 @@ const std::vector<Method> kModelOutputMethods = {
     {"save", guarded<m_save>, "m:save(path)",
      "Writes a checkpoint (HDF5, atomically); talus.restore continues bit-identically. Callbacks, "
      "controllers and Lua-function histories are code, not data: attach them again after restoring."},
+    {"meta", guarded<m_meta>, "m:meta([key [, value]])",
+     "Named text kept with the model and in checkpoints (the parameters a sample was made with): m:meta(key) "
+     "reads, m:meta(key, value) sets (nil removes), m:meta() returns them all."},
     {"history", guarded<m_history>,
      "m:history{name = n, probe = \"...\" | fn = function(m) return x end [, every = 1]}",
      "Records a time series after every `every` steps. Probes: time, step, dt, kinetic_energy, strain_energy, "

@@ -6,6 +6,7 @@
 // -> contact events -> histories sampled.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -152,6 +153,10 @@ class Model {
   // generator: the same seed gives the same sample. Returns how many were drawn.
   std::size_t scatter(std::string_view model, std::string_view field, const Scatter& d,
                       const Range* range = nullptr);
+
+  // ---- metadata: named strings kept with the model and in checkpoints (for example the
+  // parameters a sample was generated with)
+  std::map<std::string, std::string> metadata;
 
   // ---- crack records (one per bond or element failure, in order)
   std::vector<Crack> cracks;

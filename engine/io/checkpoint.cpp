@@ -22,6 +22,7 @@
 //                     field_names, fields/<field> (C, or C x 3 for vectors); models with
 //                     elements (flat joints) add element_count (C), element_names and
 //                     elements/<field>, flattened in contact order
+//   /metadata         datasets keys, values (strings)
 //   /histories        attr count; /histories/<k>: attrs name, probe ("" for a custom
 //                     sampler), every; datasets steps (uint64), times, values (S each).
 //                     Optional: files written before histories existed lack it.
@@ -565,6 +566,15 @@ void save_all(hid_t file, const Model& m) {
   }
   w.strings("/contacts/models", models);
 
+  // ---- metadata (e.g. the parameters a sample was generated with)
+  {
+    std::vector<std::string> keys, values;
+    for (const auto& [k, v] : m.metadata) keys.push_back(k), values.push_back(v);
+    w.group("/metadata");
+    w.strings("/metadata/keys", keys);
+    w.strings("/metadata/values", values);
+  }
+
   // ---- histories, in order (names may hold any character)
   const auto& hs = m.histories.all();
   w.group("/histories");
@@ -677,6 +687,7 @@ struct Saved {
   std::vector<ContactData> contacts;
 
   std::vector<History> histories;  // samplers empty (rebuilt when applied)
+  std::map<std::string, std::string> metadata;
   std::vector<Crack> cracks;       // models mapped to this build's indices
 };
 
@@ -765,6 +776,11 @@ Saved read_all(const Reader& r) {
     s.energy.bond_break = r.attr<double>(M, "energy_bond_break");
   s.rng = r.strings(M + "/rng", 1)[0];
   s.group_names = r.strings(M + "/group_names");
+  if (r.exists("/metadata")) {  // absent from files written before it existed
+    const auto keys = r.strings("/metadata/keys");
+    const auto values = r.strings("/metadata/values", keys.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) s.metadata[keys[k]] = values[k];
+  }
   if (s.group_names.size() > std::size_t(GroupNames::kMax))
     throw Error("dataset '/model/group_names': more than 64 groups");
   s.rebuild_reference = r.vectors(M + "/rebuild_reference");
@@ -1113,6 +1129,7 @@ void apply(Model& m, Saved& s) {
   m.cracks = std::move(s.cracks);
   // After the walls, so that walls named in probes resolve to their ids.
   m.histories.restore(m, std::move(s.histories));
+  m.metadata = std::move(s.metadata);
 }
 
 }  // namespace

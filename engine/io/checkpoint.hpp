@@ -2,7 +2,7 @@
 // Checkpoints: the complete state of a model in one HDF5 file, so that a run restored
 // from it continues bit-identically to the run that wrote it.
 //
-// Saved: the settings (gravity, time step mode, skin, energy tracking, reorder period, domain),
+// Saved: the settings (gravity, time step mode, skin, energy tracking, reorder period, domain), the metadata,
 // time, step, time step, the skin in use, rebuild count, energy (bond_break included),
 // random-number generator, group names, every ball column in slot order with the named
 // attributes, the detection reference (ball positions at the last rebuild and wall

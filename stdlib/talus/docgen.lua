@@ -42,7 +42,12 @@ local stdlib = {
       .. "stiffness), then pack: a cloud at cloud_porosity (0.35) drawn by volume from psd:sample_volume, frictionless "
       .. "rearrangement, and uniform radius scaling (secant steps of at most 3 %) until the isotropic pressure in the "
       .. "vessel's measurement region is within tolerance (0.05) of pressure; optional removal of floaters "
-      .. "(min_contacts). Returns {balls, pressure, converged, iterations, scale, porosity, coordination, history}." },
+      .. "(min_contacts). Returns {balls, pressure, converged, iterations, scale, porosity, coordination, history}. "
+      .. "talus.genesis.finalise{model, vessel, bond = {model = ..., properties}, gap | gap_ratio, slit, gapped, "
+      .. "gapped_gap, scatter = {{property, uniform | sd}, ...}, release = true, record = {...}} installs the bond "
+      .. "model at grain-grain contacts within the installation gap, draws slit and gapped fractions from the model's "
+      .. "generator, scatters strengths, releases the vessel, re-equilibrates and records the recipe with m:meta; "
+      .. "returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}." },
   { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
     doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
       .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },

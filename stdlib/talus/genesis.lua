@@ -163,4 +163,83 @@ function genesis.pack(t)
   }
 end
 
+-- Finalises a packed sample (physics.md, step 6): installs the bond model at grain-grain
+-- contacts with gap up to the installation gap, makes fractions of them slit or gapped,
+-- scatters strengths, keeps grain-wall contacts linear, releases the vessel and
+-- re-equilibrates, and records the parameters in the model's metadata (so a checkpoint
+-- of the sample says how it was made). Options:
+--   model, vessel, group ("grains"), bond = {model = "flatjoint" | "linearpbond", <properties>},
+--   gap (absolute installation gap) or gap_ratio (times the smallest grain radius),
+--   slit (fraction, 0), gapped (fraction, 0), gapped_gap (fj_gap0 of gapped joints),
+--   scatter = {{property = "fj_ten", uniform = 0.2}, ...}, fric (grain friction after
+--   bonding, in the bond properties), release (true: delete the vessel walls),
+--   equilibrium ratio (1e-4), record = {name = value, ...} (more metadata).
+function genesis.finalise(t)
+  local fn = "genesis.finalise"
+  check_options(t, fn, { "model", "vessel", "group", "bond", "gap", "gap_ratio", "slit", "gapped", "gapped_gap",
+                         "scatter", "release", "ratio", "record", "steps" })
+  local m = need(t, "model", fn)
+  local group = t.group or "grains"
+  local bond = need(t, "bond", fn)
+  local radii = m:get("radius", group)
+  if #radii == 0 then error(fn .. ": no grains in group '" .. group .. "'", 2) end
+  local rmin = math.huge
+  for _, r in ipairs(radii) do rmin = math.min(rmin, r) end
+  local gap = t.gap or (t.gap_ratio and t.gap_ratio * rmin)
+  if not gap then error(fn .. ": give gap (absolute) or gap_ratio (times the smallest grain radius)", 2) end
+  local slit, gapped = t.slit or 0, t.gapped or 0
+  if slit < 0 or gapped < 0 or slit + gapped > 1 then error(fn .. ": slit and gapped fractions must be >= 0 and sum to <= 1", 2) end
+  -- 1. the grain-grain rule: the bond model, contacts from the installation gap
+  local rule = { name = "grain-grain bond", type = "ball-ball", groups = { group, group }, gap = gap }
+  for k, v in pairs(bond) do rule[k] = v end
+  m:contact_rules_clear()
+  m:contact_rule(rule)
+  if t.vessel then m:contact_rule{ name = "grain-vessel", type = "ball-facet", model = "linear",
+                                   emod = 1e9, kratio = 1, fric = 0 } end
+  m:contact_apply()
+  m:update_forces()
+  -- 2. bond all within the installation gap, then draw the slit and gapped ones
+  local n = m:bond{ gap = { -math.huge, gap }, type = "ball-ball", range = group }
+  local cs = m:contacts{ type = "ball-ball", model = bond.model }
+  table.sort(cs, function(a, b)
+    local a1, b1 = a.ball1.id, b.ball1.id
+    if a1 ~= b1 then return a1 < b1 end
+    return a.ball2.id < b.ball2.id
+  end)
+  local n_slit, n_gapped = 0, 0
+  for _, c in ipairs(cs) do
+    if c.gap <= gap then
+      local u = m:random()
+      if u < slit then
+        c:unbond(); n_slit = n_slit + 1
+      elseif u < slit + gapped then
+        if t.gapped_gap then c.fj_gap0 = t.gapped_gap end
+        c:unbond(); n_gapped = n_gapped + 1
+      end
+    end
+  end
+  -- 3. strength scatter
+  for _, sc in ipairs(t.scatter or {}) do
+    m:scatter{ model = bond.model, property = sc.property, uniform = sc.uniform, sd = sc.sd }
+  end
+  -- 4. release and re-equilibrate
+  if t.release ~= false and t.vessel then
+    for _, w in ipairs(t.vessel.walls) do if w:exists() then w:delete() end end
+  end
+  -- (mean ratio only: a grain held by a single contact keeps a max ratio near 1)
+  local eq = m:solve{ ratio = t.ratio or 1e-4, max_ratio = 2, steps = t.steps or 50000 }
+  -- 5. the record
+  local record = { ["genesis.bond_model"] = bond.model, ["genesis.installation_gap"] = gap,
+                   ["genesis.slit_fraction"] = slit, ["genesis.gapped_fraction"] = gapped,
+                   ["genesis.bonds"] = n - n_slit - n_gapped, ["genesis.grains"] = #radii }
+  for k, v in pairs(bond) do record["genesis.bond." .. k] = v end
+  for _, sc in ipairs(t.scatter or {}) do
+    record["genesis.scatter." .. sc.property] = sc.uniform and ("uniform " .. sc.uniform) or ("sd " .. tostring(sc.sd))
+  end
+  for k, v in pairs(t.record or {}) do record[k] = v end
+  for k, v in pairs(record) do m:meta(k, v) end
+  return { contacts = n, bonded = n - n_slit - n_gapped, slit = n_slit, gapped = n_gapped,
+           installation_gap = gap, equilibrium = eq }
+end
+
 return genesis

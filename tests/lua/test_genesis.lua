@@ -46,3 +46,35 @@ test.case("genesis options are checked", function()
   local v = talus.genesis.vessel{ model = m, shape = "box", lo = {0, 0, 0}, hi = {1, 1, 1} }
   test.raises(function() talus.genesis.pack{ model = m, vessel = v, psd = uniform_psd, presure = 1 } end, "unknown option 'presure'")
 end)
+
+test.case("finalising bonds the grains within the installation gap, with the slit fraction, and records it", function()
+  local m, v = pack(5)
+  local f = talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.05, slit = 0.25,
+    bond = { model = "flatjoint", fj_emod = 1e8, fj_kratio = 2, fj_nal = 3, fj_ten = 1e6, fj_coh = 1e7, fj_fric = 0.5 },
+    scatter = { { property = "fj_ten", uniform = 0.2 } } }
+  test.is_true(f.contacts > 300, "contacts within the installation gap (" .. f.contacts .. ")")
+  test.equal(f.bonded + f.slit + f.gapped, f.contacts)
+  -- the slit fraction is a binomial draw: within 4 standard deviations
+  local sd = math.sqrt(0.25 * 0.75 / f.contacts)
+  test.is_true(math.abs(f.slit / f.contacts - 0.25) < 4 * sd, "slit fraction " .. f.slit / f.contacts)
+  local bonded, tmin, tmax = 0, math.huge, 0
+  for _, c in ipairs(m:contacts{ type = "ball-ball" }) do
+    test.equal(c.model, "flatjoint")
+    if c.fj_nbond == 3 then bonded = bonded + 1 end
+    tmin, tmax = math.min(tmin, c.fj_ten), math.max(tmax, c.fj_ten)
+  end
+  test.equal(bonded, f.bonded, "bonded joints (none broke on release)")
+  test.is_true(tmin >= 0.8e6 and tmax <= 1.2e6 and tmax - tmin > 0.2e6, "strengths scattered within +-20 %")
+  test.equal(m.wall_count, 0, "vessel released")
+  -- released and re-equilibrated: the stress left is tiny against the packing pressure
+  local s = m:measure(v.region).stress
+  test.is_true(math.abs(s[1][1] + s[2][2] + s[3][3]) / 3 < 1e-2 * 1e5, "near-zero stress after release")
+  -- the recipe travels with the sample
+  local path = (os.getenv("TALUS_TEST_OUT") or "/tmp") .. "/genesis_sample.h5"
+  m:save(path)
+  local r = talus.restore(path)
+  test.equal(r:meta("genesis.bond_model"), "flatjoint")
+  test.equal(tonumber(r:meta("genesis.slit_fraction")), 0.25)
+  test.equal(tonumber(r:meta("genesis.bonds")), f.bonded)
+  os.remove(path)
+end)
