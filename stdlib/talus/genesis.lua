@@ -99,20 +99,41 @@ end
 function genesis.pack(t)
   local fn = "genesis.pack"
   check_options(t, fn, { "model", "vessel", "psd", "pressure", "cloud_porosity", "emod", "kratio", "density",
-                         "tolerance", "min_contacts", "max_iterations", "group", "damp" })
+                         "tolerance", "min_contacts", "max_iterations", "group", "damp", "zone" })
   local m, v, psd = need(t, "model", fn), need(t, "vessel", fn), need(t, "psd", fn)
   local target = need(t, "pressure", fn)
   local nc = t.cloud_porosity or 0.35
   local tol = t.tolerance or 0.05
   local group = t.group or "grains"
   local u = function() return m:random() end
-  -- 1. the cloud: radii by volume, centres uniform where the grain fits (overlaps allowed)
-  local radii = psd:sample_volume((1 - nc) * v.volume, u)
-  local pos = {}
-  for i = 1, #radii do
-    local p
-    repeat p = v.random_point(u) until v.inside(p, radii[i])
-    pos[#pos + 1] = p[1]; pos[#pos + 1] = p[2]; pos[#pos + 1] = p[3]
+  -- 1. the cloud: radii by volume, centres uniform where the grain fits (overlaps allowed).
+  -- A zone {psd = fine, inside = function(p) -> boolean, volume = V} gets grains of its own
+  -- PSD, the rest of the vessel those of `psd`; both are packed together, so the boundary
+  -- has neither a gap nor extra overlap.
+  local zone = t.zone
+  local classes = { { psd = psd, volume = v.volume, inside = function() return true end } }
+  if zone then
+    if type(zone.inside) ~= "function" or not zone.psd or not (type(zone.volume) == "number" and zone.volume > 0
+        and zone.volume < v.volume) then
+      error(fn .. ": zone needs psd, inside (a function of a point) and volume (0 < volume < vessel volume)", 2)
+    end
+    classes = { { psd = zone.psd, volume = zone.volume, inside = zone.inside },
+                { psd = psd, volume = v.volume - zone.volume, inside = function(p) return not zone.inside(p) end } }
+  end
+  local radii, pos = {}, {}
+  for _, c in ipairs(classes) do
+    local rs = c.psd:sample_volume((1 - nc) * c.volume, u)
+    for i = 1, #rs do
+      local p
+      local tries = 0
+      repeat
+        p = v.random_point(u)
+        tries = tries + 1
+        if tries > 100000 then error(fn .. ": cannot place a grain of radius " .. rs[i] .. " in its zone", 2) end
+      until v.inside(p, rs[i]) and c.inside(p)
+      radii[#radii + 1] = rs[i]
+      pos[#pos + 1] = p[1]; pos[#pos + 1] = p[2]; pos[#pos + 1] = p[3]
+    end
   end
   m:contact_rule{ name = "grain-grain", type = "ball-ball", model = "linear", emod = t.emod or 1e9,
                   kratio = t.kratio or 1, fric = 0 }

@@ -78,3 +78,35 @@ test.case("finalising bonds the grains within the installation gap, with the sli
   test.equal(tonumber(r:meta("genesis.bonds")), f.bonded)
   os.remove(path)
 end)
+
+test.case("a zoned sample: fine grains in the zone, coarse outside, packed together without voids", function()
+  local L, zt = 0.012, 0.004
+  local m = talus.model{ seed = 11 }
+  local v = talus.genesis.vessel{ model = m, shape = "box", lo = {0, 0, 0}, hi = {L, L, L}, modulus = 1e8 }
+  local coarse = talus.psd.bins{ diameters = {1.6e-3, 2.4e-3}, fractions = {1} }
+  local fine = coarse:coarsen(0.5)
+  local r = talus.genesis.pack{ model = m, vessel = v, psd = coarse, pressure = 1e5, emod = 1e8, tolerance = 0.05,
+    zone = { psd = fine, volume = L * L * zt, inside = function(p) return p[3] > L - zt end } }
+  test.is_true(r.converged, "packed to the pressure")
+  -- fine grains (radius < 0.6 mm, CF 0.5 of 0.8-1.2 mm) stay in or near their zone: during
+  -- the frictionless rearrangement a few slip into the first layer of coarse pores
+  local n_fine, stray = 0, 0
+  for b in m:balls() do
+    if b.radius < 0.7e-3 then
+      n_fine = n_fine + 1
+      if b.pos.z < L - zt - 2.4e-3 then stray = stray + 1 end  -- deeper than a coarse grain
+    end
+  end
+  test.is_true(n_fine > 200, "fine grains (" .. n_fine .. ")")
+  test.is_true(stray <= 0.05 * n_fine, "fine grains stay in their zone (" .. stray .. " of " .. n_fine .. " strayed)")
+  -- no overlap beyond 6 % of the smaller radius anywhere, the boundary included
+  local worst = 0
+  for _, c in ipairs(m:contacts{ type = "ball-ball" }) do
+    worst = math.max(worst, -c.gap / math.min(c.ball1.radius, c.ball2.radius))
+  end
+  test.is_true(worst < 0.06, "largest overlap " .. worst .. " of the radius")
+  -- no void along the boundary: porosity there no larger than in the coarse bulk
+  local at = m:measure{ sphere = { center = {L / 2, L / 2, L - zt}, radius = 0.2 * L } }.porosity
+  local bulk = m:measure{ sphere = { center = {L / 2, L / 2, 0.3 * L}, radius = 0.2 * L } }.porosity
+  test.is_true(at <= bulk + 0.02, string.format("porosity at the boundary %.3f, in the bulk %.3f", at, bulk))
+end)
