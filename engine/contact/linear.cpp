@@ -46,6 +46,9 @@ double dashpot_timestep_factor(double beta) {
 
 bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double stiffness,
                          double limit, ForceResult& out) {
+  // Frictionless (or unloaded) with no spring force left: the force stays zero and no
+  // energy is stored or dissipated; the same result as the general path, much cheaper.
+  if (limit <= 0 && fs.squaredNorm() == 0) return stiffness > 0 && dus.squaredNorm() > 0;
   const Vec3 fs_rot = rotate_into_plane(fs, k);
   fs = fs_rot - stiffness * dus;
   const double mag = fs.norm();
