@@ -40,6 +40,8 @@ const std::vector<Property<WallHandle>> kWallProps = {
     WALL_VEC_RO("moment", w.moment, "N m", "Total contact moment about the pivot, last step."),
     WALL_VEC_RO("disp", w.disp, "m", "Translation of the pivot since creation."),
     WALL_VEC_RO("centroid", w.centroid(), "m", "Area-weighted centroid of the facets."),
+    {"stiffness", "N/m", "Sum of the stiffnesses of the wall's contacts, last step (the adaptive servo uses it).",
+     [](lua_State* L, WallHandle& h) { lua_pushnumber(L, handle_wall(L, h).stiffness); }, nullptr},
     {"area", "m^2", "Total facet area.", [](lua_State* L, WallHandle& h) { lua_pushnumber(L, handle_wall(L, h).area()); }, nullptr},
     {"facet_count", "-", "Number of triangular facets.",
      [](lua_State* L, WallHandle& h) { lua_pushinteger(L, lua_Integer(handle_wall(L, h).facet_count())); }, nullptr},
@@ -113,7 +115,8 @@ int w_attr(lua_State* L) {
   return 1;
 }
 
-// w:servo{force = F, axis = {0, 0, -1}, gain = G [, max_speed = v]}, or w:servo(nil) to stop.
+// w:servo{force = F | stress = s, axis = {0, 0, -1} [, gain = G | alpha = 0.5, max_speed = v]},
+// or w:servo(nil) to stop.
 int w_servo(lua_State* L) {
   WallHandle& h = self(L);
   Wall& w = handle_wall(L, h);
@@ -121,11 +124,18 @@ int w_servo(lua_State* L) {
     w.controller = nullptr;
     return 0;
   }
-  check_keys(L, 2, "wall:servo", {"force", "axis", "gain", "max_speed"});
+  const char* fn = "wall:servo";
+  check_keys(L, 2, fn, {"force", "stress", "axis", "gain", "alpha", "max_speed"});
   ForceServo s;
-  s.target = req_finite(L, 2, "force", "wall:servo");
+  const bool has_force = get_field(L, 2, "force");
+  if (has_force) lua_pop(L, 1);
+  const bool has_stress = get_field(L, 2, "stress");
+  if (has_stress) lua_pop(L, 1);
+  if (has_force == has_stress) raise(L, std::string(fn) + ": give exactly one of 'force' (N) or 'stress' (Pa, over the wall's area)");
+  s.target = has_force ? req_finite(L, 2, "force", fn) : req_finite(L, 2, "stress", fn) * w.area();
   s.axis = opt_vec3(L, 2, "axis", s.axis);
-  s.gain = req_finite(L, 2, "gain", "wall:servo");
+  s.gain = opt_finite(L, 2, "gain", 0);
+  s.alpha = opt_finite(L, 2, "alpha", s.alpha);
   s.max_speed = opt_number(L, 2, "max_speed", s.max_speed);
   w.controller = make_force_servo(s);
   return 0;
@@ -349,8 +359,11 @@ const std::vector<Method> kWallMethods = {
     {"group", guarded<w_group>, "wall:group(name [, member = true])", "Adds the wall to a group (or removes it)."},
     {"attr", guarded<w_attr>, "wall:attr(name [, value])",
      "Reads or sets a named attribute; contact properties with inheritance (kn, ks, fric) read them."},
-    {"servo", guarded<w_servo>, "wall:servo{force = F, axis = {0, 0, -1}, gain = G [, max_speed = v]}",
-     "Drives the wall along axis so the load of the balls on it approaches F (wall:servo(nil) stops)."},
+    {"servo", guarded<w_servo>,
+     "wall:servo{force = F | stress = s, axis = {0, 0, -1} [, gain = G | alpha = 0.5, max_speed = v]}",
+     "Drives the wall along axis (the direction it pushes in) so the load of the balls on it approaches F (or s times "
+     "the wall's area). Without a gain the gain adapts every step to the wall's contact stiffness k: v = alpha "
+     "(F - load)/(k dt), closing the fraction alpha of the error per step. wall:servo(nil) stops it."},
     {"controller", guarded<w_controller>, "wall:controller(function(wall, time, dt) ... end)",
      "A Lua function run every step before walls move, to set velocity or spin (nil removes it)."},
 };

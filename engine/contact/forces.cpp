@@ -52,13 +52,14 @@ void Model::gather() {
     balls.k_rot[s] = kr;
     balls.load[s] = load;
   }
-  for (auto& w : walls) w.force.setZero(), w.moment.setZero();
+  for (auto& w : walls) w.force.setZero(), w.moment.setZero(), w.stiffness = 0;
   for (std::size_t p = 0; p < bf_.size(); ++p) {
     if (bf_.contact[p] == kNoContact) continue;
     Wall& w = walls[bf_.wall[p]];
     const Vec3& f = bf_.res.f[p];
     w.force += f;
     w.moment += (bf_.res.point[p] - w.pivot).cross(f) + bf_.res.m[p];
+    w.stiffness += bf_.res.k_tran[p];
   }
 }
 

@@ -41,6 +41,7 @@ class Wall {
   Vec3 spin = Vec3::Zero();   // angular velocity about the pivot
   Vec3 pivot = Vec3::Zero();  // moves with the wall
   Vec3 force = Vec3::Zero();  // total contact force on the wall, this step
+  double stiffness = 0;       // sum of its contacts' (timestep) stiffnesses, this step
   Vec3 moment = Vec3::Zero(); // total contact moment about the pivot, this step
   Vec3 disp = Vec3::Zero();   // translation of the pivot since creation
   GroupMask groups = 0;

@@ -439,6 +439,7 @@ void save_all(hid_t file, const Model& m) {
     w.attr(W, "pivot", x.pivot);
     w.attr(W, "force", x.force);
     w.attr(W, "moment", x.moment);
+    w.attr(W, "stiffness", x.stiffness);
     w.attr(W, "disp", x.disp);
     w.attr(W, "groups", std::uint64_t(x.groups));
     w.attr(W, "one_sided", x.one_sided);
@@ -666,6 +667,7 @@ struct Saved {
     std::vector<Vec3> vertices, normal;
     std::vector<std::array<std::uint32_t, 3>> facets;
     Vec3 velocity, spin, pivot, force, moment, disp;
+    double stiffness = 0;
     GroupMask groups = 0;
     bool one_sided = false;
     std::map<std::string, double> attributes;
@@ -839,6 +841,7 @@ Saved read_all(const Reader& r) {
     x.pivot = r.attr<Vec3>(W, "pivot");
     x.force = r.attr<Vec3>(W, "force");
     x.moment = r.attr<Vec3>(W, "moment");
+    if (r.has_attr(W, "stiffness")) x.stiffness = r.attr<double>(W, "stiffness");  // older files: 0
     x.disp = r.attr<Vec3>(W, "disp");
     x.groups = r.attr<std::uint64_t>(W, "groups");
     x.one_sided = r.attr<bool>(W, "one_sided");
@@ -1087,6 +1090,7 @@ void apply(Model& m, Saved& s) {
     w.pivot = x.pivot;
     w.force = x.force;
     w.moment = x.moment;
+    w.stiffness = x.stiffness;
     w.disp = x.disp;
     w.groups = x.groups;
     w.one_sided = x.one_sided;
