@@ -48,6 +48,14 @@ local stdlib = {
       .. "model at grain-grain contacts within the installation gap, draws slit and gapped fractions from the model's "
       .. "generator, scatters strengths, releases the vessel, re-equilibrates and records the recipe with m:meta; "
       .. "returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}." },
+  { name = "lab", signature = "talus.lab.brazilian_strength(P, D, t) / fit_mohr_coulomb({{s3, s1}, ...}) / "
+      .. "fit_hoek_brown({{s3, s1}, ...}) / modulus(strain, stress [, {at, width}]) / poisson(axial, lateral, stress) / line_fit(xs, ys)",
+    doc = "Lab-test analysis, compression positive: the Brazilian strength 2P/(pi D t); the Mohr-Coulomb envelope "
+      .. "from peak stresses (line s1 = q + k s3: phi = asin((k-1)/(k+1)), c = q (1 - sin phi)/(2 cos phi); returns "
+      .. "cohesion, friction_angle in degrees, ucs, slope, r2); Hoek-Brown m_i for intact rock ((s1 - s3)^2 linear "
+      .. "in s3; returns m_i, ucs, r2); Young's modulus as the tangent around 50 % of the peak and the secant to it "
+      .. "(returns tangent, secant, peak, peak_strain); Poisson's ratio as minus the slope of lateral against axial "
+      .. "strain over the same window." },
   { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
     doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
       .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },

@@ -210,6 +210,7 @@ function talus.help(x) print(talus.help_text(x)) end
 
 talus.gauge = require "talus.gauge"
 talus.genesis = require "talus.genesis"
+talus.lab = require "talus.lab"
 talus.psd = require "talus.psd"
 
 return talus
