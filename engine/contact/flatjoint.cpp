@@ -111,6 +111,40 @@ SectorIntegral integrate_partly_open(double r1, double r2, double phi1, double p
   return out;
 }
 
+// The geometry of an element layout on the unit disc: area, centroid and the first and
+// second moments of each sector (scaled by R^2, R^3, R^4 for a disc of radius R). Cached
+// per thread for the last layout seen, so the force loop needs no trigonometry.
+struct ElementGeometry {
+  double r1, r2, phi1, phi2;    // unit disc
+  double area, xc1, xc2;        // area and centroid
+  double q1, q2, sxx, syy, sxy; // first and second moments about the centre
+};
+const std::vector<ElementGeometry>& layout(std::int64_t nr, std::int64_t nal) {
+  thread_local std::int64_t cached_nr = -1, cached_nal = -1;
+  thread_local std::vector<ElementGeometry> g;
+  if (nr == cached_nr && nal == cached_nal) return g;
+  g.clear();
+  const double dphi = 2 * kPi / double(nal);
+  for (std::int64_t ia = 0; ia < nr; ++ia) {
+    const double r1 = double(ia) / double(nr), r2 = double(ia + 1) / double(nr);
+    for (std::int64_t js = 0; js < nal; ++js) {
+      ElementGeometry e;
+      e.r1 = r1, e.r2 = r2, e.phi1 = dphi * double(js), e.phi2 = e.phi1 + dphi;
+      const double c1 = std::cos(e.phi1), s1 = std::sin(e.phi1), c2 = std::cos(e.phi2), s2 = std::sin(e.phi2);
+      e.area = 0.5 * dphi * (r2 * r2 - r1 * r1);
+      const double q = (r2 * r2 * r2 - r1 * r1 * r1) / 3, w = (r2 * r2 * r2 * r2 - r1 * r1 * r1 * r1) / 4;
+      e.q1 = q * (s2 - s1), e.q2 = q * (c1 - c2);
+      e.sxx = w * (0.5 * dphi + 0.5 * (s2 * c2 - s1 * c1));
+      e.syy = w * (0.5 * dphi - 0.5 * (s2 * c2 - s1 * c1));
+      e.sxy = w * 0.5 * (s2 * s2 - s1 * s1);
+      e.xc1 = e.q1 / e.area, e.xc2 = e.q2 / e.area;
+      g.push_back(e);
+    }
+  }
+  cached_nr = nr, cached_nal = nal;
+  return g;
+}
+
 }  // namespace
 
 SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
@@ -229,24 +263,32 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const double b1 = b.dot(t1), b2 = b.dot(t2);
   const double kn = s.fj_kn, ks = s.fj_ks;
   const double tanfa = std::tan(s.fj_fa * kPi / 180);
-  const double nr = double(s.fj_nr), nal = double(s.fj_nal), dphi = 2 * kPi / nal;
   Vec3 F = Vec3::Zero(), M = Vec3::Zero();
   std::int64_t nbond = 0;
   bool slip_changed = false;
-  for (std::int64_t ia = 0; ia < s.fj_nr; ++ia) {
-    const double r1 = R * double(ia) / nr, r2 = R * double(ia + 1) / nr;
-    const double area_ring = kPi * (r2 * r2 - r1 * r1);
-    for (std::int64_t js = 0; js < s.fj_nal; ++js) {
-      FlatJointElement& E = s.el[std::size_t(ia * s.fj_nal + js)];
-      const double phi1 = dphi * double(js), phi2 = phi1 + dphi, phim = phi1 + 0.5 * dphi;
-      const double Ae = area_ring / nal;
-      const double half = 0.5 * dphi;
-      const double rc = (2.0 / 3.0) * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1) *
-                        (s.fj_nal == 1 ? 0.0 : std::sin(half) / half);
-      const double xc1 = rc * std::cos(phim), xc2 = rc * std::sin(phim);
+  const auto& geom = layout(s.fj_nr, s.fj_nal);
+  const double R2 = R * R, R3 = R2 * R, R4 = R2 * R2;
+  for (std::size_t ie = 0; ie < ne; ++ie) {
+    {
+      const ElementGeometry& G = geom[ie];
+      FlatJointElement& E = s.el[ie];
+      const double r1 = R * G.r1, r2 = R * G.r2, phi1 = G.phi1, phi2 = G.phi2;
+      const double Ae = G.area * R2;
+      const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
       const Vec3 xe = xc1 * t1 + xc2 * t2;
       auto normal_part = [&](bool bonded) {
-        const SectorIntegral I = integrate_sector(r1, r2, phi1, phi2, kn, s.fj_gap, b1, b2, !bonded);
+        SectorIntegral I;
+        const double beta = std::sqrt(b1 * b1 + b2 * b2);
+        if (!bonded && s.fj_gap - beta * r2 >= 0) {
+          I = {0, 0, 0};  // open everywhere
+        } else if (bonded || s.fj_gap + beta * r2 <= 0) {
+          // closed everywhere (or bonded): the linear field from the cached moments
+          I = {kn * (s.fj_gap * Ae + (b1 * G.q1 + b2 * G.q2) * R3),
+               kn * (s.fj_gap * G.q1 * R3 + (G.sxx * b1 + G.sxy * b2) * R4),
+               kn * (s.fj_gap * G.q2 * R3 + (G.sxy * b1 + G.syy * b2) * R4)};
+        } else {
+          I = integrate_sector(r1, r2, phi1, phi2, kn, s.fj_gap, b1, b2, true);
+        }
         E.fn = I.force;
         const Vec3 P = I.p1 * t1 + I.p2 * t2;
         E.mb = (P - E.fn * xe).cross(n);
@@ -267,7 +309,7 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
           const double energy = (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) +
                                 (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
           if (out.breaks)
-            out.breaks->push_back({0, std::int32_t(ia * s.fj_nal + js), std::uint8_t(mode), k.point + xe,
+            out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xe,
                                    std::sqrt(Ae / kPi), energy});
           E.state = mode;
           normal_part(false);  // it keeps only its compressed part
@@ -300,7 +342,6 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.force = F;
   out.moment = M;
   out.slip_changed = slip_changed;
-  const double R2 = R * R;
   out.k_tran = std::max(kn, ks) * kPi * R2;
   out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
 }
