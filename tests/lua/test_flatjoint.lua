@@ -220,3 +220,37 @@ test.case("contacts that form during cycling get the rule's model: an unbonded f
   test.near(c.fj_gap, c.gap, 1e-6, "the interface gap follows the contact gap")
   test.near(c.fj_force.x, KN * A * -c.gap, 1e-3, "compression kn A overlap")
 end)
+
+test.case("bonded samples give bit-identical results on 1 and 2 threads (flat joints and parallel bonds)", function()
+  local function run(threads, model)
+    local m = talus.model{ seed = 2, threads = threads }
+    local props = model == "flatjoint"
+      and { model = model, type = "ball-ball", gap = 1e-9, fj_kn = 1e10, fj_ks = 1e10, fj_ten = 2e5, fj_coh = 4e5,
+            fj_nr = 2, fj_nal = 3, fj_fric = 0.4 }
+      or { model = model, type = "ball-ball", gap = 1e-9, kn = 1e5, ks = 1e5, fric = 0.4, pb_kn = 1e10, pb_ks = 1e10,
+           pb_ten = 2e5, pb_coh = 4e5 }
+    m:contact_model(props)
+    for k = 0, 3 do for j = 0, 3 do for i = 0, 3 do
+      m:ball{ pos = {2 * R * i, 2 * R * j, 2 * R * k}, radius = R, damp = 0.3 }
+    end end end
+    m:update_forces()
+    m:bond{ gap = {-1, 1e-9} }
+    m:scatter{ model = model, property = model == "flatjoint" and "fj_ten" or "pb_ten", uniform = 0.3 }
+    m:fix("vel", talus.range.halfspace{ point = {0, 0, R}, normal = {0, 0, -1} })  -- the bottom layer held
+    for b in m:balls(talus.range.halfspace{ point = {0, 0, 5 * R}, normal = {0, 0, 1} }) do
+      b:fix("vel"); b.vel = {0.02, 0, 0.05}  -- the top layer pulled up and sideways
+    end
+    m:cycle(1500)
+    local out = {}
+    for _, x in ipairs(m:get("pos")) do out[#out + 1] = string.format("%.17g", x) end
+    return table.concat(out, " "), m.crack_count
+  end
+  for _, model in ipairs{ "flatjoint", "linearpbond" } do
+    local a, ca = run(1, model)
+    local b, cb = run(2, model)
+    test.is_true(ca > 0, model .. ": bonds broke (" .. ca .. ")")
+    test.equal(ca, cb, model .. ": same cracks")
+    test.is_true(a == b, model .. ": same positions, bit for bit")
+  end
+  talus.model{ threads = 1 }  -- threads are process-wide: back to one for the other tests
+end)
