@@ -518,7 +518,8 @@ const std::vector<Method> kModelContactMethods = {
      "Appends a rule; the first matching rule (contact type, groups of the two pieces) beats the default."},
     {"contact_rules_clear", guarded<m_contact_rules_clear>, "m:contact_rules_clear()", "Removes every rule (defaults stay)."},
     {"contact_apply", guarded<m_contact_apply>, "m:contact_apply() -> n",
-     "Re-creates the existing contacts with the model and properties their rules now give (fresh state)."},
+     "Re-creates the existing contacts with the model and properties their rules now give (fresh state: bonds are "
+     "removed too, so bond again afterwards; rules added later apply to new contacts without it)."},
     {"contacts", guarded<m_contacts>, "m:contacts{[type = ..., model = ...]} -> {contact, ...}", "Contacts, filtered."},
     {"bond", guarded<m_bond>, "m:bond{[gap = {-inf, 0}, range, type]} -> n",
      "Installs bonds at the contacts of bonded models (linearpbond) whose gap lies in the interval (and whose "
