@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 
-.PHONY: all deps configure build test run clean
+.PHONY: all deps configure build test run bench clean
 
 all: build
 
@@ -22,6 +22,10 @@ test: build
 
 run: build
 	$(BUILD)/talus run scenarios/quickstart.lua --out out/quickstart
+
+# Benchmarks (not part of test): timings, written to bench/results/.
+bench: build
+	$(BUILD)/talus run bench/run.lua
 
 clean:
 	rm -rf $(BUILD)

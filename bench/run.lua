@@ -1,0 +1,115 @@
+-- The Talus side of the benchmark harness (`make bench`): each case at 1 and 2 threads,
+-- particle-steps per second and peak memory per particle, printed as a table and written
+-- to bench/results/<date>.csv with the commit and machine. Peer codes (LAMMPS, LIGGGHTS,
+-- YADE, ESyS-Particle) are not driven yet: see bench/README.md.
+--   talus run bench/run.lua [balls=50000] [steps=2000] [cases=granular,bonded,flatjoint]
+local talus = require "talus"
+local p = talus.param_table{ balls = 50000, steps = 2000, cases = "granular,bonded,flatjoint", only = "", threads = 1 }
+
+local function peak_rss_kb()
+  local f = io.open("/proc/self/status")
+  if not f then return 0 end
+  for line in f:lines() do
+    local kb = line:match("^VmHWM:%s+(%d+)")
+    if kb then f:close(); return tonumber(kb) end
+  end
+  f:close()
+  return 0
+end
+
+-- Case 1: frictional balls (radii 0.4-0.6 mm) settled in a box, then timed under gravity.
+-- Cases 2 and 3: a bonded cubic-ish block (parallel bonds, flat joints 3 x 1) under gravity
+-- on a floor, timed the same way.
+local builders = {}
+function builders.granular(n, threads)
+  local m = talus.model{ seed = 1, gravity = {0, 0, -9.81}, threads = threads }
+  local side = (n * (4 / 3 * math.pi * 0.5e-3 ^ 3) / 0.45) ^ (1 / 3)
+  m:wall_box{ name = "box", lo = {0, 0, 0}, hi = {side, side, 3 * side} }
+  m:contact_model{ model = "linear", kn = 1e4, ks = 1e4, fric = 0.5, dp_nratio = 0.1 }
+  local per = math.floor(side / 1.25e-3)
+  local pos, rad = {}, {}
+  local k = 0
+  while #rad < n do
+    for j = 0, per - 1 do for i = 0, per - 1 do
+      if #rad < n then
+        pos[#pos + 1] = (i + 0.5) * side / per; pos[#pos + 1] = (j + 0.5) * side / per
+        pos[#pos + 1] = (k + 0.5) * 1.25e-3
+        rad[#rad + 1] = m:random(0.4e-3, 0.6e-3)
+      end
+    end end
+    k = k + 1
+  end
+  m:create_balls{ pos = pos, radius = rad, damp = 0.3 }
+  m:solve{ ratio = 1e-2, max_ratio = 1, steps = 20000 }
+  return m
+end
+local function block(n, threads, props)
+  local m = talus.model{ seed = 1, gravity = {0, 0, -9.81}, threads = threads }
+  local per = math.floor(n ^ (1 / 3) + 0.5)
+  local R = 0.5e-3
+  m:contact_model(props)
+  local pos = {}
+  for k = 0, per - 1 do for j = 0, per - 1 do for i = 0, per - 1 do
+    pos[#pos + 1] = 2 * R * i; pos[#pos + 1] = 2 * R * j; pos[#pos + 1] = R + 2 * R * k
+  end end end
+  m:create_balls{ pos = pos, radius = R, damp = 0.7 }
+  m:wall_plane{ name = "floor", origin = {per * R, per * R, 0}, normal = {0, 0, 1}, size = 4 * per * R }
+  m:contact_rule{ type = "ball-facet", model = "linear", kn = 1e6, ks = 1e6, fric = 0.5 }
+  m:update_forces()
+  m:bond{ gap = {-1, 1e-9}, type = "ball-ball" }
+  return m
+end
+function builders.bonded(n, threads)
+  return block(n, threads, { model = "linearpbond", type = "ball-ball", gap = 1e-9, kn = 1e6, ks = 1e6, fric = 0.5,
+                             pb_kn = 1e13, pb_ks = 1e13, pb_ten = 1e7, pb_coh = 1e7 })
+end
+function builders.flatjoint(n, threads)
+  return block(n, threads, { model = "flatjoint", type = "ball-ball", gap = 1e-9, fj_kn = 1e13, fj_ks = 1e13,
+                             fj_ten = 1e7, fj_coh = 1e7, fj_nr = 3, fj_nal = 1, fj_fric = 0.5 })
+end
+
+-- One case in this process (so that its peak memory is its own): prints one line.
+if p.only ~= "" then
+  local build = builders[p.only] or error("unknown case '" .. p.only .. "' (granular, bonded, flatjoint)")
+  local m = build(p.balls, p.threads)
+  m:cycle(10)
+  local t0 = talus.clock()
+  m:cycle(p.steps)
+  local seconds = talus.clock() - t0
+  print(string.format("RESULT %s %d %d %d %.6g %.0f", p.only, p.threads, m.ball_count, m.contact_count,
+    m.ball_count * p.steps / seconds, 1024 * peak_rss_kb() / m.ball_count))
+  return
+end
+
+-- Every case at 1 and 2 threads, each in its own process.
+local rows = {}
+for case in p.cases:gmatch("[^,]+") do
+  if not builders[case] then error("unknown case '" .. case .. "' (granular, bonded, flatjoint)") end
+  for _, threads in ipairs{ 1, 2 } do
+    local cmd = string.format("%s run bench/run.lua only=%s threads=%d balls=%d steps=%d --threads %d",
+      talus.executable, case, threads, p.balls, p.steps, threads)
+    local out = io.popen(cmd):read("a")
+    local c, t, b, k, rate, bytes = out:match("RESULT (%S+) (%d+) (%d+) (%d+) (%S+) (%S+)")
+    if not c then error("bench: case " .. case .. " failed:\n" .. out) end
+    rows[#rows + 1] = { case = c, threads = tonumber(t), balls = tonumber(b), contacts = tonumber(k),
+                        rate = tonumber(rate), bytes = tonumber(bytes) }
+    print(string.format("%-10s threads %d  balls %7d  contacts %8d  %.3g particle-steps/s  peak %.0f B/particle",
+      c, t, b, k, tonumber(rate), tonumber(bytes)))
+  end
+end
+
+-- bench/results/<date>.csv, written atomically
+local date = os.date("!%Y-%m-%d")
+local commit = (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown"
+local machine = (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
+os.execute("mkdir -p bench/results")
+local path = "bench/results/" .. date .. ".csv"
+local f = assert(io.open(path .. ".tmp", "w"))
+f:write("date,commit,machine,code,case,threads,balls,contacts,particle_steps_per_s,peak_bytes_per_particle\n")
+for _, r in ipairs(rows) do
+  f:write(string.format("%s,%s,%s,talus,%s,%d,%d,%d,%.6g,%.0f\n", date, commit, machine, r.case, r.threads, r.balls,
+    r.contacts, r.rate, r.bytes))
+end
+f:close()
+assert(os.rename(path .. ".tmp", path))
+print("results: " .. path)
