@@ -141,7 +141,7 @@ const std::vector<MP> kModelProps = {
     {"energy_tracking", "-", "Track work and dissipation (see energy).",
      [](lua_State* L, ModelBox& b) { lua_pushboolean(L, mb(b).energy_tracking); },
      [](lua_State* L, ModelBox& b, int i) { mb(b).energy_tracking = check_boolean(L, i, "energy_tracking"); }},
-    {"threads", "-", "OpenMP threads (results are identical for any count).",
+    {"threads", "-", "OpenMP threads for this model's runs (results are identical for any count); unset: the process's (--threads).",
      [](lua_State* L, ModelBox& b) { lua_pushinteger(L, mb(b).threads()); },
      [](lua_State* L, ModelBox& b, int i) { mb(b).set_threads(int(check_integer(L, i, "threads"))); }},
     {"reorder_every", "-", "Detection rebuilds between space-filling-curve reorders (0: never).",

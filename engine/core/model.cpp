@@ -27,10 +27,15 @@ Model::~Model() = default;
 
 void Model::set_threads(int n) {
   if (n < 1) throw Error("model: invalid threads " + std::to_string(n) + " (must be >= 1)");
+  threads_ = n;
   omp_set_num_threads(n);
 }
 
-int Model::threads() const { return omp_get_max_threads(); }
+int Model::threads() const { return threads_ > 0 ? threads_ : omp_get_max_threads(); }
+
+void Model::use_threads() const {
+  if (threads_ > 0 && omp_get_max_threads() != threads_) omp_set_num_threads(threads_);
+}
 
 // ---------------------------------------------------------------- balls and walls
 
@@ -168,7 +173,10 @@ void Model::deliver_events() {
 
 // ---------------------------------------------------------------- cycling
 
-void Model::update_forces() { refresh_forces(0); }
+void Model::update_forces() {
+  use_threads();
+  refresh_forces(0);
+}
 
 // `dt` is the time since the last force computation: the increments of incremental laws
 // (shear springs, bonds) are taken over it, so a refresh without a step adds nothing.
@@ -217,6 +225,7 @@ void Model::apply_domain() {
 }
 
 void Model::cycle(std::uint64_t steps) {
+  use_threads();
   for (std::uint64_t i = 0; i < steps; ++i) one_step();
 }
 

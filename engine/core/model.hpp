@@ -107,6 +107,8 @@ class Model {
   double skin = 0;
   bool energy_tracking = false;
   std::uint32_t reorder_every = 20;  // rebuilds between space-filling-curve reorders (0: never)
+  // OpenMP threads for this model's runs (cycle, solve, update_forces set them on entry,
+  // so two models in one script keep their own counts); 0 (default) uses the process's.
   void set_threads(int n);
   int threads() const;
 
@@ -262,6 +264,8 @@ class Model {
   WallId next_wall_id_ = 1;
   int next_hook_ = 1;
   bool forces_valid_ = false, need_rebuild_ = true, rules_dirty_ = true;
+  int threads_ = 0;
+  void use_threads() const;
 };
 
 }  // namespace talus
