@@ -469,7 +469,7 @@ const std::vector<Method>& model_methods() {
   static const std::vector<Method> all = [] {
     std::vector<Method> v;
     for (const auto* t : {&kModelOwnMethods, &kModelBallMethods, &kModelWallMethods, &kModelContactMethods,
-                          &kModelOutputMethods, &kModelMeasureMethods})
+                          &kModelOutputMethods, &kModelMeasureMethods, &kModelClumpMethods})
       v.insert(v.end(), t->begin(), t->end());
     return v;
   }();

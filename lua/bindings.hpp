@@ -100,7 +100,7 @@ extern const std::vector<Method> kModelModuleFunctions;
 extern const std::vector<Method> kBallMethods, kWallMethods, kContactMethods, kRangeMethods,
     kSnapshotsMethods;
 extern const std::vector<Method> kModelBallMethods, kModelWallMethods, kModelContactMethods,
-    kModelOutputMethods, kModelMeasureMethods;
+    kModelOutputMethods, kModelMeasureMethods, kModelClumpMethods;
 const std::vector<Method>& model_methods();
 const std::vector<Method>& contact_module_functions();
 const std::vector<Method>& output_module_functions();

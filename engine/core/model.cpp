@@ -46,7 +46,9 @@ BallId Model::add_ball(const BallSpec& spec) {
 }
 
 void Model::delete_ball(BallId id) {
-  balls.slot(id);  // error if it does not exist
+  if (balls.clump[balls.slot(id)] >= 0)  // (slot: error if it does not exist)
+    throw Error("ball " + std::to_string(id) + " is a pebble of clump " +
+                std::to_string(balls.clump[balls.slot(id)] + 1) + ": pebbles cannot be deleted on their own");
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {
     auto& G = *groups_[g];
     for (std::size_t i = G.size(); i-- > 0;) {
@@ -195,6 +197,7 @@ void Model::one_step() {
   if (!forces_valid_) refresh_forces(0);
   const double dt = compute_dt();
   integrate(dt);
+  if (!clumps.empty()) integrate_clumps(dt);
   // Positions have moved: should a wall controller or a hook throw before the forces
   // are recomputed, the model must still know that its forces are stale.
   forces_valid_ = false;

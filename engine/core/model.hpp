@@ -15,6 +15,7 @@
 #include "contact/assignment.hpp"
 #include "contact/contact_group.hpp"
 #include "core/balls.hpp"
+#include "core/clump.hpp"
 #include "core/groups.hpp"
 #include "core/wall.hpp"
 #include "detect/broad_phase.hpp"
@@ -116,6 +117,10 @@ class Model {
   BallId add_ball(const BallSpec& spec);
   void delete_ball(BallId id);
   Balls balls;
+
+  // ---- clumps (rigid bodies of pebbles; see core/clump.hpp)
+  ClumpId add_clump(const ClumpSpec& spec);
+  std::vector<Clump> clumps;  // indexed by ClumpId; do not add directly
 
   // ---- walls
   WallId add_wall(Wall w);
@@ -228,6 +233,7 @@ class Model {
   void one_step();
   double compute_dt();
   void integrate(double dt);
+  void integrate_clumps(double dt);
   void move_walls(double dt);
   void apply_domain();
   bool rebuild_needed() const;

@@ -11,6 +11,7 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using BallId = std::uint64_t;
 using WallId = std::uint32_t;
+using ClumpId = std::uint32_t;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kPi = 3.14159265358979323846;

@@ -280,6 +280,8 @@ void Model::narrow_phase() {
       bb_.gap[p] = gap;
       const std::int32_t c = bb_.contact[p];
       if (c < 0) {
+        // pebbles of one clump do not touch each other
+        if (balls.clump[a] >= 0 && balls.clump[a] == balls.clump[b]) continue;
         if (gap <= assignment.rule(bb_.rule[p]).gap) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
       } else if (gap > contact_gap(bb_.model[p], c) && !groups_[bb_.model[p]]->persistent(c)) {
         bb_act[t].push_back(std::uint32_t(p) << 1 | kDelete);

@@ -344,6 +344,8 @@ void save_rule(Writer& w, const std::string& path, const ContactRule& r) {
 }
 
 void save_all(hid_t file, const Model& m) {
+  if (!m.clumps.empty())
+    throw Error("clumps are not saved in checkpoints yet (" + std::to_string(m.clumps.size()) + " in the model)");
   Writer w(file);
 
   w.attr("/", "format", kFormatName);
