@@ -46,20 +46,13 @@ int m_clump_info(lua_State* L) {
                  std::to_string(lm.model->clumps.size()) + ")");
   const Clump& c = lm.model->clumps[std::size_t(k - 1)];
   lua_createtable(L, 0, 8);
-  push_vec3(L, c.pos);
-  lua_setfield(L, -2, "pos");
-  push_vec3(L, c.vel);
-  lua_setfield(L, -2, "vel");
-  push_vec3(L, c.spin());
-  lua_setfield(L, -2, "spin");
-  push_vec3(L, c.L);
-  lua_setfield(L, -2, "angular_momentum");
-  lua_pushnumber(L, c.mass);
-  lua_setfield(L, -2, "mass");
-  push_vec3(L, c.inertia);
-  lua_setfield(L, -2, "inertia");
-  lua_pushnumber(L, c.kinetic_energy());
-  lua_setfield(L, -2, "kinetic_energy");
+  set_vec3(L, "pos", c.pos);
+  set_vec3(L, "vel", c.vel);
+  set_vec3(L, "spin", c.spin());
+  set_vec3(L, "angular_momentum", c.L);
+  set_number(L, "mass", c.mass);
+  set_vec3(L, "inertia", c.inertia);
+  set_number(L, "kinetic_energy", c.kinetic_energy());
   lua_createtable(L, int(c.pebbles.size()), 0);
   for (std::size_t i = 0; i < c.pebbles.size(); ++i) {
     lua_pushinteger(L, lua_Integer(c.pebbles[i]));

@@ -57,22 +57,15 @@ int m_measure(lua_State* L) {
   const Region r = read_region(L, 2, "model:measure");
   const Measurement x = measure(*lm.model, r);
   lua_createtable(L, 0, 7);
-  lua_pushnumber(L, x.volume);
-  lua_setfield(L, -2, "volume");
-  lua_pushinteger(L, lua_Integer(x.balls));
-  lua_setfield(L, -2, "balls");
-  lua_pushinteger(L, lua_Integer(x.contacts));
-  lua_setfield(L, -2, "contacts");
+  set_number(L, "volume", x.volume);
+  set_integer(L, "balls", std::int64_t(x.balls));
+  set_integer(L, "contacts", std::int64_t(x.contacts));
   push_matrix(L, x.stress);
   lua_setfield(L, -2, "stress");
   push_matrix(L, x.strain_rate);
   lua_setfield(L, -2, "strain_rate");
-  lua_pushnumber(L, x.coordination);
-  lua_setfield(L, -2, "coordination");
-  if (!std::isnan(x.porosity)) {
-    lua_pushnumber(L, x.porosity);
-    lua_setfield(L, -2, "porosity");
-  }
+  set_number(L, "coordination", x.coordination);
+  if (!std::isnan(x.porosity)) set_number(L, "porosity", x.porosity);
   return 1;
 }
 

@@ -117,6 +117,21 @@ void push_vec3(lua_State* L, const Vec3& v) {
   luaL_setmetatable(L, "talus.vec");
 }
 
+void set_number(lua_State* L, const char* key, double v) {
+  lua_pushnumber(L, v);
+  lua_setfield(L, -2, key);
+}
+
+void set_integer(lua_State* L, const char* key, std::int64_t v) {
+  lua_pushinteger(L, lua_Integer(v));
+  lua_setfield(L, -2, key);
+}
+
+void set_vec3(lua_State* L, const char* key, const Vec3& v) {
+  push_vec3(L, v);
+  lua_setfield(L, -2, key);
+}
+
 void check_table(lua_State* L, int idx, std::string_view function) {
   if (lua_type(L, idx) != LUA_TTABLE)
     type_error(L, std::string(function) + ": options", "a table {key = value, ...}", idx);

@@ -46,6 +46,10 @@ Vec3 check_vec3(lua_State* L, int idx, std::string_view what);
 bool is_vec3(lua_State* L, int idx);
 void check_function(lua_State* L, int idx, std::string_view what);
 void push_vec3(lua_State* L, const Vec3& v);
+// Set a field of the table on top of the stack.
+void set_number(lua_State* L, const char* key, double v);
+void set_integer(lua_State* L, const char* key, std::int64_t v);
+void set_vec3(lua_State* L, const char* key, const Vec3& v);
 // A type name for messages: "number", "string", "table", "ball", ...
 std::string type_name(lua_State* L, int idx);
 [[noreturn]] void type_error(lua_State* L, std::string_view what, std::string_view expected,
