@@ -87,6 +87,9 @@ local test_functions = {
   { name = "is_true", signature = "test.is_true(v [, what])", doc = "Fails unless v is true (not nil or false)." },
   { name = "raises", signature = "test.raises(function() ... end, text) -> message",
     doc = "Fails unless the function raises an error whose message contains text (plain)." },
+  { name = "out_dir", signature = "test.out_dir(tag) -> path",
+    doc = "A directory for a test's files: $TALUS_TEST_OUT/tag (make test points it into the build tree), else "
+      .. "a fresh name under the system's temporary directory; created if missing." },
   { name = "run_file", signature = "test.run_file(path) -> passed, failed",
     doc = "Runs a test file's cases (what `talus test` does for each file)." },
 }

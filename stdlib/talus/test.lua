@@ -49,6 +49,22 @@ function test.raises(fn, text)
   return msg
 end
 
+-- A directory for a test's files: $TALUS_TEST_OUT/<tag> (make test sets it to the build
+-- tree), else a fresh name in the system's temporary directory. Created if missing.
+function test.out_dir(tag)
+  local base = os.getenv("TALUS_TEST_OUT")
+  local dir
+  if base and base ~= "" then
+    dir = base .. "/" .. tag
+  else
+    dir = os.tmpname()
+    os.remove(dir)
+    dir = dir .. "_" .. tag
+  end
+  os.execute("mkdir -p '" .. dir .. "'")
+  return dir
+end
+
 -- Runs a test file: returns the numbers of passed and failed cases.
 function test.run_file(path)
   test._cases = {}

@@ -1,6 +1,9 @@
 #pragma once
 // Small builders shared by the engine tests.
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -10,6 +13,22 @@
 #include "core/model.hpp"
 
 namespace talus::test {
+
+// A fresh directory for one test (named by tag and process), removed at the end.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& tag) {
+    path = std::filesystem::temp_directory_path() /
+           ("talus_" + tag + "_" + std::to_string(static_cast<long long>(::getpid())));
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
 
 inline BallSpec ball_at(const Vec3& pos, double radius, double density = 2000,
                         const Vec3& vel = Vec3::Zero()) {

@@ -31,22 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh directory for one test, removed at the end.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() /
-           ("talus_" + tag + "_" + std::to_string(static_cast<long long>(::getpid())));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
 // ------------------------------------------------------------------ the model
 
 // ~300 balls of random radius in a box of facet walls: 36 columns of touching balls on

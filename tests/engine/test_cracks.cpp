@@ -29,21 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() /
-           ("talus_" + tag + "_" + std::to_string(static_cast<long long>(::getpid())));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
 constexpr double kR = 1e-3, kV = 0.01, kDt = 1e-6;
 
 // Two touching balls bonded with linearpbond. Ball 1 is held still; ball 2 moves away

@@ -3,19 +3,7 @@
 local talus = require "talus"
 local test = require "talus.test"
 
-local function out_dir(tag)
-  local base = os.getenv("TALUS_TEST_OUT")
-  local dir
-  if base and base ~= "" then
-    dir = base .. "/" .. tag
-  else
-    dir = os.tmpname()
-    os.remove(dir)
-    dir = dir .. "_" .. tag
-  end
-  os.execute("mkdir -p '" .. dir .. "'")
-  return dir
-end
+local out_dir = test.out_dir
 
 local function list(t) return "{" .. table.concat(t, ", ") .. "}" end
 local function same_list(a, b, what) test.equal(list(a), list(b), what) end

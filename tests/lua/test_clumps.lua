@@ -18,6 +18,6 @@ test.case("a clump of two touching pebbles: mass, free flight and rigid pebbles"
   test.near(b.spin.z, 2, 1e-12, "pebbles spin with the clump")
   test.raises(function() a:delete() end, "pebbles cannot be deleted on their own")
   test.raises(function() m:clump{ pebbles = { { pos = {0, 0, 0}, radius = -1 } } } end, "radius")
-  test.raises(function() m:save((os.getenv("TALUS_TEST_OUT") or "/tmp") .. "/clump.h5") end,
+  test.raises(function() m:save(test.out_dir("clumps") .. "/clump.h5") end,
               "clumps are not saved in checkpoints yet")
 end)

@@ -160,8 +160,7 @@ test.case("twist: elements shear around the axis and fail together at M_t = 4 c 
 end)
 
 test.case("a partly broken 3x4 joint saves and restores bit-identically, elements included", function()
-  local dir = (os.getenv("TALUS_TEST_OUT") or "/tmp") .. "/flatjoint"
-  os.execute("mkdir -p '" .. dir .. "'")
+  local dir = test.out_dir("flatjoint")
   local path = dir .. "/partly_broken.h5"
   local m, a, b, c = pair{ fj_ten = 1e6, fj_nr = 3, fj_nal = 4, fj_fric = 0.5 }
   b.spin = {0, 0.6e-2, 1e-2}

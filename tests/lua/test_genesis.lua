@@ -70,7 +70,7 @@ test.case("finalising bonds the grains within the installation gap, with the sli
   local s = m:measure(v.region).stress
   test.is_true(math.abs(s[1][1] + s[2][2] + s[3][3]) / 3 < 1e-2 * 1e5, "near-zero stress after release")
   -- the recipe travels with the sample
-  local path = (os.getenv("TALUS_TEST_OUT") or "/tmp") .. "/genesis_sample.h5"
+  local path = test.out_dir("genesis") .. "/genesis_sample.h5"
   m:save(path)
   local r = talus.restore(path)
   test.equal(r:meta("genesis.bond_model"), "flatjoint")
