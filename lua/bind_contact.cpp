@@ -417,28 +417,20 @@ void push_crack(lua_State* L, const Crack& c, std::size_t index) {
   lua_createtable(L, 0, 12);
   lua_pushinteger(L, lua_Integer(index) + 1);
   lua_setfield(L, -2, "index");
-  lua_pushnumber(L, c.time);
-  lua_setfield(L, -2, "time");
-  lua_pushinteger(L, lua_Integer(c.step));
-  lua_setfield(L, -2, "step");
-  push_vec3(L, c.pos);
-  lua_setfield(L, -2, "pos");
-  push_vec3(L, c.normal);
-  lua_setfield(L, -2, "normal");
-  lua_pushnumber(L, c.size);
-  lua_setfield(L, -2, "size");
+  set_number(L, "time", c.time);
+  set_integer(L, "step", std::int64_t(c.step));
+  set_vec3(L, "pos", c.pos);
+  set_vec3(L, "normal", c.normal);
+  set_number(L, "size", c.size);
   lua_pushstring(L, c.mode == Crack::Tension ? "tension" : "shear");
   lua_setfield(L, -2, "mode");
   lua_pushstring(L, type_label(c.type));
   lua_setfield(L, -2, "type");
-  lua_pushinteger(L, lua_Integer(c.ball1));
-  lua_setfield(L, -2, "ball1");
+  set_integer(L, "ball1", std::int64_t(c.ball1));
   if (c.type == ContactType::BallBall) {
-    lua_pushinteger(L, lua_Integer(c.piece2));
-    lua_setfield(L, -2, "ball2");
+    set_integer(L, "ball2", std::int64_t(c.piece2));
   } else {
-    lua_pushinteger(L, lua_Integer(key_wall(c.piece2)));
-    lua_setfield(L, -2, "wall");
+    set_integer(L, "wall", std::int64_t(key_wall(c.piece2)));
     lua_pushinteger(L, lua_Integer(key_facet(c.piece2)) + 1);
     lua_setfield(L, -2, "facet");
   }
@@ -449,8 +441,7 @@ void push_crack(lua_State* L, const Crack& c, std::size_t index) {
   const auto name = contact_models()[c.model].name;
   lua_pushlstring(L, name.data(), name.size());
   lua_setfield(L, -2, "model");
-  lua_pushnumber(L, c.energy);
-  lua_setfield(L, -2, "energy");
+  set_number(L, "energy", c.energy);
 }
 
 // m:cracks{[mode = "tension" | "shear", range (geometric, by crack position), from = t0, to = t1]}

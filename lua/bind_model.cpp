@@ -34,13 +34,10 @@ void push_timestep(lua_State* L, const TimestepMode& t) {
   lua_pushstring(L, t.kind == TimestepMode::Auto ? "auto" : "measure");
   lua_setfield(L, -2, "mode");
   if (t.kind == TimestepMode::Measure) {
-    lua_pushinteger(L, lua_Integer(t.measure_steps));
-    lua_setfield(L, -2, "steps");
+    set_integer(L, "steps", std::int64_t(t.measure_steps));
   }
-  lua_pushnumber(L, t.safety);
-  lua_setfield(L, -2, "safety");
-  lua_pushnumber(L, t.max);
-  lua_setfield(L, -2, "max");
+  set_number(L, "safety", t.safety);
+  set_number(L, "max", t.max);
 }
 
 // "auto", a number (fixed), or {mode = "auto" | "measure" | "fixed", steps, safety, max, dt}.
@@ -80,10 +77,8 @@ TimestepMode read_timestep(lua_State* L, int idx, TimestepMode t) {
 void push_domain(lua_State* L, const Domain& d) {
   if (!d.active) return lua_pushnil(L);
   lua_createtable(L, 0, 3);
-  push_vec3(L, d.lo);
-  lua_setfield(L, -2, "lo");
-  push_vec3(L, d.hi);
-  lua_setfield(L, -2, "hi");
+  set_vec3(L, "lo", d.lo);
+  set_vec3(L, "hi", d.hi);
   lua_pushstring(L, d.condition == Domain::Stop ? "stop" : "destroy");
   lua_setfield(L, -2, "condition");
 }
@@ -284,12 +279,9 @@ int m_solve(lua_State* L) {
   lua_createtable(L, 0, 4);
   lua_pushboolean(L, r.converged);
   lua_setfield(L, -2, "converged");
-  lua_pushinteger(L, lua_Integer(r.steps));
-  lua_setfield(L, -2, "steps");
-  lua_pushnumber(L, r.mean_ratio);
-  lua_setfield(L, -2, "mean_ratio");
-  lua_pushnumber(L, r.max_ratio);
-  lua_setfield(L, -2, "max_ratio");
+  set_integer(L, "steps", std::int64_t(r.steps));
+  set_number(L, "mean_ratio", r.mean_ratio);
+  set_number(L, "max_ratio", r.max_ratio);
   return 1;
 }
 
@@ -349,30 +341,24 @@ void deliver(LuaModel& lm, const std::vector<ContactEvent>& evs) {
     lua_setfield(S, -2, "event");
     lua_pushstring(S, e.type == ContactType::BallBall ? "ball-ball" : "ball-facet");
     lua_setfield(S, -2, "type");
-    lua_pushinteger(S, lua_Integer(e.id1));
-    lua_setfield(S, -2, "ball1");
+    set_integer(S, "ball1", std::int64_t(e.id1));
     if (e.type == ContactType::BallBall) {
-      lua_pushinteger(S, lua_Integer(e.piece2));
-      lua_setfield(S, -2, "ball2");
+      set_integer(S, "ball2", std::int64_t(e.piece2));
     } else {
-      lua_pushinteger(S, lua_Integer(key_wall(e.piece2)));
-      lua_setfield(S, -2, "wall");
+      set_integer(S, "wall", std::int64_t(key_wall(e.piece2)));
       lua_pushinteger(S, lua_Integer(key_facet(e.piece2)) + 1);
       lua_setfield(S, -2, "facet");
     }
     const auto name = contact_models()[e.model].name;
     lua_pushlstring(S, name.data(), name.size());
     lua_setfield(S, -2, "model");
-    lua_pushinteger(S, lua_Integer(lm.model->step()));
-    lua_setfield(S, -2, "step");
+    set_integer(S, "step", std::int64_t(lm.model->step()));
     if (e.kind == ContactEvent::BondBroken) {
       const Crack& c = lm.model->cracks[e.crack];
       lua_pushstring(S, c.mode == Crack::Tension ? "tension" : "shear");
       lua_setfield(S, -2, "mode");
-      push_vec3(S, c.pos);
-      lua_setfield(S, -2, "pos");
-      lua_pushnumber(S, c.size);
-      lua_setfield(S, -2, "size");
+      set_vec3(S, "pos", c.pos);
+      set_number(S, "size", c.size);
       lua_pushinteger(S, lua_Integer(e.crack) + 1);
       lua_setfield(S, -2, "crack");
       if (c.element >= 0) {

@@ -23,10 +23,8 @@ int r_box(lua_State* L) {
   const Vec3 lo = req_vec3(L, 1, "lo", "range.box"), hi = req_vec3(L, 1, "hi", "range.box");
   (void)Range::box(lo, hi);  // validates now, at the line that builds it
   new_range(L, "box");
-  push_vec3(L, lo);
-  lua_setfield(L, -2, "lo");
-  push_vec3(L, hi);
-  lua_setfield(L, -2, "hi");
+  set_vec3(L, "lo", lo);
+  set_vec3(L, "hi", hi);
   return 1;
 }
 
@@ -36,10 +34,8 @@ int r_sphere(lua_State* L) {
   const double r = req_finite(L, 1, "radius", "range.sphere");
   (void)Range::sphere(c, r);
   new_range(L, "sphere");
-  push_vec3(L, c);
-  lua_setfield(L, -2, "center");
-  lua_pushnumber(L, r);
-  lua_setfield(L, -2, "radius");
+  set_vec3(L, "center", c);
+  set_number(L, "radius", r);
   return 1;
 }
 
@@ -49,12 +45,9 @@ int r_cylinder(lua_State* L) {
   const double r = req_finite(L, 1, "radius", "range.cylinder");
   (void)Range::cylinder(b, t, r);
   new_range(L, "cylinder");
-  push_vec3(L, b);
-  lua_setfield(L, -2, "base");
-  push_vec3(L, t);
-  lua_setfield(L, -2, "top");
-  lua_pushnumber(L, r);
-  lua_setfield(L, -2, "radius");
+  set_vec3(L, "base", b);
+  set_vec3(L, "top", t);
+  set_number(L, "radius", r);
   return 1;
 }
 
@@ -63,10 +56,8 @@ int r_halfspace(lua_State* L) {
   const Vec3 p = req_vec3(L, 1, "point", "range.halfspace"), n = req_vec3(L, 1, "normal", "range.halfspace");
   (void)Range::halfspace(p, n);
   new_range(L, "halfspace");
-  push_vec3(L, p);
-  lua_setfield(L, -2, "point");
-  push_vec3(L, n);
-  lua_setfield(L, -2, "normal");
+  set_vec3(L, "point", p);
+  set_vec3(L, "normal", n);
   return 1;
 }
 

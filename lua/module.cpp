@@ -128,12 +128,9 @@ void push_docs(lua_State* L, const std::vector<Method>& functions) {
       lua_setfield(L, -2, "kind");
       lua_pushboolean(L, f.property);
       lua_setfield(L, -2, "property");
-      lua_pushnumber(L, f.def);
-      lua_setfield(L, -2, "default");
-      lua_pushnumber(L, f.lo);
-      lua_setfield(L, -2, "lo");
-      lua_pushnumber(L, f.hi);
-      lua_setfield(L, -2, "hi");
+      set_number(L, "default", f.def);
+      set_number(L, "lo", f.lo);
+      set_number(L, "hi", f.hi);
       lua_rawseti(L, -2, lua_Integer(j + 1));
     }
     lua_setfield(L, -2, "fields");
