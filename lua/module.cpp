@@ -3,31 +3,15 @@
 // from which help() and the generated reference are made.
 #include <chrono>
 
-#include <cstring>
-
 #include "bindings.hpp"
 #include "lua_util.hpp"
+#include "runtime.hpp"
 
 namespace talus::lua {
 
 
 void call_protected(lua_State* L, int nargs, int nresults, const char* where) {
-  const int base = lua_gettop(L) - nargs;  // the function's index
-  lua_pushcfunction(L, [](lua_State* S) -> int {
-    const char* msg = lua_tostring(S, 1);
-    if (!msg) msg = luaL_tolstring(S, 1, nullptr);
-    // An error from a callback already carries the callback's traceback.
-    if (std::strstr(msg, "\nstack traceback:")) {
-      lua_pushstring(S, msg);
-      return 1;
-    }
-    luaL_traceback(S, S, msg, 1);
-    return 1;
-  });
-  lua_insert(L, base);
-  const int rc = lua_pcall(L, nargs, nresults, base);
-  lua_remove(L, base);  // the message handler
-  if (rc != LUA_OK) {
+  if (pcall_traceback(L, nargs, nresults) != LUA_OK) {
     std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "(error object is not a string)";
     lua_pop(L, 1);
     throw Error(std::string("error in ") + where + ": " + msg);
