@@ -238,9 +238,17 @@ SolveResult Model::solve(const SolveLimits& lim) {
   require_positive("solve", "max_ratio", lim.max_ratio);
   SolveResult r;
   const double t_end = time_ + lim.max_time;
+  if (lim.fire && !lim.keep_fire_state) fire_ = FireState{};
+  use_threads();
+  relaxing_ = lim.fire;
+  // local damping comes back even when a step throws
+  struct Restore { bool& flag; ~Restore() { flag = false; } } restore{relaxing_};
   while (r.steps < lim.max_steps && time_ < t_end) {
     const std::uint64_t n = std::min(lim.check_every, lim.max_steps - r.steps);
-    cycle(n);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      one_step();
+      if (lim.fire) fire_adjust();
+    }
     r.steps += n;
     std::tie(r.mean_ratio, r.max_ratio) = unbalanced_ratios();
     if (r.mean_ratio <= lim.mean_ratio && r.max_ratio <= lim.max_ratio) {

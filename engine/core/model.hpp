@@ -54,6 +54,17 @@ struct SolveLimits {
   std::uint64_t max_steps = 1000000;
   double max_time = kInf;        // model time cap
   std::uint64_t check_every = 10;
+  // FIRE relaxation (Bitzek et al. 2006) instead of local damping: for static states
+  // (packing), not for dynamics. keep_fire_state continues an earlier solve's FIRE state.
+  bool fire = false;
+  bool keep_fire_state = false;
+};
+
+// State of the FIRE relaxation between steps: the mixing coefficient and the number of
+// steps since the power F.v last turned negative.
+struct FireState {
+  double mix = 0.1;
+  std::uint32_t downhill = 0;
 };
 
 struct SolveResult {
@@ -233,6 +244,7 @@ class Model {
   void one_step();
   double compute_dt();
   void integrate(double dt);
+  void fire_adjust();
   void integrate_clumps(double dt);
   void move_walls(double dt);
   void apply_domain();
@@ -270,6 +282,8 @@ class Model {
   WallId next_wall_id_ = 1;
   int next_hook_ = 1;
   bool forces_valid_ = false, need_rebuild_ = true, rules_dirty_ = true;
+  bool relaxing_ = false;  // FIRE solve in progress: local damping is off
+  FireState fire_;
   int threads_ = 0;
   void use_threads() const;
 };

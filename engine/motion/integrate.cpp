@@ -28,7 +28,7 @@ void Model::integrate(double dt) {
 #pragma omp parallel for schedule(static) reduction(min : bad)
   for (std::size_t s = 0; s < n; ++s) {
     if ((balls.flags[s] & kGhost) || balls.clump[s] >= 0) continue;  // pebbles move with their clump
-    const double m = balls.mass[s], I = balls.inertia[s], alpha = balls.damp[s];
+    const double m = balls.mass[s], I = balls.inertia[s], alpha = relaxing_ ? 0.0 : balls.damp[s];
     const std::uint8_t fix = balls.fix[s];
     const Vec3 body = balls.applied_force[s] + m * gravity;
     const Vec3 F = balls.force[s] + body;

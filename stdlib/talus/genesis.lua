@@ -94,12 +94,14 @@ end
 -- Packs grains into a vessel. Options: model, vessel, psd (an object with
 -- sample_volume(volume, uniform)), pressure (target, Pa), cloud_porosity (0.35), emod and
 -- kratio of the grain contacts (linear, frictionless during packing), density (2650),
--- tolerance (0.05 relative), min_contacts (remove floaters with fewer; nil keeps all),
--- max_iterations (30), group ("grains").
+-- tolerance (0.05 relative), ratio (mean force ratio of each equilibrium, 1e-3), method
+-- ("fire" or "damping", with damp 0.7), max_steps (per equilibrium, 20000), min_contacts
+-- (remove floaters with fewer; nil keeps all), max_iterations (30), group ("grains").
 function genesis.pack(t)
   local fn = "genesis.pack"
   check_options(t, fn, { "model", "vessel", "psd", "pressure", "cloud_porosity", "emod", "kratio", "density",
-                         "tolerance", "min_contacts", "max_iterations", "group", "damp", "zone" })
+                         "tolerance", "min_contacts", "max_iterations", "group", "damp", "zone", "method", "ratio",
+                         "max_steps" })
   local m, v, psd = need(t, "model", fn), need(t, "vessel", fn), need(t, "psd", fn)
   local target = need(t, "pressure", fn)
   local nc = t.cloud_porosity or 0.35
@@ -135,33 +137,50 @@ function genesis.pack(t)
       pos[#pos + 1] = p[1]; pos[#pos + 1] = p[2]; pos[#pos + 1] = p[3]
     end
   end
-  m:contact_rule{ name = "grain-grain", type = "ball-ball", model = "linear", emod = t.emod or 1e9,
+  local emod = t.emod or 1e9
+  m:contact_rule{ name = "grain-grain", type = "ball-ball", model = "linear", emod = emod,
                   kratio = t.kratio or 1, fric = 0 }
   m:create_balls{ pos = pos, radius = radii, density = t.density or 2650, damp = t.damp or 0.7, group = group }
-  -- 2. frictionless rearrangement, then 3. radius scaling to the target pressure
-  local function settle() return m:solve{ ratio = 1e-3, max_ratio = 1, steps = 20000 } end
-  settle()
-  local p = genesis.pressure(m, v)
-  local history = { { 1, p } }
-  local alpha, prev_alpha, prev_p = 1, nil, nil
-  local iterations = 0
-  while math.abs(p - target) > tol * target and iterations < (t.max_iterations or 30) do
+  -- 2. frictionless rearrangement, then 3. radius scaling to the target pressure. Each
+  -- relaxation is a FIRE solve (engine: motion/relax.cpp), which reaches the jammed
+  -- equilibrium in about half the steps of local damping.
+  local steps = 0
+  local function settle()
+    local s = m:solve{ ratio = t.ratio or 1e-3, max_ratio = 1, steps = t.max_steps or 20000,
+                       method = t.method or "fire" }
+    steps = steps + s.steps
+    return s
+  end
+  local function state()
+    local x = m:measure(v.region)
+    local solid = 0
+    for _, r in ipairs(m:get("radius", group)) do solid = solid + 4 / 3 * math.pi * r ^ 3 end
+    return -(x.stress[1][1] + x.stress[2][2] + x.stress[3][3]) / 3, x.coordination, 1 - solid / v.volume
+  end
+  local eq = settle()
+  local p, z, n = state()
+  local history = { { 1, p, eq.steps } }
+  -- Scaling every radius by f adds (f - 1)(r1 + r2) to each overlap; with linear
+  -- contacts (kn = E pi r^2 / (r1 + r2)) and no rearrangement the pressure then rises by
+  -- K (f - 1), K = Z (1 - n) E / 4. Rearrangement makes the true response softer (about
+  -- half), so steering with K approaches the target from above without overshooting into
+  -- an unjammed state (measured secants near jamming are too noisy to steer with).
+  local function stiffness() return z * (1 - n) * emod / 4 end
+  local alpha, iterations = 1, 0
+  local max_iterations = t.max_iterations or 30
+  local function done() return math.abs(p - target) <= tol * target and eq.converged end
+  while not done() and iterations < max_iterations do
     iterations = iterations + 1
-    local next_alpha
-    if prev_p and p ~= prev_p then
-      next_alpha = alpha + (target - p) * (alpha - prev_alpha) / (p - prev_p)  -- secant
-    else
-      next_alpha = alpha * (p < target and 1.01 or 0.99)
-    end
-    next_alpha = math.max(alpha * 0.97, math.min(alpha * 1.03, next_alpha))  -- small steps
+    local f
+    if p > 0 and z >= 4 then f = 1 + (target - p) / stiffness() else f = 1.005 end  -- unjammed: grow
+    f = math.max(0.97, math.min(1.03, f))
     local r = m:get("radius", group)
-    local f = next_alpha / alpha
     for i = 1, #r do r[i] = r[i] * f end
     m:set("radius", r, group)
-    prev_alpha, prev_p, alpha = alpha, p, next_alpha
-    settle()
-    p = genesis.pressure(m, v)
-    history[#history + 1] = { alpha, p }
+    alpha = alpha * f
+    eq = settle()
+    p, z, n = state()
+    history[#history + 1] = { alpha, p, eq.steps }
   end
   -- 4. floaters
   local removed = 0
@@ -174,12 +193,10 @@ function genesis.pack(t)
       if n < t.min_contacts then b:delete(); removed = removed + 1 end
     end
   end
-  local x = m:measure(v.region)
-  local solid = 0
-  for _, r in ipairs(m:get("radius", group)) do solid = solid + 4 / 3 * math.pi * r ^ 3 end
+  if removed > 0 then p, z, n = state() end
   return {
     balls = m:count(group), pressure = p, target = target, converged = math.abs(p - target) <= tol * target,
-    iterations = iterations, scale = alpha, porosity = 1 - solid / v.volume, coordination = x.coordination,
+    iterations = iterations, scale = alpha, porosity = n, coordination = z, steps = steps,
     floaters_removed = removed, history = history,
   }
 end

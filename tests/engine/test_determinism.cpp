@@ -18,7 +18,7 @@ struct Snapshot {
   double time;
 };
 
-Snapshot settle(int threads) {
+Snapshot settle(int threads, bool fire = false) {
   Model m(3);
   m.set_threads(threads);
   m.gravity = Vec3(0, 0, -9.81);
@@ -40,7 +40,15 @@ Snapshot settle(int threads) {
         m.add_ball(b);
       }
   m.wall("box.xmax").velocity = Vec3(-0.01, 0, 0);
-  m.cycle(3000);
+  if (fire) {
+    SolveLimits lim;
+    lim.fire = true;
+    lim.max_steps = 3000;
+    lim.mean_ratio = lim.max_ratio = 1e-12;  // run all the steps
+    m.solve(lim);
+  } else {
+    m.cycle(3000);
+  }
   REQUIRE(m.rebuild_count() > 4);
   Snapshot s;
   // Compare by id: storage order may differ only if reordering were nondeterministic.
@@ -57,7 +65,9 @@ Snapshot settle(int threads) {
 }  // namespace
 
 TEST_CASE("1 and 2 threads give bit-identical results") {
-  const Snapshot a = settle(1), b = settle(2);
+  for (const bool fire : {false, true}) {
+  CAPTURE(fire);
+  const Snapshot a = settle(1, fire), b = settle(2, fire);
   REQUIRE(a.id == b.id);
   CHECK(a.time == b.time);
   bool same = true;
@@ -70,4 +80,5 @@ TEST_CASE("1 and 2 threads give bit-identical results") {
   double fmax = 0;
   for (const auto& f : a.force) fmax = std::max(fmax, f.norm());
   CHECK(fmax > 0);
+}
 }

@@ -25,11 +25,15 @@ TEST_CASE("free fall matches g t^2 / 2 and g t") {
 }
 
 TEST_CASE("floor force equals the weight of balls settled in a facet box") {
+  // with local damping, and with FIRE relaxation (which must give the same statics; FIRE
+  // is for conservative, here frictionless, systems: it stalls where friction slips)
+  for (const bool fire : {false, true}) {
+  CAPTURE(fire);
   Model m(7);
   m.gravity = Vec3(0, 0, -9.81);
   const double L = 0.01;
   for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(L, L, 2 * L))) m.add_wall(std::move(w));
-  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}});
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", fire ? 0.0 : 0.3}});
   // Frictionless walls, so the side walls carry no weight.
   m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 2e4}, {"ks", 2e4}});
   std::uniform_real_distribution<double> u(0, 1);
@@ -47,11 +51,32 @@ TEST_CASE("floor force equals the weight of balls settled in a facet box") {
   lim.mean_ratio = 1e-7;
   lim.max_ratio = 1e-5;
   lim.max_steps = 200000;
+  lim.fire = fire;
   const SolveResult r = m.solve(lim);
+  MESSAGE("settled in " << r.steps << " steps, mean ratio " << r.mean_ratio << " max " << r.max_ratio);
   REQUIRE(r.converged);
-  MESSAGE("settled in " << r.steps << " steps, mean ratio " << r.mean_ratio);
   CHECK(-m.wall("box.zmin").force.z() == doctest::Approx(weight).epsilon(1e-4).scale(0));
   CHECK(m.wall("box.zmax").force.norm() == 0.0);
+  }
+}
+
+TEST_CASE("a FIRE solve turns local damping off, and it comes back afterwards") {
+  Model m;
+  m.gravity = Vec3(0, 0, -9.81);
+  BallSpec b = ball_at(Vec3(0, 0, 0), 0.01);
+  b.damp = 0.7;
+  const BallId id = m.add_ball(b);
+  fixed_dt(m, 1e-4);
+  SolveLimits lim;
+  lim.fire = true;
+  lim.max_steps = 1000;
+  m.solve(lim);  // free fall: the power F.v stays positive and the mixing keeps v along g
+  const std::uint32_t s = m.balls.slot(id);
+  CHECK(m.balls.vel[s].z() == doctest::Approx(-9.81 * m.time()).epsilon(1e-12).scale(0));
+  m.balls.vel[s].setZero();
+  const double t0 = m.time();
+  m.cycle(1000);  // damped fall: (1 - 0.7) g after the first step (v = 0 has no damping)
+  CHECK(m.balls.vel[s].z() == doctest::Approx(-0.3 * 9.81 * (m.time() - t0)).epsilon(1e-2).scale(0));
 }
 
 TEST_CASE("simple cubic lattice: E = kn/(2R), nu = 0") {
