@@ -10,6 +10,7 @@
 #include "bindings.hpp"
 #include "handle_type.hpp"
 #include "lua_util.hpp"
+#include "core/random.hpp"
 
 namespace talus::lua {
 
@@ -409,7 +410,7 @@ int m_on(lua_State* L) {
 // (saved in checkpoints), 53 random bits, the same on every platform.
 int m_random(lua_State* L) {
   Model& m = M(L);
-  const double u = double(m.rng() >> 11) * 0x1.0p-53;
+  const double u = uniform01(m.rng);
   if (lua_gettop(L) == 1) {
     lua_pushnumber(L, u);
     return 1;

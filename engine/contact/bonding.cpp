@@ -7,6 +7,7 @@
 #include "core/det_sum.hpp"
 #include "core/error.hpp"
 #include "core/model.hpp"
+#include "core/random.hpp"
 
 namespace talus {
 
@@ -20,9 +21,6 @@ bool selected(const Model& m, const ContactCommon& c, const BondSelection& sel) 
   if (!sel.range->contains_ball(m.balls, m.balls.slot(c.id1))) return false;
   return c.type != ContactType::BallBall || sel.range->contains_ball(m.balls, m.balls.slot(BallId(c.piece2)));
 }
-
-// 53 random bits as a double in [0, 1): the same on every platform.
-double uniform01(std::mt19937_64& g) { return double(g() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 

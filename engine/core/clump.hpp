@@ -33,6 +33,32 @@ struct MassProperties {
 MassProperties union_mass_properties(const std::vector<Vec3>& pos, const std::vector<double>& radius,
                                      double density, int grid);
 
+// A clump's shape: its pebbles in the principal frame (centre of mass at the origin),
+// with the volume and principal moments per unit density of their union; `com` and
+// `frame` (body to given coordinates) say where the pebbles it was made from lay. A
+// shape scaled by s has s^3 the volume and s^5 the moments, so one quadrature serves a
+// whole sample of clumps.
+struct ClumpTemplate {
+  std::vector<Vec3> body;
+  std::vector<double> radius;
+  double volume = 0;
+  Vec3 inertia = Vec3::Zero();
+  Vec3 com = Vec3::Zero();
+  Eigen::Quaterniond frame = Eigen::Quaterniond::Identity();
+};
+ClumpTemplate make_clump_template(const std::vector<Vec3>& pos, const std::vector<double>& radius, int grid);
+
+// Where and how a template becomes a clump.
+struct ClumpPlacement {
+  Vec3 pos = Vec3::Zero();   // centre of mass
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // body to world
+  double scale = 1;
+  double density = 2650;
+  Vec3 vel = Vec3::Zero(), spin = Vec3::Zero();
+  double damp = 0;
+  GroupMask groups = 0;
+};
+
 struct Clump {
   std::vector<BallId> pebbles;
   std::vector<Vec3> body;            // pebble centres in the body (principal) frame

@@ -45,19 +45,28 @@ BallId Model::add_ball(const BallSpec& spec) {
   return id;
 }
 
-void Model::delete_ball(BallId id) {
-  if (balls.clump[balls.slot(id)] >= 0)  // (slot: error if it does not exist)
-    throw Error("ball " + std::to_string(id) + " is a pebble of clump " +
-                std::to_string(balls.clump[balls.slot(id)] + 1) + ": pebbles cannot be deleted on their own");
+void Model::delete_ball(BallId id) { delete_balls({id}); }
+
+void Model::delete_balls(const std::vector<BallId>& ids) {
+  if (ids.empty()) return;
+  std::vector<char> doomed(balls.next_id(), 0);
+  for (BallId id : ids) {
+    const std::uint32_t s = balls.slot(id);  // (error if it does not exist)
+    if (balls.clump[s] >= 0)
+      throw Error("ball " + std::to_string(id) + " is a pebble of clump " + std::to_string(balls.clump[s] + 1) +
+                  ": pebbles cannot be deleted on their own");
+    doomed[id] = 1;
+  }
+  // one sweep over the contacts, from the back so indices below stay valid
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {
     auto& G = *groups_[g];
     for (std::size_t i = G.size(); i-- > 0;) {
       const ContactCommon& c = G.common[i];
-      if (c.id1 == id || (c.type == ContactType::BallBall && c.piece2 == id))
+      if (doomed[c.id1] || (c.type == ContactType::BallBall && doomed[c.piece2]))
         delete_contact(g, std::uint32_t(i));
     }
   }
-  balls.remove(id);
+  for (BallId id : ids) balls.remove(id);
   invalidate();
 }
 
@@ -224,7 +233,7 @@ void Model::apply_domain() {
                 std::to_string(step_ + 1) + " (position " + format_value(balls.pos[s]) +
                 ", velocity " + format_value(balls.vel[s]) + ")");
   }
-  for (BallId id : out) delete_ball(id);
+  delete_balls(out);
 }
 
 void Model::cycle(std::uint64_t steps) {
@@ -283,10 +292,14 @@ std::pair<double, double> Model::unbalanced_ratios() const {
 }
 
 double Model::kinetic_energy() const {
-  return det_sum<double>(balls.size(), [&](std::size_t s) {
-    return 0.5 * (balls.mass[s] * balls.vel[s].squaredNorm() +
-                  balls.inertia[s] * balls.spin[s].squaredNorm());
+  // a clump counts once, as a rigid body, not as the sum of its overlapping pebbles
+  const double free = det_sum<double>(balls.size(), [&](std::size_t s) {
+    if (balls.clump[s] >= 0) return 0.0;
+    return 0.5 * (balls.mass[s] * balls.vel[s].squaredNorm() + balls.inertia[s] * balls.spin[s].squaredNorm());
   });
+  double rigid = 0;
+  for (const Clump& c : clumps) rigid += c.kinetic_energy();
+  return free + rigid;
 }
 
 double Model::strain_energy() const {

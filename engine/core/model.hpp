@@ -127,10 +127,16 @@ class Model {
   // ---- balls
   BallId add_ball(const BallSpec& spec);
   void delete_ball(BallId id);
+  void delete_balls(const std::vector<BallId>& ids);  // one pass over the contacts
   Balls balls;
 
   // ---- clumps (rigid bodies of pebbles; see core/clump.hpp)
   ClumpId add_clump(const ClumpSpec& spec);
+  ClumpId add_clump(const ClumpTemplate& shape, const ClumpPlacement& at);
+  // Replaces each ball by a clump of the template's shape with the same volume, centre,
+  // density, velocity, spin, damping and groups, turned to a uniformly random
+  // orientation drawn from the model's generator (in the order of `ids`).
+  void replace_by_clumps(const ClumpTemplate& shape, const std::vector<BallId>& ids);
   std::vector<Clump> clumps;  // indexed by ClumpId; do not add directly
 
   // ---- walls

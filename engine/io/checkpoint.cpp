@@ -344,8 +344,6 @@ void save_rule(Writer& w, const std::string& path, const ContactRule& r) {
 }
 
 void save_all(hid_t file, const Model& m) {
-  if (!m.clumps.empty())
-    throw Error("clumps are not saved in checkpoints yet (" + std::to_string(m.clumps.size()) + " in the model)");
   Writer w(file);
 
   w.attr("/", "format", kFormatName);
@@ -594,6 +592,37 @@ void save_all(hid_t file, const Model& m) {
     w.column(H + "/values", h.values);
   }
 
+  // ---- clumps, by index; pebbles and body-frame centres flattened in clump order
+  {
+    const std::string C = "/clumps";
+    const std::size_t nc = m.clumps.size();
+    std::vector<std::uint64_t> count(nc);
+    std::vector<BallId> pebbles;
+    std::vector<Vec3> body, inertia(nc), pos(nc), vel(nc), L(nc), qv(nc);
+    std::vector<double> mass(nc), qw(nc), damp(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      const Clump& c = m.clumps[k];
+      count[k] = c.pebbles.size();
+      pebbles.insert(pebbles.end(), c.pebbles.begin(), c.pebbles.end());
+      body.insert(body.end(), c.body.begin(), c.body.end());
+      mass[k] = c.mass, inertia[k] = c.inertia, pos[k] = c.pos, vel[k] = c.vel, L[k] = c.L;
+      qw[k] = c.q.w(), qv[k] = c.q.vec(), damp[k] = c.damp;
+    }
+    w.group(C);
+    w.attr(C, "count", std::uint64_t(nc));
+    w.column(C + "/pebble_count", count);
+    w.column(C + "/pebbles", pebbles);
+    w.column(C + "/body", body);
+    w.column(C + "/mass", mass);
+    w.column(C + "/inertia", inertia);
+    w.column(C + "/orientation_w", qw);
+    w.column(C + "/orientation_xyz", qv);
+    w.column(C + "/pos", pos);
+    w.column(C + "/vel", vel);
+    w.column(C + "/angular_momentum", L);
+    w.column(C + "/damp", damp);
+  }
+
   // ---- crack records, in order; models by name (an index into this build's names)
   const std::string K = "/cracks";
   const auto& ks = m.cracks;
@@ -693,6 +722,7 @@ struct Saved {
   std::vector<History> histories;  // samplers empty (rebuilt when applied)
   std::map<std::string, std::string> metadata;
   std::vector<Crack> cracks;       // models mapped to this build's indices
+  std::vector<Clump> clumps;
 };
 
 std::uint8_t find_model(const std::string& name, const std::string& item) {
@@ -982,6 +1012,49 @@ Saved read_all(const Reader& r) {
     }
   }
 
+  // ---- clumps (absent from files written before they existed)
+  if (r.exists("/clumps")) {
+    const std::string C = "/clumps";
+    const std::size_t nc = r.attr<std::uint64_t>(C, "count");
+    const auto count = r.column<std::uint64_t>(C + "/pebble_count", nc);
+    std::size_t total = 0;
+    for (auto k : count) total += k;
+    const auto pebbles = r.column<BallId>(C + "/pebbles", total);
+    const auto body = r.vectors(C + "/body", total);
+    const auto mass = r.column<double>(C + "/mass", nc);
+    const auto inertia = r.vectors(C + "/inertia", nc);
+    const auto qw = r.column<double>(C + "/orientation_w", nc);
+    const auto qv = r.vectors(C + "/orientation_xyz", nc);
+    const auto pos = r.vectors(C + "/pos", nc);
+    const auto vel = r.vectors(C + "/vel", nc);
+    const auto L = r.vectors(C + "/angular_momentum", nc);
+    const auto damp = r.column<double>(C + "/damp", nc);
+    // every pebble is a saved ball that names this clump
+    std::map<BallId, std::int32_t> clump_of;
+    for (std::size_t i = 0; i < n; ++i) clump_of[s.balls.id[i]] = s.balls.clump[i];
+    std::size_t j = 0;
+    s.clumps.resize(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      Clump& c = s.clumps[k];
+      if (count[k] == 0 || !(mass[k] > 0) || !(inertia[k].array() > 0).all())
+        throw Error("clump " + std::to_string(k) + " in '" + C + "': no pebbles or no mass");
+      for (std::size_t i = 0; i < count[k]; ++i, ++j) {
+        const auto it = clump_of.find(pebbles[j]);
+        if (it == clump_of.end() || it->second != std::int32_t(k))
+          throw Error("clump " + std::to_string(k) + " in '" + C + "': pebble " + std::to_string(pebbles[j]) +
+                      " is not a ball of this clump");
+        c.pebbles.push_back(pebbles[j]);
+        c.body.push_back(body[j]);
+      }
+      c.mass = mass[k], c.inertia = inertia[k], c.pos = pos[k], c.vel = vel[k], c.L = L[k], c.damp = damp[k];
+      c.q = Eigen::Quaterniond(qw[k], qv[k].x(), qv[k].y(), qv[k].z());
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (s.balls.clump[i] >= std::int32_t(s.clumps.size()))
+      throw Error("dataset '/balls/clump': ball " + std::to_string(s.balls.id[i]) + " names clump " +
+                  std::to_string(s.balls.clump[i]) + ", but the file has " + std::to_string(s.clumps.size()));
+
   // ---- crack records (absent from files written before they existed)
   if (r.exists("/cracks")) {
     const std::string K = "/cracks";
@@ -1133,6 +1206,7 @@ void apply(Model& m, Saved& s) {
   // have done a full rebuild (reorder, new reference) at its next force computation.
   if (s.rebuild_pending) m.rules_changed();
   m.cracks = std::move(s.cracks);
+  m.clumps = std::move(s.clumps);
   // After the walls, so that walls named in probes resolve to their ids.
   m.histories.restore(m, std::move(s.histories));
   m.metadata = std::move(s.metadata);

@@ -122,6 +122,14 @@ Record record(const Model& m) {
     put(r, B.moment[s]);
     put(r, B.disp[s]);
   }
+  for (const auto& c : m.clumps) {
+    put(r, c.pos);
+    put(r, c.vel);
+    put(r, c.L);
+    put(r, c.q.vec());
+    r.reals.push_back(c.q.w());
+    for (BallId id : c.pebbles) r.ints.push_back(id);
+  }
   for (const auto& w : m.walls) {
     for (const auto& v : w.vertices) put(r, v);
     for (const auto& n : w.normal) put(r, n);
@@ -224,6 +232,20 @@ TEST_CASE("restore and continue is bit-identical") {
   CHECK(end.ints[1] >= start.ints[1] + 3);
   CHECK(end.ball_contacts > 100);
   CHECK(end.facet_contacts > 20);
+}
+
+TEST_CASE("restore is bit-identical with clumps falling among the balls") {
+  auto with_clumps = [](Model& m) {
+    build(m);
+    std::vector<BallId> ids;
+    for (std::size_t s = 0; s < m.balls.size(); s += 4) ids.push_back(m.balls.id[s]);
+    std::sort(ids.begin(), ids.end());
+    m.replace_by_clumps(make_clump_template({Vec3(0, 0, 0), Vec3(0.7, 0, 0), Vec3(0, 0.6, 0)}, {1, 0.8, 0.7}, 32),
+                        ids);
+  };
+  Record start, end;
+  check_restart(with_clumps, 300, 300, nullptr, &start, &end);
+  CHECK(end.ball_contacts > 100);
 }
 
 TEST_CASE("restore is bit-identical in Measure time-step mode and with a pending rebuild") {

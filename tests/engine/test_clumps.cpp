@@ -63,3 +63,66 @@ TEST_CASE("a clump dropped on a floor comes to rest carrying its weight") {
   CHECK(-m.wall("floor").force.z() == doctest::Approx(weight).epsilon(1e-3).scale(0));
   CHECK(m.clumps[0].vel.norm() < 1e-4);
 }
+
+TEST_CASE("the model's kinetic energy counts a clump once, as a rigid body") {
+  Model m;
+  ClumpSpec s;
+  s.pos = {Vec3(0, 0, 0), Vec3(1.5e-3, 0, 0), Vec3(0, 1e-3, 0)};
+  s.radius = {1e-3, 0.8e-3, 0.6e-3};
+  s.density = 2000;
+  s.vel = Vec3(0.1, -0.2, 0.3);
+  s.spin = Vec3(3, 1, -2);
+  m.add_clump(s);
+  CHECK(m.kinetic_energy() == doctest::Approx(m.clumps[0].kinetic_energy()).epsilon(1e-14).scale(0));
+  // a free ball adds its own
+  BallSpec b = ball_at(Vec3(1, 1, 1), 1e-3);
+  b.vel = Vec3(1, 0, 0);
+  const BallId id = m.add_ball(b);
+  const double mb = m.balls.mass[m.balls.slot(id)];
+  CHECK(m.kinetic_energy() == doctest::Approx(m.clumps[0].kinetic_energy() + 0.5 * mb).epsilon(1e-14).scale(0));
+}
+
+TEST_CASE("replacing balls by clumps keeps each ball's volume and centre and turns them at random") {
+  Model m(11);
+  const int side = 14;  // 2744 balls apart from each other
+  std::vector<BallId> ids;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) {
+        BallSpec b = ball_at(Vec3(i, j, k) * 1e-2, 1e-3 * (1 + 0.1 * ((i + j + k) % 5)));
+        b.density = 2500;
+        b.vel = Vec3(0, 0, -0.5);
+        ids.push_back(m.add_ball(b));
+      }
+  std::vector<Vec3> centre;
+  std::vector<double> volume;
+  for (BallId id : ids) {
+    const std::uint32_t s = m.balls.slot(id);
+    centre.push_back(m.balls.pos[s]);
+    volume.push_back(4.0 / 3.0 * kPi * std::pow(m.balls.radius[s], 3));
+  }
+  // an elongated template: two pebbles of radius 1 at distance 1
+  const ClumpTemplate t = make_clump_template({Vec3(0, 0, 0), Vec3(1, 0, 0)}, {1, 1}, 96);
+  m.replace_by_clumps(t, ids);
+  REQUIRE(m.clumps.size() == ids.size());
+  CHECK(m.balls.size() == 2 * ids.size());
+  double worst_mass = 0, worst_pos = 0, worst_length = 0;
+  Eigen::Matrix3d aa = Eigen::Matrix3d::Zero();  // mean of a a^T for the long axis a
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const Clump& c = m.clumps[k];
+    worst_mass = std::max(worst_mass, std::abs(c.mass / (2500 * volume[k]) - 1));
+    worst_pos = std::max(worst_pos, (c.pos - centre[k]).norm());
+    const Vec3 p1 = m.balls.pos[m.balls.slot(c.pebbles[0])], p2 = m.balls.pos[m.balls.slot(c.pebbles[1])];
+    const double scale = std::cbrt(volume[k] / t.volume);
+    worst_length = std::max(worst_length, std::abs((p2 - p1).norm() / scale - 1));
+    const Vec3 a = (p2 - p1).normalized();
+    aa += a * a.transpose() / double(ids.size());
+    CHECK(c.vel == Vec3(0, 0, -0.5));
+  }
+  CHECK(worst_mass < 1e-12);
+  CHECK(worst_pos < 1e-15);
+  CHECK(worst_length < 1e-12);
+  // isotropic: the mean of a a^T is I/3 (sampling error about 1/sqrt(n) ~ 0.02)
+  MESSAGE("orientation tensor " << aa);
+  CHECK((aa - Eigen::Matrix3d::Identity() / 3).cwiseAbs().maxCoeff() < 0.03);
+}
