@@ -582,7 +582,7 @@ int m_delete_balls(lua_State* L) {
   const auto slots = range_slots(L, *lm.model, r.get(), 1);
   std::vector<BallId> ids;
   for (auto s : slots) ids.push_back(lm.model->balls.id[s]);
-  for (auto id : ids) lm.model->delete_ball(id);
+  lm.model->delete_balls(ids);
   lua_pushinteger(L, lua_Integer(ids.size()));
   return 1;
 }

@@ -10,7 +10,7 @@ namespace talus {
 
 namespace {
 
-constexpr int kGauss = 32;  // radial points per smooth piece of a partly open element
+constexpr int kGauss = 12;  // radial points per smooth piece of a partly open element (3e-14 on a disc)
 
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on the Legendre polynomial).
 struct GaussLegendre {
@@ -40,38 +40,42 @@ const GaussLegendre& gauss() {
   return g;
 }
 
-// Angular integrals over [u, v] of (g + beta r cos(phi - phib)) times 1, cos phi, sin phi.
-void arc_integrals(double u, double v, double g, double br, double phib, double out[3]) {
-  out[0] += g * (v - u) + br * (std::sin(v - phib) - std::sin(u - phib));
-  out[1] += g * (std::sin(v) - std::sin(u)) +
-            br * 0.5 * (0.5 * (std::sin(2 * v - phib) - std::sin(2 * u - phib)) + (v - u) * std::cos(phib));
-  out[2] += g * (std::cos(u) - std::cos(v)) +
-            br * 0.5 * (0.5 * (std::cos(2 * u - phib) - std::cos(2 * v - phib)) + (v - u) * std::sin(phib));
+// Angular integrals over [u, v] of (g + beta r cos(phi - phib)) times 1, cos phi, sin phi,
+// with cb, sb = cos phib, sin phib; angle-addition formulas leave one sincos per end.
+void arc_integrals(double u, double v, double g, double br, double cb, double sb, double out[3]) {
+  const double su = std::sin(u), cu = std::cos(u), sv = std::sin(v), cv = std::cos(v);
+  const double s2u = 2 * su * cu, c2u = cu * cu - su * su, s2v = 2 * sv * cv, c2v = cv * cv - sv * sv;
+  // sin(x - phib) = sin x cb - cos x sb; sin(2x - phib), cos(2x - phib) likewise
+  out[0] += g * (v - u) + br * ((sv - su) * cb - (cv - cu) * sb);
+  out[1] += g * (sv - su) + br * 0.5 * (0.5 * ((s2v - s2u) * cb - (c2v - c2u) * sb) + (v - u) * cb);
+  out[2] += g * (cu - cv) + br * 0.5 * (0.5 * ((c2u - c2v) * cb + (s2u - s2v) * sb) + (v - u) * sb);
 }
 
 // The inner (angular) integrals at radius r over the sector, clipped to sigma < 0 if asked.
-void inner(double r, double phi1, double phi2, double g, double beta, double phib, bool clip, double out[3]) {
+void inner(double r, double phi1, double phi2, double g, double beta, double phib, double cb, double sb, bool clip,
+           double out[3]) {
   out[0] = out[1] = out[2] = 0;
   const double br = beta * r;
-  if (!clip) return arc_integrals(phi1, phi2, g, br, phib, out);
+  if (!clip) return arc_integrals(phi1, phi2, g, br, cb, sb, out);
   if (br <= 0) {
-    if (g < 0) arc_integrals(phi1, phi2, g, br, phib, out);
+    if (g < 0) arc_integrals(phi1, phi2, g, br, cb, sb, out);
     return;
   }
   const double c = -g / br;  // compressed where cos(phi - phib) < c
-  if (c >= 1) return arc_integrals(phi1, phi2, g, br, phib, out);
+  if (c >= 1) return arc_integrals(phi1, phi2, g, br, cb, sb, out);
   if (c <= -1) return;
   const double a = std::acos(c);
   const double s = phib + a, e = phib + 2 * kPi - a;
   for (int k = -2; k <= 2; ++k) {
     const double lo = std::max(phi1, s + 2 * kPi * k), hi = std::min(phi2, e + 2 * kPi * k);
-    if (hi > lo) arc_integrals(lo, hi, g, br, phib, out);
+    if (hi > lo) arc_integrals(lo, hi, g, br, cb, sb, out);
   }
 }
 
 SectorIntegral integrate_partly_open(double r1, double r2, double phi1, double phi2, double kn, double g,
                                      double b1, double b2) {
   const double beta = std::hypot(b1, b2), phib = std::atan2(b2, b1);
+  const double cb = beta > 0 ? b1 / beta : 1, sb = beta > 0 ? b2 / beta : 0;
   // (a partly open element: the zero line of sigma crosses it)
   // Break points in radius where the integrand is not smooth: where the zero line touches
   // a circle (r = |g|/beta) and where it crosses the sector's straight sides.
@@ -92,14 +96,26 @@ SectorIntegral integrate_partly_open(double r1, double r2, double phi1, double p
   }
   const auto& gl = gauss();
   SectorIntegral out{0, 0, 0};
+  // Where the zero line touches a circle (r = rs) the compressed arc opens like
+  // sqrt(|r - rs|), which Gauss-Legendre integrates slowly; on a piece ending there the
+  // substitution r = rs +- (b - a) t^2 makes the integrand smooth again.
+  const double rs = beta > 0 ? std::abs(g) / beta : -1;
   for (std::size_t p = 0; p + 1 < ncut; ++p) {
-    const double a = cut[p], b = cut[p + 1], half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    if (half <= 0) continue;
+    const double a = cut[p], b = cut[p + 1], len = b - a;
+    if (len <= 0) continue;
+    const int from = a == rs ? 1 : (b == rs ? -1 : 0);  // which end is the tangent point
     for (int i = 0; i < kGauss; ++i) {
-      const double xi = gl.x[i], wi = gl.w[i] * half;
-      const double r = mid + half * xi;
+      double r, wi;
+      if (from == 0) {
+        r = a + 0.5 * len * (1 + gl.x[i]);
+        wi = 0.5 * len * gl.w[i];
+      } else {
+        const double t = 0.5 * (1 + gl.x[i]);  // t in (0, 1), dr = 2 len t dt
+        r = from > 0 ? a + len * t * t : b - len * t * t;
+        wi = len * t * gl.w[i];
+      }
       double in[3];
-      inner(r, phi1, phi2, g, beta, phib, true, in);
+      inner(r, phi1, phi2, g, beta, phib, cb, sb, true, in);
       out.force += wi * r * in[0];
       out.p1 += wi * r * r * in[1];
       out.p2 += wi * r * r * in[2];

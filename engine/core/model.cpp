@@ -49,20 +49,21 @@ void Model::delete_ball(BallId id) { delete_balls({id}); }
 
 void Model::delete_balls(const std::vector<BallId>& ids) {
   if (ids.empty()) return;
-  std::vector<char> doomed(balls.next_id(), 0);
   for (BallId id : ids) {
     const std::uint32_t s = balls.slot(id);  // (error if it does not exist)
     if (balls.clump[s] >= 0)
       throw Error("ball " + std::to_string(id) + " is a pebble of clump " + std::to_string(balls.clump[s] + 1) +
                   ": pebbles cannot be deleted on their own");
-    doomed[id] = 1;
   }
+  std::vector<BallId> doomed(ids);
+  std::sort(doomed.begin(), doomed.end());
+  auto is_doomed = [&](std::uint64_t id) { return std::binary_search(doomed.begin(), doomed.end(), BallId(id)); };
   // one sweep over the contacts, from the back so indices below stay valid
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {
     auto& G = *groups_[g];
     for (std::size_t i = G.size(); i-- > 0;) {
       const ContactCommon& c = G.common[i];
-      if (doomed[c.id1] || (c.type == ContactType::BallBall && doomed[c.piece2]))
+      if (is_doomed(c.id1) || (c.type == ContactType::BallBall && is_doomed(c.piece2)))
         delete_contact(g, std::uint32_t(i));
     }
   }

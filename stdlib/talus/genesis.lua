@@ -162,36 +162,44 @@ function genesis.pack(t)
   local history = { { 1, p, eq.steps } }
   -- Scaling every radius by f adds (f - 1)(r1 + r2) to each overlap; with linear
   -- contacts (kn = E pi r^2 / (r1 + r2)) and no rearrangement the pressure then rises by
-  -- K (f - 1), K = Z (1 - n) E / 4. Rearrangement makes the true response softer (about
-  -- half), so steering with K approaches the target from above without overshooting into
-  -- an unjammed state (measured secants near jamming are too noisy to steer with).
-  local function stiffness() return z * (1 - n) * emod / 4 end
+  -- K (f - 1), K = Z (1 - n) E / 4. Rearrangement makes the true response softer, by a
+  -- factor kappa (about 0.5) that is measured on the large steps far from the target,
+  -- where the pressure change stands well above the noise; near the target the last
+  -- kappa is kept (secants of small steps near jamming are too noisy to steer with).
+  local kappa = 1
+  local function stiffness() return kappa * z * (1 - n) * emod / 4 end
   local alpha, iterations = 1, 0
   local max_iterations = t.max_iterations or 30
   local function done() return math.abs(p - target) <= tol * target and eq.converged end
   while not done() and iterations < max_iterations do
     iterations = iterations + 1
     local f
-    if p > 0 and z >= 4 then f = 1 + (target - p) / stiffness() else f = 1.005 end  -- unjammed: grow
+    local jammed = p > 0 and z >= 4
+    if jammed then f = 1 + (target - p) / stiffness() else f = 1.005 end  -- unjammed: grow
     f = math.max(0.97, math.min(1.03, f))
+    local predicted = stiffness() * (f - 1)
     local r = m:get("radius", group)
     for i = 1, #r do r[i] = r[i] * f end
     m:set("radius", r, group)
     alpha = alpha * f
     eq = settle()
+    local p_before = p
     p, z, n = state()
+    if jammed and p > 0 and p_before > 3 * target then
+      kappa = math.max(0.3, math.min(1, kappa * (p - p_before) / predicted))
+    end
     history[#history + 1] = { alpha, p, eq.steps }
   end
-  -- 4. floaters
+  -- 4. floaters, deleted together (one pass over the contacts)
   local removed = 0
   if t.min_contacts then
-    local ids = m:ids(group)
-    for _, id in ipairs(ids) do
+    for _, id in ipairs(m:ids(group)) do
       local b = m:find_ball(id)
-      local n = 0
-      for _, c in ipairs(b:contacts()) do if c.force:norm() > 0 then n = n + 1 end end
-      if n < t.min_contacts then b:delete(); removed = removed + 1 end
+      local k = 0
+      for _, c in ipairs(b:contacts()) do if c.force:norm() > 0 then k = k + 1 end end
+      if k < t.min_contacts then b:group("genesis.floaters"); removed = removed + 1 end
     end
+    if removed > 0 then m:delete_balls("genesis.floaters") end
   end
   if removed > 0 then p, z, n = state() end
   return {

@@ -30,16 +30,16 @@ Disc disc_closed_form(double R, double kn, double g, double beta) {
 
 }  // namespace
 
-TEST_CASE("flat-joint element integral: a partly open disc matches the closed form to 1e-7") {
-  // (observed: 5e-9 relative; the spec asks for 1e-6)
+TEST_CASE("flat-joint element integral: a partly open disc matches the closed form to 1e-12") {
+  // (observed: 3e-14 relative; the spec asks for 1e-6)
   const double R = 0.01, kn = 1e12;
   for (double g : {0.0, -3e-7, 2e-7, 6e-7}) {
     CAPTURE(g);
     const double beta = 1e-4;  // sigma changes sign at x1 = -g/beta, inside the disc
     const auto I = integrate_sector(0, R, 0, 2 * kPi, kn, g, beta, 0, true);
     const Disc d = disc_closed_form(R, kn, g, beta);
-    CHECK(I.force == doctest::Approx(d.F).epsilon(1e-7).scale(0));
-    CHECK(I.p1 == doctest::Approx(d.P1).epsilon(1e-7).scale(0));
+    CHECK(I.force == doctest::Approx(d.F).epsilon(1e-12).scale(0));
+    CHECK(I.p1 == doctest::Approx(d.P1).epsilon(1e-12).scale(0));
     CHECK(std::abs(I.p2) < 1e-12 * std::abs(d.P1));  // symmetric about the x1 axis
   }
 }
