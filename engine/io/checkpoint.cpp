@@ -113,6 +113,14 @@ class Writer {
       for (int k = 0; k < 3; ++k) flat[3 * i + k] = v[i][k];
     data(path, flat.data(), v.size(), 3);
   }
+  // A column of one member of each record: column_of(path, cracks, [](const Crack& c) { return c.time; }).
+  template <class Item, class Get>
+  void column_of(const std::string& path, const std::vector<Item>& items, Get get) {
+    std::vector<std::decay_t<decltype(get(items.front()))>> v;
+    v.reserve(items.size());
+    for (const Item& x : items) v.push_back(get(x));
+    column(path, v);
+  }
 
   void strings(const std::string& path, const std::vector<std::string>& v) {
     Hid t = vlen_string_type();
@@ -595,32 +603,26 @@ void save_all(hid_t file, const Model& m) {
   // ---- clumps, by index; pebbles and body-frame centres flattened in clump order
   {
     const std::string C = "/clumps";
-    const std::size_t nc = m.clumps.size();
-    std::vector<std::uint64_t> count(nc);
+    const auto& cs = m.clumps;
     std::vector<BallId> pebbles;
-    std::vector<Vec3> body, inertia(nc), pos(nc), vel(nc), L(nc), qv(nc);
-    std::vector<double> mass(nc), qw(nc), damp(nc);
-    for (std::size_t k = 0; k < nc; ++k) {
-      const Clump& c = m.clumps[k];
-      count[k] = c.pebbles.size();
+    std::vector<Vec3> body;
+    for (const Clump& c : cs) {
       pebbles.insert(pebbles.end(), c.pebbles.begin(), c.pebbles.end());
       body.insert(body.end(), c.body.begin(), c.body.end());
-      mass[k] = c.mass, inertia[k] = c.inertia, pos[k] = c.pos, vel[k] = c.vel, L[k] = c.L;
-      qw[k] = c.q.w(), qv[k] = c.q.vec(), damp[k] = c.damp;
     }
     w.group(C);
-    w.attr(C, "count", std::uint64_t(nc));
-    w.column(C + "/pebble_count", count);
+    w.attr(C, "count", std::uint64_t(cs.size()));
+    w.column_of(C + "/pebble_count", cs, [](const Clump& c) { return std::uint64_t(c.pebbles.size()); });
     w.column(C + "/pebbles", pebbles);
     w.column(C + "/body", body);
-    w.column(C + "/mass", mass);
-    w.column(C + "/inertia", inertia);
-    w.column(C + "/orientation_w", qw);
-    w.column(C + "/orientation_xyz", qv);
-    w.column(C + "/pos", pos);
-    w.column(C + "/vel", vel);
-    w.column(C + "/angular_momentum", L);
-    w.column(C + "/damp", damp);
+    w.column_of(C + "/mass", cs, [](const Clump& c) { return c.mass; });
+    w.column_of(C + "/inertia", cs, [](const Clump& c) { return c.inertia; });
+    w.column_of(C + "/orientation_w", cs, [](const Clump& c) { return c.q.w(); });
+    w.column_of(C + "/orientation_xyz", cs, [](const Clump& c) { return Vec3(c.q.vec()); });
+    w.column_of(C + "/pos", cs, [](const Clump& c) { return c.pos; });
+    w.column_of(C + "/vel", cs, [](const Clump& c) { return c.vel; });
+    w.column_of(C + "/angular_momentum", cs, [](const Clump& c) { return c.L; });
+    w.column_of(C + "/damp", cs, [](const Clump& c) { return c.damp; });
   }
 
   // ---- crack records, in order; models by name (an index into this build's names)
@@ -629,34 +631,22 @@ void save_all(hid_t file, const Model& m) {
   const std::size_t nk = ks.size();
   std::vector<std::string> knames;
   for (const auto& e : contact_models()) knames.emplace_back(e.name);
-  std::vector<double> ktime(nk), ksize(nk), kenergy(nk);
-  std::vector<std::uint64_t> kstep(nk), kball1(nk), kpiece2(nk);
-  std::vector<Vec3> kpos(nk), knormal(nk);
-  std::vector<std::uint8_t> kmode(nk), ktype(nk), kmodel(nk);
-  std::vector<std::int32_t> kelement(nk);
-  for (std::size_t i = 0; i < nk; ++i) {
-    const Crack& c = ks[i];
-    check_crack(c, i, knames.size(), "crack record");
-    ktime[i] = c.time, kstep[i] = c.step, kpos[i] = c.pos, knormal[i] = c.normal;
-    ksize[i] = c.size, kmode[i] = c.mode, ktype[i] = std::uint8_t(c.type);
-    kball1[i] = c.ball1, kpiece2[i] = c.piece2, kelement[i] = c.element;
-    kmodel[i] = c.model, kenergy[i] = c.energy;
-  }
+  for (std::size_t i = 0; i < nk; ++i) check_crack(ks[i], i, knames.size(), "crack record");
   w.group(K);
   w.attr(K, "count", std::uint64_t(nk));
   w.strings(K + "/models", knames);
-  w.column(K + "/time", ktime);
-  w.column(K + "/step", kstep);
-  w.column(K + "/pos", kpos);
-  w.column(K + "/normal", knormal);
-  w.column(K + "/size", ksize);
-  w.column(K + "/mode", kmode);
-  w.column(K + "/type", ktype);
-  w.column(K + "/ball1", kball1);
-  w.column(K + "/piece2", kpiece2);
-  w.column(K + "/element", kelement);
-  w.column(K + "/model", kmodel);
-  w.column(K + "/energy", kenergy);
+  w.column_of(K + "/time", ks, [](const Crack& c) { return c.time; });
+  w.column_of(K + "/step", ks, [](const Crack& c) { return c.step; });
+  w.column_of(K + "/pos", ks, [](const Crack& c) { return c.pos; });
+  w.column_of(K + "/normal", ks, [](const Crack& c) { return c.normal; });
+  w.column_of(K + "/size", ks, [](const Crack& c) { return c.size; });
+  w.column_of(K + "/mode", ks, [](const Crack& c) { return c.mode; });
+  w.column_of(K + "/type", ks, [](const Crack& c) { return std::uint8_t(c.type); });
+  w.column_of(K + "/ball1", ks, [](const Crack& c) { return c.ball1; });
+  w.column_of(K + "/piece2", ks, [](const Crack& c) { return c.piece2; });
+  w.column_of(K + "/element", ks, [](const Crack& c) { return c.element; });
+  w.column_of(K + "/model", ks, [](const Crack& c) { return c.model; });
+  w.column_of(K + "/energy", ks, [](const Crack& c) { return c.energy; });
 }
 
 // ------------------------------------------------------------------ restore
