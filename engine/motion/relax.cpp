@@ -12,48 +12,49 @@ namespace talus {
 namespace {
 constexpr double kMixStart = 0.1, kMixShrink = 0.99;
 constexpr std::uint32_t kDownhillSteps = 5;  // steps of positive power before mixing less
+
+// The free components of a ball's velocity or spin (fixity bits first_bit << 0..2 set
+// mean fixed): FIRE neither counts nor changes the fixed ones.
+Vec3 free_part(Vec3 v, std::uint8_t fix, unsigned first_bit) {
+  for (int k = 0; k < 3; ++k)
+    if (fix & (first_bit << k)) v[k] = 0;
+  return v;
+}
 }  // namespace
 
 void Model::fire_adjust() {
   const std::size_t n = balls.size();
   auto moving = [&](std::size_t s) { return !(balls.flags[s] & kGhost) && balls.clump[s] < 0; };
-  auto net_force = [&](std::size_t s) { return Vec3(balls.force[s] + balls.applied_force[s] + balls.mass[s] * gravity); };
-  auto net_moment = [&](std::size_t s) { return Vec3(balls.moment[s] + balls.applied_moment[s]); };
+  auto net_force = [&](std::size_t s) {
+    return free_part(balls.force[s] + balls.applied_force[s] + balls.mass[s] * gravity, balls.fix[s], 1u);
+  };
+  auto net_moment = [&](std::size_t s) {
+    return free_part(balls.moment[s] + balls.applied_moment[s], balls.fix[s], 8u);
+  };
   const double power = det_sum<double>(n, [&](std::size_t s) {
     return moving(s) ? net_force(s).dot(balls.vel[s]) + net_moment(s).dot(balls.spin[s]) : 0.0;
   });
-  if (power <= 0) {
-    // uphill: stop everything and start mixing afresh
-#pragma omp parallel for schedule(static)
-    for (std::size_t s = 0; s < n; ++s)
-      if (moving(s)) balls.vel[s].setZero(), balls.spin[s].setZero();
-    for (auto& c : clumps) c.vel.setZero(), c.L.setZero();
-    fire_ = FireState{kMixStart, 0};
-    return;
-  }
-  // downhill: v <- (1 - a) v + a |v| F/|F|, per ball and per rotation (fixed components
-  // keep their velocity: the mixing only acts on free degrees of freedom)
-  const double a = fire_.mix;
+  // v <- (1 - a) v + a |v| F/|F| over the free components (a = 0 stops them: uphill)
+  const bool uphill = power <= 0;
+  const double a = uphill ? 0.0 : fire_.mix;
+  auto turn = [&](Vec3& v, const Vec3& F, std::uint8_t fix, unsigned first_bit) {
+    const Vec3 free_v = free_part(v, fix, first_bit);
+    const double fn = F.norm();
+    const Vec3 mixed = uphill ? Vec3::Zero() : fn == 0 ? free_v : Vec3((1 - a) * free_v + a * free_v.norm() / fn * F);
+    v += mixed - free_v;  // fixed components are unchanged
+  };
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n; ++s) {
     if (!moving(s)) continue;
-    const std::uint8_t fix = balls.fix[s];
-    auto mix = [&](Vec3& v, Vec3 F, unsigned first_bit) {
-      for (int k = 0; k < 3; ++k)
-        if (fix & (first_bit << k)) F[k] = 0;
-      const double fn = F.norm();
-      if (fn == 0) return;
-      Vec3 free_v = v;
-      for (int k = 0; k < 3; ++k)
-        if (fix & (first_bit << k)) free_v[k] = 0;
-      const Vec3 mixed = (1 - a) * free_v + a * free_v.norm() / fn * F;
-      for (int k = 0; k < 3; ++k)
-        if (!(fix & (first_bit << k))) v[k] = mixed[k];
-    };
-    mix(balls.vel[s], net_force(s), 1u);
-    mix(balls.spin[s], net_moment(s), 8u);
+    turn(balls.vel[s], net_force(s), balls.fix[s], 1u);
+    turn(balls.spin[s], net_moment(s), balls.fix[s], 8u);
   }
-  if (++fire_.downhill > kDownhillSteps) fire_.mix *= kMixShrink;
+  if (uphill) {
+    for (auto& c : clumps) c.vel.setZero(), c.L.setZero();
+    fire_ = FireState{kMixStart, 0};
+  } else if (++fire_.downhill > kDownhillSteps) {
+    fire_.mix *= kMixShrink;
+  }
 }
 
 }  // namespace talus

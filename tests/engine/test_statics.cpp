@@ -47,6 +47,11 @@ TEST_CASE("floor force equals the weight of balls settled in a facet box") {
         m.add_ball(b);
       }
   for (double mass : m.balls.mass) weight += mass * 9.81;
+  // a ball far away, moving at a fixed velocity: neither damping nor FIRE may change it
+  BallSpec driven = ball_at(Vec3(1, 0, 0), 1e-3);
+  driven.vel = Vec3(0.01, 0, 0);
+  const BallId driven_id = m.add_ball(driven);
+  m.balls.fix[m.balls.slot(driven_id)] = kFixVel;
   SolveLimits lim;
   lim.mean_ratio = 1e-7;
   lim.max_ratio = 1e-5;
@@ -57,6 +62,7 @@ TEST_CASE("floor force equals the weight of balls settled in a facet box") {
   REQUIRE(r.converged);
   CHECK(-m.wall("box.zmin").force.z() == doctest::Approx(weight).epsilon(1e-4).scale(0));
   CHECK(m.wall("box.zmax").force.norm() == 0.0);
+  CHECK(m.balls.vel[m.balls.slot(driven_id)] == Vec3(0.01, 0, 0));
   }
 }
 
