@@ -120,9 +120,9 @@ void Model::replace_by_clumps(const ClumpTemplate& shape, const std::vector<Ball
     ClumpPlacement& p = at[k];
     const double r = balls.radius[s];
     p.pos = balls.pos[s];
-    p.scale = std::cbrt(4.0 / 3.0 * M_PI * r * r * r / shape.volume);
+    p.scale = std::cbrt(4.0 / 3.0 * kPi * r * r * r / shape.volume);
     // a uniform random rotation (Shoemake 1992, from three uniform numbers)
-    const double u1 = uniform01(rng), u2 = 2 * M_PI * uniform01(rng), u3 = 2 * M_PI * uniform01(rng);
+    const double u1 = uniform01(rng), u2 = 2 * kPi * uniform01(rng), u3 = 2 * kPi * uniform01(rng);
     const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
     p.q = Eigen::Quaterniond(b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3));
     p.density = balls.density[s];

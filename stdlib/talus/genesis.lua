@@ -86,10 +86,8 @@ function genesis.vessel(t)
 end
 
 -- Isotropic pressure (compression positive) in the vessel's measurement region.
-function genesis.pressure(m, v)
-  local s = m:measure(v.region).stress
-  return -(s[1][1] + s[2][2] + s[3][3]) / 3
-end
+local function isotropic(s) return -(s[1][1] + s[2][2] + s[3][3]) / 3 end
+function genesis.pressure(m, v) return isotropic(m:measure(v.region).stress) end
 
 -- Packs grains into a vessel. Options: model, vessel, psd (an object with
 -- sample_volume(volume, uniform)), pressure (target, Pa), cloud_porosity (0.35), emod and
@@ -143,7 +141,7 @@ function genesis.pack(t)
   m:create_balls{ pos = pos, radius = radii, density = t.density or 2650, damp = t.damp or 0.7, group = group }
   -- 2. frictionless rearrangement, then 3. radius scaling to the target pressure. Each
   -- relaxation is a FIRE solve (engine: motion/relax.cpp), which reaches the jammed
-  -- equilibrium in about half the steps of local damping.
+  -- equilibrium in about 0.65 of the steps of local damping.
   local steps = 0
   local function settle()
     local s = m:solve{ ratio = t.ratio or 1e-3, max_ratio = 1, steps = t.max_steps or 20000,
@@ -151,11 +149,12 @@ function genesis.pack(t)
     steps = steps + s.steps
     return s
   end
+  -- pressure, coordination and porosity
   local function state()
     local x = m:measure(v.region)
     local solid = 0
     for _, r in ipairs(m:get("radius", group)) do solid = solid + 4 / 3 * math.pi * r ^ 3 end
-    return -(x.stress[1][1] + x.stress[2][2] + x.stress[3][3]) / 3, x.coordination, 1 - solid / v.volume
+    return isotropic(x.stress), x.coordination, 1 - solid / v.volume
   end
   local eq = settle()
   local p, z, n = state()
