@@ -63,17 +63,6 @@ double sphere_sphere_overlap(const Vec3& c, double r, const Vec3& C, double R) {
          (12 * d);
 }
 
-namespace {
-
-// Volume of the lens of two overlapping balls (0 when apart).
-double lens_volume(double r1, double r2, double d) {
-  if (d >= r1 + r2) return 0;
-  if (d <= std::abs(r1 - r2)) return 4.0 / 3.0 * kPi * std::pow(std::min(r1, r2), 3);
-  return sphere_sphere_overlap(Vec3::Zero(), r1, Vec3(d, 0, 0), r2);
-}
-
-}  // namespace
-
 Measurement measure(const Model& m, const Region& r) {
   Measurement out;
   out.volume = r.volume();
@@ -145,8 +134,7 @@ Measurement measure(const Model& m, const Region& r) {
       // The lens lies within both balls: wholly outside when either ball is, wholly
       // inside when either ball is wholly inside.
       if (frac[s1] == 0 || frac[s2] == 0) continue;
-      const double d = (B.pos[s2] - B.pos[s1]).norm();
-      const double lens = lens_volume(B.radius[s1], B.radius[s2], d);
+      const double lens = sphere_sphere_overlap(B.pos[s1], B.radius[s1], B.pos[s2], B.radius[s2]);
       if (lens == 0) continue;
       const bool whole = frac[s1] >= 1 - 1e-15 || frac[s2] >= 1 - 1e-15;
       solid -= lens * (whole ? 1.0 : 0.5 * (frac[s1] + frac[s2]));
