@@ -75,6 +75,19 @@ local function at_fraction(ys, fraction)
   return ip, ip
 end
 
+-- The points (x[k], y[k]) up to the peak of stress whose stress lies between at - width
+-- and at + width of the peak.
+local function window(stress, ip, at, width, x, y)
+  local peak = stress[ip]
+  local xs, ys = {}, {}
+  for k = 1, ip do
+    if stress[k] >= (at - width) * peak and stress[k] <= (at + width) * peak then
+      xs[#xs + 1], ys[#ys + 1] = x[k], y[k]
+    end
+  end
+  return xs, ys
+end
+
 -- Young's modulus from a stress-strain curve (compression positive): the tangent at
 -- `at` (default 0.5) of the peak stress, by a least-squares line over the points between
 -- at - width and at + width of the peak (default width 0.1), and the secant to that point.
@@ -84,12 +97,7 @@ function lab.modulus(strain, stress, opts)
   assert(#strain == #stress and #strain >= 3, "lab.modulus: strain and stress need the same length, >= 3")
   local i, ip = at_fraction(stress, at)
   local peak = stress[ip]
-  local xs, ys = {}, {}
-  for k = 1, ip do
-    if stress[k] >= (at - width) * peak and stress[k] <= (at + width) * peak then
-      xs[#xs + 1], ys[#ys + 1] = strain[k], stress[k]
-    end
-  end
+  local xs, ys = window(stress, ip, at, width, strain, stress)
   local tangent = #xs >= 2 and select(2, line_fit(xs, ys)) or (stress[i] / strain[i])
   return { tangent = tangent, secant = stress[i] / strain[i], peak = peak, peak_strain = strain[ip] }
 end
@@ -101,13 +109,7 @@ function lab.poisson(axial, lateral, stress, opts)
   opts = opts or {}
   local at, width = opts.at or 0.5, opts.width or 0.1
   local _, ip = at_fraction(stress, at)
-  local peak = stress[ip]
-  local xs, ys = {}, {}
-  for k = 1, ip do
-    if stress[k] >= (at - width) * peak and stress[k] <= (at + width) * peak then
-      xs[#xs + 1], ys[#ys + 1] = axial[k], lateral[k]
-    end
-  end
+  local xs, ys = window(stress, ip, at, width, axial, lateral)
   if #xs < 2 then error("lab.poisson: too few points around " .. at .. " of the peak", 2) end
   return -select(2, line_fit(xs, ys))
 end
