@@ -43,13 +43,15 @@ local stdlib = {
       .. "rearrangement, and uniform radius scaling (Newton steps with the affine pressure stiffness, at most 3 %) "
       .. "until the isotropic pressure in the vessel's measurement region is within tolerance (0.05) of pressure and the "
       .. "mean force ratio below ratio (1e-3); each equilibrium is an m:solve with method (\"fire\"; or \"damping\" with "
-      .. "damp 0.7) capped at max_steps (20000); optional removal of floaters (min_contacts). Returns {balls, pressure, "
+      .. "damp 0.7) capped at max_steps (20000), with density_scaling (true: while packing, each grain's density is "
+      .. "rho (r_max / r)^2, so all share the largest grain's time step; restored afterwards); optional removal of floaters (min_contacts). Returns {balls, pressure, "
       .. "converged, iterations, scale, porosity, coordination, steps, history}. "
       .. "talus.genesis.finalise{model, vessel, bond = {model = ..., properties}, gap | gap_ratio, slit, gapped, "
       .. "gapped_gap, scatter = {{property, uniform | sd}, ...}, release = true, record = {...}} installs the bond "
       .. "model at grain-grain contacts within the installation gap, draws slit and gapped fractions from the model's "
-      .. "generator, scatters strengths, releases the vessel, re-equilibrates and records the recipe with m:meta; "
-      .. "returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}." },
+      .. "generator, scatters strengths, releases the vessel, re-equilibrates (until the mean force ratio is below "
+      .. "ratio, 1e-4, or the stress in the vessel's region has settled below settled (1e-3) times the packing "
+      .. "pressure; at most steps, 50000) and records the recipe with m:meta; returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}." },
   { name = "lab", signature = "talus.lab.brazilian_strength(P, D, t) / fit_mohr_coulomb({{s3, s1}, ...}) / "
       .. "fit_hoek_brown({{s3, s1}, ...}) / modulus(strain, stress [, {at, width}]) / poisson(axial, lateral, stress) / line_fit(xs, ys)",
     doc = "Lab-test analysis, compression positive: the Brazilian strength 2P/(pi D t); the Mohr-Coulomb envelope "
