@@ -363,17 +363,7 @@ local function read(path)
   return s
 end
 
--- Writes a temporary file beside the target, then renames it over the target.
-local function write_atomic(path, text)
-  local tmp = string.format("%s.tmp%d", path, math.floor(os.time() % 100000))
-  local f, err = io.open(tmp, "wb")
-  if not f then error("docgen: cannot write " .. tmp .. ": " .. tostring(err), 0) end
-  local ok, werr = f:write(text)
-  f:close()
-  if not ok then os.remove(tmp); error("docgen: cannot write " .. tmp .. ": " .. tostring(werr), 0) end
-  local rok, rerr = os.rename(tmp, path)
-  if not rok then os.remove(tmp); error("docgen: cannot rename " .. tmp .. " to " .. path .. ": " .. tostring(rerr), 0) end
-end
+local function write_atomic(path, text) require("talus.files").write_atomic(path, text, "docgen") end
 
 local function first_difference(a, b)
   local n = 1

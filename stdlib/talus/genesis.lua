@@ -7,22 +7,8 @@
 --                                 pressure = 0.1e6 }
 local genesis = {}
 
-local function need(t, key, fn)
-  if t[key] == nil then error(fn .. ": missing option '" .. key .. "'", 3) end
-  return t[key]
-end
-
-local function check_options(t, fn, allowed)
-  if type(t) ~= "table" then error(fn .. ": expected an option table", 3) end
-  local ok = {}
-  for _, k in ipairs(allowed) do ok[k] = true end
-  for k in pairs(t) do
-    if not ok[k] then
-      table.sort(allowed)
-      error(string.format("%s: unknown option '%s' (known: %s)", fn, tostring(k), table.concat(allowed, ", ")), 3)
-    end
-  end
-end
+local options = require "talus.options"
+local need, check_options = options.need, options.check
 
 -- A vessel: frictionless walls in group "vessel", with a linear ball-facet contact whose
 -- stiffness follows from the vessel modulus. shape: "cylinder" (radius, height, base),
@@ -81,7 +67,8 @@ function genesis.vessel(t)
   else
     error(fn .. ": unknown shape '" .. tostring(shape) .. "' (cylinder, box or hollow_cylinder)", 2)
   end
-  m:contact_rule{ name = "grain-vessel", type = "ball-facet", model = "linear", emod = E, kratio = 1, fric = 0 }
+  m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear", emod = E,
+                  kratio = 1, fric = 0 }
   return v
 end
 
@@ -261,7 +248,7 @@ function genesis.finalise(t)
   for k, v in pairs(bond) do rule[k] = v end
   m:contact_rules_clear()
   m:contact_rule(rule)
-  if t.vessel then m:contact_rule{ name = "grain-vessel", type = "ball-facet", model = "linear",
+  if t.vessel then m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear",
                                    emod = 1e9, kratio = 1, fric = 0 } end
   m:contact_apply()
   m:update_forces()

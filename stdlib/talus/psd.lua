@@ -603,12 +603,9 @@ end
 function PSD:write_csv(path)
   check_self(self, "write_csv")
   if type(path) ~= "string" then error("psd:write_csv: expected a file path, got " .. type(path), 2) end
-  local f, err = io.open(path, "w")
-  if not f then error("psd:write_csv: cannot write '" .. path .. "': " .. tostring(err), 2) end
-  f:write("diameter_m,passing_percent\n")
-  for i = 1, #self._d do f:write(string.format("%.17g,%.17g\n", self._d[i], 100 * self._p[i])) end
-  f:close()
-  return path
+  local lines = { "diameter_m,passing_percent" }
+  for i = 1, #self._d do lines[#lines + 1] = string.format("%.17g,%.17g", self._d[i], 100 * self._p[i]) end
+  return require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "psd:write_csv")
 end
 
 -- psd:describe(): a summary in one line.

@@ -1,0 +1,70 @@
+-- The Brazilian (indirect tension) test: a disc squeezed across a diameter between two
+-- platens; the tensile strength is sigma_t = 2 P / (pi D t) at the peak load P
+-- (verification.md, "Lab-test formulas"; ISRM 1978).
+local analysis = require "talus.lab.analysis"
+local platens = require "talus.lab.platens"
+local loading = require "talus.lab.loading"
+local report = require "talus.lab.report"
+local options = require "talus.options"
+
+local brazilian = {}
+
+local COLUMNS = { "time", "closure", "load", "stress", "cracks" }
+
+-- Options: model, group ("grains"), axis (loading direction, "x"), disc_axis ("z"), rate
+-- (platen closure per second as a fraction of the diameter, 0.1), platen = {emod, ...},
+-- diameter and thickness (default: the sample's extent along axis and disc_axis), stop
+-- (0.7), every (20), ramp, max_steps, out (path prefix), label.
+function brazilian.run(t)
+  local fn = "lab.brazilian"
+  options.check(t, fn, { "model", "group", "axis", "disc_axis", "rate", "platen", "diameter", "thickness", "stop",
+                         "every", "ramp", "max_steps", "out", "label" })
+  local m = options.need(t, "model", fn)
+  local group = t.group or "grains"
+  local a, d = platens.axis(t.axis or "x", fn), platens.axis(t.disc_axis or "z", fn)
+  if a == d then error(fn .. ": the loading axis must lie in the disc's plane (axis ~= disc_axis)", 2) end
+  local rate, stop, every = loading.check(t, fn)
+  local g = platens.geometry(m, group, a)
+  local D, thick = t.diameter or g.length, t.thickness or 2 * g.half_width[d]
+  local p = platens.place(m, g, options.need(t, "platen", fn), fn)
+  local cracks0, t0 = m.crack_count, m.time
+  local c = {}
+  for _, k in ipairs(COLUMNS) do c[k] = {} end
+  local function record()
+    local i = #c.time + 1
+    local P = math.max(0, platens.load(p))
+    c.time[i], c.closure[i], c.load[i], c.cracks[i] = m.time, platens.closure(p), P, m.crack_count - cracks0
+    c.stress[i] = analysis.brazilian_strength(P, D, thick)
+    return P
+  end
+  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps,
+                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
+                           speed = function(f) platens.move(p, f * rate * D) end, record = record }
+  platens.remove(p)
+  local r = { strength = analysis.brazilian_strength(math.max(0, run.peak), D, thick), peak_load = run.peak,
+              diameter = D, thickness = thick, stopped = run.stopped, steps = run.steps, curve = c,
+              cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
+                         shear = #m:cracks{ mode = "shear", from = t0 } } }
+  if t.out then r.files = brazilian.write(t.out, r, t.label or "Brazilian test") end
+  return r
+end
+
+-- Writes prefix.csv, prefix.png (load against platen closure) and prefix.txt.
+function brazilian.write(prefix, r, label)
+  local files = { csv = report.csv(prefix .. ".csv", COLUMNS, r.curve) }
+  local png, why = report.plot(prefix .. ".png", files.csv, COLUMNS,
+    { { x = "closure", y = "load", title = "platen load", scale_x = 1e3, scale_y = 1e-3 } },
+    { xlabel = "platen closure (mm)", ylabel = "load (kN)", title = label })
+  files.png = png
+  files.txt = report.text(prefix .. ".txt", label, {
+    { "tensile strength", string.format("%.4g MPa (2P/(pi D t))", r.strength * 1e-6) },
+    { "peak load", string.format("%.4g N", r.peak_load) },
+    { "disc", string.format("diameter %.4g m, thickness %.4g m", r.diameter, r.thickness) },
+    { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
+    { "cracks", string.format("%d (tension %d, shear %d)", r.cracks.total, r.cracks.tension, r.cracks.shear) },
+    { "plot", png or why },
+  })
+  return files
+end
+
+return brazilian

@@ -1,0 +1,129 @@
+-- The unconfined compression (UCS) test of thesis 4.3.1: platens tangent to the farthest
+-- grains, moved together at a constant strain rate; axial stress from the platen
+-- forces; strain three ways, reported side by side: from the platens (which includes
+-- the seating gap), integrated from the strain rate in a measurement sphere, and from
+-- sensor balls (an axial pair and two lateral pairs); stop after the peak when the stress
+-- has fallen to a fraction of it. Compression positive throughout.
+local analysis = require "talus.lab.analysis"
+local platens = require "talus.lab.platens"
+local loading = require "talus.lab.loading"
+local report = require "talus.lab.report"
+local gauge = require "talus.gauge"
+local options = require "talus.options"
+
+local ucs = {}
+
+local COLUMNS = { "time", "strain_platen", "strain_sphere", "strain_gauge", "lateral_sphere", "lateral_gauge",
+                  "stress", "cracks" }
+
+-- Sensor balls: an axial pair at +-0.4 L from the centre, lateral pairs at +-0.8 of the
+-- half-width along x and along y, in the mid-plane.
+local function sensors(m, g, group)
+  local c, a, bx, by = g.center, 0.4 * g.length, 0.8 * g.half_width[1], 0.8 * g.half_width[2]
+  return gauge.sensors(m, {
+    { c[1], c[2], c[3] + a }, { c[1], c[2], c[3] - a },
+    { c[1] + bx, c[2], c[3] }, { c[1] - bx, c[2], c[3] },
+    { c[1], c[2] + by, c[3] }, { c[1], c[2] - by, c[3] },
+  }, group)
+end
+
+-- Runs the test along z. Options: model, group ("grains"), rate (axial strain rate, 1/s,
+-- 0.1), platen = {emod, kratio, fric}, area (default pi R^2 of the sample's radius), stop
+-- (0.7: after the peak, stop when the stress is below this fraction of it), max_strain
+-- (platen strain, 0.05), every (steps between records, 20), sphere_radius (0.8 of the
+-- smaller of the radius and half the length), ramp (steps over which the platens speed
+-- up), max_steps, out (path prefix for .csv/.png/.txt; nil: no files), label.
+function ucs.run(t)
+  local fn = "lab.ucs"
+  options.check(t, fn, { "model", "group", "rate", "platen", "area", "stop", "max_strain", "every", "sphere_radius",
+                         "out", "max_steps", "label", "ramp" })
+  local m = options.need(t, "model", fn)
+  local group = t.group or "grains"
+  local rate, stop, every = loading.check(t, fn)
+  local max_strain = t.max_strain or 0.05
+  local g = platens.geometry(m, group, 3)
+  local area = t.area or math.pi * g.radius ^ 2
+  local p = platens.place(m, g, options.need(t, "platen", fn), fn)
+  local sphere = { sphere = { center = g.center,
+                              radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.5 * g.length) } }
+  local s = sensors(m, g, group)
+  local cracks0, t0 = m.crack_count, m.time
+  local speed = rate * g.length
+
+  local c = {}
+  for _, k in ipairs(COLUMNS) do c[k] = {} end
+  local ea, el = 0, 0  -- sphere strains, integrated (trapezoidal rule between records)
+  local last_t, last_rate = m.time, m:measure(sphere).strain_rate
+  local function record()
+    local now = m:measure(sphere).strain_rate
+    local dt = m.time - last_t
+    ea = ea - 0.5 * (now[3][3] + last_rate[3][3]) * dt
+    el = el - 0.25 * (now[1][1] + now[2][2] + last_rate[1][1] + last_rate[2][2]) * dt
+    last_t, last_rate = m.time, now
+    local stress = platens.load(p) / area
+    local i = #c.time + 1
+    c.time[i], c.stress[i], c.cracks[i] = m.time, stress, m.crack_count - cracks0
+    c.strain_platen[i] = platens.strain(p)
+    c.strain_sphere[i], c.lateral_sphere[i] = ea, el
+    c.strain_gauge[i] = -s:axial_strain(1, 2)
+    c.lateral_gauge[i] = -0.5 * (s:axial_strain(3, 4) + s:axial_strain(5, 6))
+    return stress
+  end
+  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps,
+                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
+                           speed = function(f) platens.move(p, f * speed) end, record = record,
+                           done = function() return c.strain_platen[#c.time] >= max_strain end }
+  platens.remove(p)
+
+  local r = { ucs = run.peak, stopped = run.stopped, steps = run.steps, area = area, length = g.length,
+              radius = g.radius, curve = c, modulus = {}, poisson = {} }
+  for _, src in ipairs({ "sphere", "gauge", "platen" }) do
+    local e = analysis.modulus(c["strain_" .. src], c.stress)
+    r.modulus[src] = { tangent = e.tangent, secant = e.secant, peak_strain = e.peak_strain }
+  end
+  r.E, r.E_secant, r.peak_strain = r.modulus.sphere.tangent, r.modulus.sphere.secant, r.modulus.sphere.peak_strain
+  for _, src in ipairs({ "sphere", "gauge" }) do
+    local ok, nu = pcall(analysis.poisson, c["strain_" .. src], c["lateral_" .. src], c.stress)
+    r.poisson[src] = ok and nu or nil
+  end
+  r.nu = r.poisson.sphere
+  r.cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
+               shear = #m:cracks{ mode = "shear", from = t0 } }
+  if t.out then r.files = ucs.write(t.out, r, t.label or "UCS test") end
+  return r
+end
+
+-- Writes prefix.csv (the curves), prefix.png (stress against the three axial strains and
+-- the lateral strains) and prefix.txt (the report). Returns {csv, png, txt}.
+function ucs.write(prefix, r, label)
+  local files = { csv = report.csv(prefix .. ".csv", COLUMNS, r.curve) }
+  local png, why = report.plot(prefix .. ".png", files.csv, COLUMNS, {
+    { x = "strain_platen", y = "stress", title = "axial, platens", scale_x = 100, scale_y = 1e-6 },
+    { x = "strain_sphere", y = "stress", title = "axial, measurement sphere", scale_x = 100, scale_y = 1e-6 },
+    { x = "strain_gauge", y = "stress", title = "axial, sensor balls", scale_x = 100, scale_y = 1e-6 },
+    { x = "lateral_sphere", y = "stress", title = "lateral, measurement sphere", scale_x = 100, scale_y = 1e-6 },
+    { x = "lateral_gauge", y = "stress", title = "lateral, sensor balls", scale_x = 100, scale_y = 1e-6 },
+  }, { xlabel = "strain (%), compression positive", ylabel = "axial stress (MPa)", title = label })
+  files.png = png
+  local function mpa(x) return string.format("%.4g MPa", x * 1e-6) end
+  local function gpa(x) return string.format("%.4g GPa", x * 1e-9) end
+  local rows = {
+    { "UCS", mpa(r.ucs) }, { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
+    { "sample", string.format("length %.4g m, radius %.4g m, area %.4g m^2", r.length, r.radius, r.area) },
+  }
+  for _, src in ipairs({ "sphere", "gauge", "platen" }) do
+    local e = r.modulus[src]
+    rows[#rows + 1] = { "E (" .. src .. ")", string.format("tangent at 50 %% %s, secant %s, peak strain %.4g %%",
+      gpa(e.tangent), gpa(e.secant), 100 * e.peak_strain) }
+  end
+  for _, src in ipairs({ "sphere", "gauge" }) do
+    rows[#rows + 1] = { "Poisson's ratio (" .. src .. ")", r.poisson[src] and string.format("%.4f", r.poisson[src]) or "n/a" }
+  end
+  rows[#rows + 1] = { "cracks", string.format("%d (tension %d, shear %d)", r.cracks.total, r.cracks.tension,
+                                              r.cracks.shear) }
+  rows[#rows + 1] = { "plot", png or why }
+  files.txt = report.text(prefix .. ".txt", label, rows)
+  return files
+end
+
+return ucs

@@ -1,0 +1,127 @@
+-- The virtual lab tests run on the engine: UCS on a bonded cubic lattice (exact E and
+-- nu = 0), UCS, Brazilian and direct tension on small flat-jointed samples from genesis,
+-- the quasi-static check, the files every test writes, and bad options.
+local talus = require "talus"
+local test = require "talus.test"
+local lab = talus.lab
+
+-- A simple cubic lattice of nx x nx x nz balls of radius R, parallel-bonded (no linear
+-- part): each column is a chain of bonds of stiffness k = pb_kn pi R^2, so its Young's
+-- modulus is k / (2R) over the cell area (2R)^2 and, with no lateral coupling, nu = 0.
+local R, nx, nz, K = 1e-3, 4, 8, 1e14
+local function lattice()
+  local m = talus.model{ seed = 1 }
+  m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, kn = 0, ks = 0, pb_kn = K, pb_ks = K / 2,
+                   pb_ten = 1e12, pb_coh = 1e12 }
+  for k = 0, nz - 1 do for j = 0, nx - 1 do for i = 0, nx - 1 do
+    m:ball{ pos = {2 * R * i, 2 * R * j, R + 2 * R * k}, radius = R, damp = 0.7, group = "grains" }
+  end end end
+  m:update_forces()
+  m:bond{ gap = { -1, 1e-9 } }
+  return m
+end
+
+test.case("UCS on a bonded cubic lattice: E = k/(2R) from sensors and sphere, nu = 0, platens in series", function()
+  local m = lattice()
+  local kb = K * math.pi * R ^ 2
+  local E = kb / (2 * R)
+  -- platen contacts: linear, kn = emod pi r^2 / r; emod chosen so kn = kb
+  local r = lab.ucs{ model = m, rate = 10, max_strain = 1e-3, platen = { emod = kb / (math.pi * R) },
+                     area = (2 * R * nx) ^ 2 }
+  test.equal(r.stopped, "done", "loaded to max_strain (an elastic lattice has no peak)")
+  test.near(r.modulus.gauge.tangent, E, 1e-3, "E from the sensor balls")
+  test.near(r.modulus.sphere.tangent, E, 1e-2, "E from the measurement sphere's integrated strain rate")
+  -- the platen strain also holds the two grain-platen springs: per column 7 bonds and 2
+  -- platen springs of the same stiffness over 8 diameters, E_platen / E = (7/9)(8/7) = 8/9
+  test.near(r.modulus.platen.tangent, 8 / 9 * E, 1e-2, "E from the platens (series compliance)")
+  test.is_true(math.abs(r.poisson.gauge) < 1e-6 and math.abs(r.poisson.sphere) < 1e-6,
+               "nu = 0 (" .. r.poisson.gauge .. ", " .. r.poisson.sphere .. ")")
+  test.equal(m.wall_count, 0, "platens removed")
+end)
+
+-- Radii uniform in 0.8-1.2 mm.
+local uniform_psd = {
+  sample_volume = function(_, V, u)
+    local out, total = {}, 0
+    while total < V do
+      local r = 0.8e-3 + 0.4e-3 * u()
+      out[#out + 1] = r
+      total = total + 4 / 3 * math.pi * r ^ 3
+    end
+    return out
+  end,
+}
+local TEN = 1e5
+local function sample(vessel)
+  local m = talus.model{ seed = 5 }
+  vessel.model, vessel.modulus = m, 1e8
+  local v = talus.genesis.vessel(vessel)
+  talus.genesis.pack{ model = m, vessel = v, psd = uniform_psd, pressure = 1e5, emod = 1e8 }
+  talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.1, bond = { model = "flatjoint", fj_emod = 1e8,
+    fj_kratio = 2, fj_nal = 3, fj_ten = TEN, fj_coh = 10 * TEN, fj_fric = 0.5 } }
+  return m
+end
+local L = 0.014
+local function bar() return sample{ shape = "box", lo = {0, 0, 0}, hi = {L, L, 2 * L} } end
+
+test.case("UCS on a flat-jointed sample: a peak, E and nu agree between sphere and sensors, files", function()
+  local m = bar()
+  local prefix = test.out_dir("lab") .. "/ucs"
+  local r = lab.ucs{ model = m, rate = 5, platen = { emod = 1e8 }, area = L * L, out = prefix, label = "test UCS" }
+  test.equal(r.stopped, "post-peak")
+  local c = r.curve
+  test.is_true(c.stress[#c.stress] < 0.7 * r.ucs, "stopped below 70 % of the peak")
+  test.is_true(r.ucs > TEN and r.ucs < 30 * TEN, "UCS " .. r.ucs .. " between the bond's tensile and 30x it")
+  test.near(r.modulus.gauge.tangent, r.E, 0.15, "E from sensors and sphere")
+  test.is_true(r.nu > 0.1 and r.nu < 0.45 and math.abs(r.poisson.gauge - r.nu) < 0.05,
+               string.format("nu %.3f (sphere), %.3f (sensors)", r.nu, r.poisson.gauge))
+  test.is_true(r.cracks.total > 0 and r.cracks.tension + r.cracks.shear == r.cracks.total, "cracks by mode")
+  -- the CSV holds every record
+  local f = assert(io.open(r.files.csv))
+  local header, rows = f:read("l"), 0
+  for _ in f:lines() do rows = rows + 1 end
+  f:close()
+  test.equal(header, "time,strain_platen,strain_sphere,strain_gauge,lateral_sphere,lateral_gauge,stress,cracks")
+  test.equal(rows, #c.stress)
+  local txt = assert(io.open(r.files.txt)):read("a")
+  test.is_true(txt:find(string.format("%.4g MPa", r.ucs * 1e-6), 1, true) ~= nil, "report states the UCS")
+  if r.files.png then
+    local png = assert(io.open(r.files.png, "rb")):read(8)
+    test.equal(png, "\137PNG\r\n\26\n", "a PNG plot")
+  end
+end)
+
+test.case("Brazilian test: sigma_t = 2P/(pi D t) of the peak load, from the disc's own size", function()
+  local m = sample{ shape = "cylinder", radius = 0.01, height = 0.005 }
+  local r = lab.brazilian{ model = m, rate = 5, platen = { emod = 1e8 } }
+  test.equal(r.stopped, "post-peak")
+  local P = 0
+  for _, x in ipairs(r.curve.load) do P = math.max(P, x) end
+  test.near(r.peak_load, P, 1e-15, "peak load")
+  test.near(r.strength, 2 * P / (math.pi * r.diameter * r.thickness), 1e-14)
+  test.near(r.diameter, 0.02, 0.02, "diameter from the grains")
+  test.near(r.thickness, 0.005, 0.05, "thickness from the grains")
+  test.is_true(r.strength > 0.2 * TEN and r.strength < 3 * TEN, "strength " .. r.strength .. " near the bonds'")
+end)
+
+test.case("direct tension: the grips pull, tensile cracks, and the quasi-static check passes", function()
+  local m = bar()
+  local q = lab.quasi_static{ model = m, rate = 2, run = function(s, rate)
+    local r = lab.direct_tension{ model = s, rate = rate }
+    test.equal(r.stopped, "post-peak")
+    test.is_true(r.cracks.tension > 5 * r.cracks.shear, "tension cracks dominate")
+    return r.strength
+  end }
+  test.is_true(q.peak > 0.2 * TEN and q.peak < 1.5 * TEN, "strength " .. q.peak .. " below the bonds'")
+  test.is_true(q.passed, string.format("halving the rate changed the peak by %.2f %%", 100 * q.change))
+end)
+
+test.case("lab test options are checked", function()
+  local m = lattice()
+  test.raises(function() lab.ucs{ model = m, rtae = 1, platen = { emod = 1e9 } } end, "did you mean rate")
+  test.raises(function() lab.ucs{ model = m } end, "missing option 'platen'")
+  test.raises(function() lab.ucs{ model = m, platen = { emod = 1e9 }, stop = 1.5 } end, "0 < stop < 1")
+  test.raises(function() lab.brazilian{ model = m, platen = { emod = 1e9 }, axis = "z" } end, "disc's plane")
+  test.raises(function() lab.direct_tension{ model = m, grip = 1 } end, "less than half")
+  test.raises(function() lab.ucs{ model = m, group = "none", platen = { emod = 1e9 } } end, "no balls in group")
+end)
