@@ -60,6 +60,18 @@ local stdlib = {
       .. "in s3; returns m_i, ucs, r2); Young's modulus as the tangent around 50 % of the peak and the secant to it "
       .. "(returns tangent, secant, peak, peak_strain); Poisson's ratio as minus the slope of lateral against axial "
       .. "strain over the same window." },
+  { name = "lab tests", signature = "talus.lab.ucs{model, platen = {emod}, ...} / talus.lab.brazilian{model, platen, ...} / "
+      .. "talus.lab.direct_tension{model, ...} / talus.lab.quasi_static{model, run, rate}",
+    doc = "Virtual lab tests on the balls of group (\"grains\"), compression positive except direct tension. ucs: "
+      .. "platens tangent to the farthest grains along z, closing at rate (axial strain per second, 0.1) after a "
+      .. "ramp, records every `every` (20) steps, stops after the peak below stop (0.7) times it or at max_strain "
+      .. "(0.05); returns {ucs, E, E_secant, nu, peak_strain, modulus = {sphere, gauge, platen}, poisson = {sphere, "
+      .. "gauge}, cracks = {total, tension, shear}, curve, stopped, steps, area, files}. brazilian: a disc (disc_axis "
+      .. "\"z\") squeezed along axis (\"x\"); returns {strength = 2P/(pi D t), peak_load, diameter, thickness, "
+      .. "cracks, curve}. direct_tension: grip layers (grip thick, 1.5 grain diameters) pulled apart; the stress of a "
+      .. "central measurement sphere; returns {strength, cracks, curve}. With out = prefix each writes prefix.csv, "
+      .. "prefix.png (gnuplot) and prefix.txt. quasi_static reruns run(model, rate) at half the rate from a "
+      .. "checkpoint of the sample and returns {peak, peak_half, change, passed} (change < tolerance, 0.02)." },
   { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
     doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
       .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },
