@@ -81,7 +81,8 @@ test.case("UCS on a flat-jointed sample: a peak, E and nu agree between sphere a
   local header, rows = f:read("l"), 0
   for _ in f:lines() do rows = rows + 1 end
   f:close()
-  test.equal(header, "time,strain_platen,strain_sphere,strain_gauge,lateral_sphere,lateral_gauge,stress,cracks")
+  test.equal(header, "time,strain_platen,strain_sphere,strain_gauge,lateral_sphere,lateral_gauge,stress,deviator,"
+    .. "lateral_stress,cracks")
   test.equal(rows, #c.stress)
   local txt = assert(io.open(r.files.txt)):read("a")
   test.is_true(txt:find(string.format("%.4g MPa", r.ucs * 1e-6), 1, true) ~= nil, "report states the UCS")
@@ -114,6 +115,40 @@ test.case("direct tension: the grips pull, tensile cracks, and the quasi-static 
   end }
   test.is_true(q.peak > 0.2 * TEN and q.peak < 1.5 * TEN, "strength " .. q.peak .. " below the bonds'")
   test.is_true(q.passed, string.format("halving the rate changed the peak by %.2f %%", 100 * q.change))
+end)
+
+test.case("confined test: the membrane's stress is read in the sample within 2 %, and it strengthens it", function()
+  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  local s3 = 2e5
+  local r = lab.triaxial{ model = m, confining = s3, rate = 2, platen = { emod = 1e8 }, max_strain = 0.004,
+                          settle_steps = 6000 }
+  test.near(r.confining_measured, s3, 0.02, "mean lateral stress over the sample's cross-section")
+  test.near(r.curve.stress[1], s3, 0.05, "axial stress starts from the confinement")
+  test.is_true(r.membrane_balls > 1000, "membrane of " .. r.membrane_balls .. " balls")
+  test.equal(m:count("lab.membrane"), 0, "membrane removed afterwards")
+  test.equal(m.wall_count, 0, "platens removed")
+  test.is_true(r.E > 0 and r.deviator_peak > 0, "deviatoric loading")
+end)
+
+test.case("the membrane pushes each ball with the confining stress times its share of the current height", function()
+  local membrane = require "talus.lab.membrane"
+  local platens = require "talus.lab.platens"
+  local m = lattice()
+  local g = platens.geometry(m, "grains", 3)
+  local mb = membrane.build(m, g, { radius = 0.5e-3, emod = 1e8, density = 2650 })
+  local lo, hi = g.lo + 0.3 * g.length, g.hi  -- the platens' gap covers the upper 70 %
+  membrane.confine(m, mb, 1e5, function() return lo, hi end)
+  local f, pos = m:get("applied_force", "lab.membrane"), m:get("pos", "lab.membrane")
+  local total, radial = 0, true
+  for i = 1, #f, 3 do
+    local fr = math.sqrt(f[i] ^ 2 + f[i + 1] ^ 2)
+    total = total + fr
+    local dx, dy = pos[i] - g.center[1], pos[i + 1] - g.center[2]
+    radial = radial and f[i + 2] == 0 and (fr == 0 or math.abs(f[i] * dy - f[i + 1] * dx) <= 1e-12 * fr * math.sqrt(dx * dx + dy * dy))
+  end
+  test.near(total, 1e5 * 2 * math.pi * g.radius * (hi - lo), 1e-12, "total radial force = sigma3 * lateral area")
+  test.is_true(radial, "every force points at the axis")
+  membrane.remove(m, mb)
 end)
 
 test.case("lab test options are checked", function()

@@ -6,7 +6,8 @@ local loading = {}
 
 -- opts: model, every, ramp, stop, max_steps, speed(fraction) (sets the loading speed to
 -- that fraction of full), record() -> stress (the value whose peak is tracked), done()
--- (optional: true ends the test). Returns {stopped = "post-peak" | "done" | "max_steps",
+-- (optional: true ends the test), progress (print a line every that many records).
+-- Returns {stopped = "post-peak" | "done" | "max_steps",
 -- steps, peak, ipeak (record index of the peak)}.
 function loading.run(o)
   local m, every, ramp, stop = o.model, o.every, o.ramp, o.stop
@@ -19,6 +20,9 @@ function loading.run(o)
     steps, i = steps + every, i + 1
     local stress = o.record()
     if stress > peak then peak, ipeak = stress, i end
+    if o.progress and i % o.progress == 0 then
+      print(string.format("  step %d: stress %.4g Pa, peak %.4g Pa", steps, stress, peak))
+    end
     if steps > ramp and peak > 0 and i > ipeak and stress < stop * peak then stopped = "post-peak"; break end
     if o.done and o.done() then stopped = "done"; break end
     if steps >= max_steps then stopped = "max_steps"; break end

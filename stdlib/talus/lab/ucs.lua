@@ -14,7 +14,8 @@ local options = require "talus.options"
 local ucs = {}
 
 local COLUMNS = { "time", "strain_platen", "strain_sphere", "strain_gauge", "lateral_sphere", "lateral_gauge",
-                  "stress", "cracks" }
+                  "stress", "deviator", "lateral_stress", "cracks" }
+ucs.COLUMNS = COLUMNS
 
 -- Sensor balls: an axial pair at +-0.4 L from the centre, lateral pairs at +-0.8 of the
 -- half-width along x and along y, in the mid-plane.
@@ -27,6 +28,68 @@ local function sensors(m, g, group)
   }, group)
 end
 
+local UCS_OPTIONS = { "model", "group", "rate", "platen", "area", "stop", "max_strain", "every", "sphere_radius",
+                      "out", "max_steps", "label", "ramp", "progress" }
+ucs.OPTIONS = UCS_OPTIONS
+
+-- The axial loading stage, shared with the confined test: platens p (already placed)
+-- close at t.rate; the stress is the platen load over `area`; `confining` (0 for UCS) is
+-- subtracted to give the deviatoric stress that E and nu are read from. Strains start
+-- from zero here.
+function ucs.axial(m, t, g, p, area, confining)
+  local group = t.group or "grains"
+  local rate, stop, every = loading.check(t, t.fn)
+  local max_strain = t.max_strain or 0.05
+  local sphere = { sphere = { center = g.center,
+                              radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.5 * g.length) } }
+  local s = sensors(m, g, group)
+  local cracks0, t0, strain0 = m.crack_count, m.time, platens.strain(p)
+  local speed = rate * g.length
+
+  local c = {}
+  for _, k in ipairs(COLUMNS) do c[k] = {} end
+  local ea, el = 0, 0  -- sphere strains, integrated (trapezoidal rule between records)
+  local last_t, last_rate = m.time, m:measure(sphere).strain_rate
+  local function record()
+    local x = m:measure(sphere)
+    local now = x.strain_rate
+    local dt = m.time - last_t
+    ea = ea - 0.5 * (now[3][3] + last_rate[3][3]) * dt
+    el = el - 0.25 * (now[1][1] + now[2][2] + last_rate[1][1] + last_rate[2][2]) * dt
+    last_t, last_rate = m.time, now
+    local stress = platens.load(p) / area
+    local i = #c.time + 1
+    c.time[i], c.stress[i], c.cracks[i] = m.time, stress, m.crack_count - cracks0
+    c.deviator[i] = stress - confining
+    c.lateral_stress[i] = -0.5 * (x.stress[1][1] + x.stress[2][2])
+    c.strain_platen[i] = platens.strain(p) - strain0
+    c.strain_sphere[i], c.lateral_sphere[i] = ea, el
+    c.strain_gauge[i] = -s:axial_strain(1, 2)
+    c.lateral_gauge[i] = -0.5 * (s:axial_strain(3, 4) + s:axial_strain(5, 6))
+    return stress
+  end
+  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
+                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
+                           speed = function(f) platens.move(p, f * speed) end, record = record,
+                           done = function() return c.strain_platen[#c.time] >= max_strain end }
+
+  local r = { peak = run.peak, stopped = run.stopped, steps = run.steps, area = area, length = g.length,
+              radius = g.radius, curve = c, modulus = {}, poisson = {}, confining = confining }
+  for _, src in ipairs({ "sphere", "gauge", "platen" }) do
+    local e = analysis.modulus(c["strain_" .. src], c.deviator)
+    r.modulus[src] = { tangent = e.tangent, secant = e.secant, peak_strain = e.peak_strain }
+  end
+  r.E, r.E_secant, r.peak_strain = r.modulus.sphere.tangent, r.modulus.sphere.secant, r.modulus.sphere.peak_strain
+  for _, src in ipairs({ "sphere", "gauge" }) do
+    local ok, nu = pcall(analysis.poisson, c["strain_" .. src], c["lateral_" .. src], c.deviator)
+    r.poisson[src] = ok and nu or nil
+  end
+  r.nu = r.poisson.sphere
+  r.cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
+               shear = #m:cracks{ mode = "shear", from = t0 } }
+  return r
+end
+
 -- Runs the test along z. Options: model, group ("grains"), rate (axial strain rate, 1/s,
 -- 0.1), platen = {emod, kratio, fric}, area (default pi R^2 of the sample's radius), stop
 -- (0.7: after the peak, stop when the stress is below this fraction of it), max_strain
@@ -35,60 +98,14 @@ end
 -- up), max_steps, out (path prefix for .csv/.png/.txt; nil: no files), label.
 function ucs.run(t)
   local fn = "lab.ucs"
-  options.check(t, fn, { "model", "group", "rate", "platen", "area", "stop", "max_strain", "every", "sphere_radius",
-                         "out", "max_steps", "label", "ramp" })
+  options.check(t, fn, UCS_OPTIONS)
   local m = options.need(t, "model", fn)
-  local group = t.group or "grains"
-  local rate, stop, every = loading.check(t, fn)
-  local max_strain = t.max_strain or 0.05
-  local g = platens.geometry(m, group, 3)
-  local area = t.area or math.pi * g.radius ^ 2
+  local g = platens.geometry(m, t.group or "grains", 3)
   local p = platens.place(m, g, options.need(t, "platen", fn), fn)
-  local sphere = { sphere = { center = g.center,
-                              radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.5 * g.length) } }
-  local s = sensors(m, g, group)
-  local cracks0, t0 = m.crack_count, m.time
-  local speed = rate * g.length
-
-  local c = {}
-  for _, k in ipairs(COLUMNS) do c[k] = {} end
-  local ea, el = 0, 0  -- sphere strains, integrated (trapezoidal rule between records)
-  local last_t, last_rate = m.time, m:measure(sphere).strain_rate
-  local function record()
-    local now = m:measure(sphere).strain_rate
-    local dt = m.time - last_t
-    ea = ea - 0.5 * (now[3][3] + last_rate[3][3]) * dt
-    el = el - 0.25 * (now[1][1] + now[2][2] + last_rate[1][1] + last_rate[2][2]) * dt
-    last_t, last_rate = m.time, now
-    local stress = platens.load(p) / area
-    local i = #c.time + 1
-    c.time[i], c.stress[i], c.cracks[i] = m.time, stress, m.crack_count - cracks0
-    c.strain_platen[i] = platens.strain(p)
-    c.strain_sphere[i], c.lateral_sphere[i] = ea, el
-    c.strain_gauge[i] = -s:axial_strain(1, 2)
-    c.lateral_gauge[i] = -0.5 * (s:axial_strain(3, 4) + s:axial_strain(5, 6))
-    return stress
-  end
-  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps,
-                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
-                           speed = function(f) platens.move(p, f * speed) end, record = record,
-                           done = function() return c.strain_platen[#c.time] >= max_strain end }
+  local o = setmetatable({ fn = fn }, { __index = t })
+  local r = ucs.axial(m, o, g, p, t.area or math.pi * g.radius ^ 2, 0)
   platens.remove(p)
-
-  local r = { ucs = run.peak, stopped = run.stopped, steps = run.steps, area = area, length = g.length,
-              radius = g.radius, curve = c, modulus = {}, poisson = {} }
-  for _, src in ipairs({ "sphere", "gauge", "platen" }) do
-    local e = analysis.modulus(c["strain_" .. src], c.stress)
-    r.modulus[src] = { tangent = e.tangent, secant = e.secant, peak_strain = e.peak_strain }
-  end
-  r.E, r.E_secant, r.peak_strain = r.modulus.sphere.tangent, r.modulus.sphere.secant, r.modulus.sphere.peak_strain
-  for _, src in ipairs({ "sphere", "gauge" }) do
-    local ok, nu = pcall(analysis.poisson, c["strain_" .. src], c["lateral_" .. src], c.stress)
-    r.poisson[src] = ok and nu or nil
-  end
-  r.nu = r.poisson.sphere
-  r.cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
-               shear = #m:cracks{ mode = "shear", from = t0 } }
+  r.ucs = r.peak
   if t.out then r.files = ucs.write(t.out, r, t.label or "UCS test") end
   return r
 end
@@ -108,7 +125,10 @@ function ucs.write(prefix, r, label)
   local function mpa(x) return string.format("%.4g MPa", x * 1e-6) end
   local function gpa(x) return string.format("%.4g GPa", x * 1e-9) end
   local rows = {
-    { "UCS", mpa(r.ucs) }, { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
+    { r.confining > 0 and "peak axial stress" or "UCS", mpa(r.peak) },
+    { "confining stress", r.confining > 0 and string.format("%s applied, %s read in the sphere at the start",
+        mpa(r.confining), mpa(r.curve.lateral_stress[1])) or "none" },
+    { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
     { "sample", string.format("length %.4g m, radius %.4g m, area %.4g m^2", r.length, r.radius, r.area) },
   }
   for _, src in ipairs({ "sphere", "gauge", "platen" }) do

@@ -1,0 +1,38 @@
+-- The UCS test of thesis 4.3.1 on a stored Bentheimer core (scenarios/sample_core.lua),
+-- with the result set beside the lab values (thesis Table 4-2) and the thesis's own
+-- FNL3D-A numbers at the same coarsening factor (Table 4-6).
+--   talus run scenarios/sample_core.lua cf=6 --out out/cf6
+--   talus run scenarios/ucs.lua sample=out/cf6/core_cf6.h5 [rate=1.0] --out out/cf6
+local talus = require "talus"
+local p = talus.param_table{ sample = "out/core_cf6.h5", rate = 1.0, every = 50 }
+
+local f = io.open(p.sample)
+if not f then error("no sample at " .. p.sample .. ": build one first with scenarios/sample_core.lua", 0) end
+f:close()
+local m = talus.restore(p.sample)
+local cf = tonumber(m:meta("sample.cf"))
+local emod = tonumber(m:meta("genesis.bond.fj_emod") or m:meta("genesis.bond.pb_emod") or 15e9)
+print(string.format("sample %s: %d grains, CF %s", p.sample, m:count("grains"), tostring(cf)))
+local t0 = talus.clock()
+local r = talus.lab.ucs{ model = m, rate = p.rate, every = p.every, platen = { emod = emod },
+                         out = talus.out(string.format("ucs_cf%s", tostring(cf))),
+                         label = string.format("UCS, Bentheimer core, CF %s, rate %g/s", tostring(cf), p.rate) }
+local wall = talus.clock() - t0
+-- thesis Table 4-6 (FNL3D-A): UCS MPa, E GPa, nu at each CF
+local thesis = { [1.4] = { 44.48, 13.34, 0.22 }, [2] = { 41.65, 14.68, 0.23 }, [3] = { 39.3, 14.9, 0.23 },
+                 [4] = { 37.03, 15.4, 0.193 }, [5] = { 32.9, 16.5, 0.15 }, [6] = { 31.64, 16.3, 0.14 } }
+local lab = { 39.7, 14.85, 0.24 }
+local th = thesis[cf]
+local function row(name, got, lab_v, th_v)
+  print(string.format("  %-22s %10.4g %10.4g %+8.1f %%  %10s", name, got, lab_v, 100 * (got - lab_v) / lab_v,
+    th_v and string.format("%.4g", th_v) or "-"))
+end
+print(string.format("UCS test: %s after %d steps, %.0f s wall clock (%.3g ball-steps/s)", r.stopped, r.steps, wall,
+  m:count("grains") * r.steps / wall))
+print(string.format("  %-22s %10s %10s %10s  %10s", "", "Talus", "lab", "vs lab", "thesis CF"))
+row("UCS (MPa)", r.ucs * 1e-6, lab[1], th and th[1])
+row("E, tangent (GPa)", r.E * 1e-9, lab[2], th and th[2])
+row("Poisson's ratio", r.nu or 0 / 0, lab[3], th and th[3])
+print(string.format("  E from sensors %.4g GPa, from platens %.4g GPa; cracks %d (tension %d, shear %d)",
+  r.modulus.gauge.tangent * 1e-9, r.modulus.platen.tangent * 1e-9, r.cracks.total, r.cracks.tension, r.cracks.shear))
+print("files: " .. r.files.csv .. ", " .. tostring(r.files.png) .. ", " .. r.files.txt)

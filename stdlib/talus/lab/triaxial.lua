@@ -1,0 +1,86 @@
+-- The confined (triaxial) test of thesis 4.3.1 with a flexible membrane: the membrane
+-- (lab/membrane.lua) applies the confining stress sigma3 around the cylinder while
+-- servo-controlled platens bring the axial stress to sigma3 too; once the sample holds
+-- that hydrostatic state, the platens close at a constant strain rate as in the UCS test
+-- (lab/ucs.lua). E and nu are read from the deviatoric stress sigma1 - sigma3.
+local platens = require "talus.lab.platens"
+local membrane = require "talus.lab.membrane"
+local ucs = require "talus.lab.ucs"
+local options = require "talus.options"
+
+local triaxial = {}
+
+-- Options: those of lab.ucs, plus confining (sigma3, Pa, required), membrane = {radius
+-- (0.5 of the mean grain radius), emod (the platens')}, settle_steps (most steps for the
+-- hydrostatic stage, 20000). Returns what lab.ucs returns with peak (sigma1 at failure),
+-- confining, deviator_peak, confining_measured (the mean lateral stress over the
+-- sample's cross-section at the end of the hydrostatic stage), settled (the stage met
+-- its criteria) and settle_steps.
+function triaxial.run(t)
+  local fn = "lab.triaxial"
+  local allowed = { "confining", "membrane", "settle_steps" }
+  for _, k in ipairs(ucs.OPTIONS) do allowed[#allowed + 1] = k end
+  options.check(t, fn, allowed)
+  local m = options.need(t, "model", fn)
+  local sigma3 = options.need(t, "confining", fn)
+  if not (type(sigma3) == "number" and sigma3 > 0 and sigma3 < math.huge) then
+    error(fn .. ": confining must be a positive stress (Pa)", 2)
+  end
+  local group = t.group or "grains"
+  local platen = options.need(t, "platen", fn)
+  local g = platens.geometry(m, group, 3)
+  local area = t.area or math.pi * g.radius ^ 2
+  local mo = t.membrane or {}
+  local density = m:get("density", group)[1]
+  -- the membrane first: its rules must come before the platens' (the first match wins)
+  local mb = membrane.build(m, g, { radius = mo.radius or 0.5 * g.mean_radius, emod = mo.emod or platen.emod,
+                                    density = density })
+  local p = platens.place(m, g, platen, fn)
+  local function gap() return g.lo + p.bottom.disp.z, g.hi + p.top.disp.z end
+  membrane.confine(m, mb, sigma3, gap)
+
+  -- hydrostatic stage: both platens servo to sigma3, until the platen stress is within
+  -- 1 % of it and the lateral stress in the sample within 2 %, twice in a row
+  -- (a force target: the platens are larger than the sample; at most ten times the
+  -- loading speed)
+  local speed_cap = 10 * (t.rate or 0.1) * g.length
+  p.top:servo{ force = sigma3 * area, axis = { 0, 0, -1 }, max_speed = speed_cap }
+  p.bottom:servo{ force = sigma3 * area, axis = { 0, 0, 1 }, max_speed = speed_cap }
+  -- The confinement is read over the sample's cross-section (a cylinder of the sample's
+  -- radius over its middle 60 %): a small sample is too heterogeneous for a sphere inside
+  -- it to show 2 % (898 grains, 8 across: the sphere of 0.5 R read -13 % and -9 % in x
+  -- and y, the cross-section -1.5 % and -2.0 %).
+  local c = g.center
+  local section = { cylinder = { base = { c[1], c[2], g.lo + 0.2 * g.length }, top = { c[1], c[2], g.hi - 0.2 * g.length },
+                                 radius = g.radius } }
+  local settle, steps, good, lateral = t.settle_steps or 20000, 0, 0, 0
+  while steps < settle and good < 2 do
+    m:cycle(500)
+    steps = steps + 500
+    local s = m:measure(section).stress
+    lateral = -0.5 * (s[1][1] + s[2][2])
+    local axial = platens.load(p) / area
+    if t.progress then
+      print(string.format("  hydrostatic stage, step %d: axial %.4g Pa, lateral in the sample %.4g Pa", steps, axial,
+        lateral))
+    end
+    if math.abs(axial - sigma3) < 0.01 * sigma3 and math.abs(lateral - sigma3) < 0.02 * sigma3 then
+      good = good + 1
+    else
+      good = 0
+    end
+  end
+  p.top:servo(nil); p.bottom:servo(nil)
+
+  local o = setmetatable({ fn = fn }, { __index = t })
+  local r = ucs.axial(m, o, g, p, area, sigma3)
+  platens.remove(p)
+  membrane.remove(m, mb)
+  r.deviator_peak = r.peak - sigma3
+  r.confining_measured, r.settle_steps, r.settled = lateral, steps, good >= 2
+  r.membrane_balls = mb.count
+  if t.out then r.files = ucs.write(t.out, r, t.label or string.format("Confined test, %.3g MPa", sigma3 * 1e-6)) end
+  return r
+end
+
+return triaxial
