@@ -61,6 +61,7 @@ local stdlib = {
       .. "(returns tangent, secant, peak, peak_strain); Poisson's ratio as minus the slope of lateral against axial "
       .. "strain over the same window." },
   { name = "lab tests", signature = "talus.lab.ucs{model, platen = {emod}, ...} / talus.lab.triaxial{model, confining, platen, ...} / "
+      .. "talus.lab.envelope{model, confining = {...}, platen, ...} / "
       .. "talus.lab.brazilian{model, platen, ...} / "
       .. "talus.lab.direct_tension{model, ...} / talus.lab.quasi_static{model, run, rate}",
     doc = "Virtual lab tests on the balls of group (\"grains\"), compression positive except direct tension. ucs: "
@@ -70,7 +71,9 @@ local stdlib = {
       .. "gauge}, cracks = {total, tension, shear}, curve, stopped, steps, area, files}. triaxial: a membrane of fine "
       .. "balls (membrane = {radius, emod}) pushed towards the axis with confining times each ball's share of the "
       .. "lateral area, platens servoed to a hydrostatic state (settle_steps, 20000), then axial loading as ucs; "
-      .. "adds confining, deviator_peak, confining_measured, settled. brazilian: a disc (disc_axis "
+      .. "adds confining, deviator_peak, confining_measured, settled. envelope{model | sample, confining = {...}, "
+      .. "platen, tension}: UCS and confined tests from one stored sample, Mohr-Coulomb and Hoek-Brown fits, UCS/T. "
+      .. "brazilian: a disc (disc_axis "
       .. "\"z\") squeezed along axis (\"x\"); returns {strength = 2P/(pi D t), peak_load, diameter, thickness, "
       .. "cracks, curve}. direct_tension: grip layers (grip thick, 1.5 grain diameters) pulled apart; the stress of a "
       .. "central measurement sphere; returns {strength, cracks, curve}. With out = prefix each writes prefix.csv, "

@@ -130,6 +130,28 @@ test.case("confined test: the membrane's stress is read in the sample within 2 %
   test.is_true(r.E > 0 and r.deviator_peak > 0, "deviatoric loading")
 end)
 
+test.case("failure envelope: UCS and a confined test from one stored sample, Mohr-Coulomb, Hoek-Brown, UCS/T", function()
+  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  local prefix = test.out_dir("lab") .. "/envelope"
+  local e = lab.envelope{ model = m, confining = { 1e5 }, platen = { emod = 1e8 }, rate = 2, settle_steps = 4000,
+                          tension = true, out = prefix }
+  test.equal(#e.points, 2)
+  test.equal(e.points[1][1], 0)
+  test.equal(e.points[1][2], e.tests[1].peak, "UCS point")
+  test.equal(e.points[2][2], e.tests[2].peak, "confined point")
+  test.equal(e.tests[2].stopped, "post-peak", "the confined sample failed")
+  test.is_true(e.points[2][2] > e.points[1][2] + 1e5, "confinement strengthens by more than sigma3")
+  local mc = lab.fit_mohr_coulomb(e.points)
+  test.equal(e.mohr_coulomb.cohesion, mc.cohesion)
+  test.is_true(e.mohr_coulomb.friction_angle > 20 and e.mohr_coulomb.friction_angle < 60,
+               "friction angle " .. e.mohr_coulomb.friction_angle)
+  test.near(e.ucs_t, e.ucs / e.tensile, 1e-15, "UCS/T")
+  test.is_true(e.ucs_t > 3 and e.ucs_t < 30, "UCS/T " .. e.ucs_t .. " of a flat-jointed sample")
+  local f = assert(io.open(prefix .. "_summary.csv"))
+  test.equal(f:read("l"), "confining,peak,E,nu")
+  f:close()
+end)
+
 test.case("the membrane pushes each ball with the confining stress times its share of the current height", function()
   local membrane = require "talus.lab.membrane"
   local platens = require "talus.lab.platens"

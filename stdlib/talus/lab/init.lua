@@ -9,4 +9,5 @@ lab.brazilian = require("talus.lab.brazilian").run
 lab.direct_tension = require("talus.lab.tension").run
 lab.quasi_static = require "talus.lab.quasi_static"
 lab.triaxial = require("talus.lab.triaxial").run
+lab.envelope = require "talus.lab.envelope"
 return lab
