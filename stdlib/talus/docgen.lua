@@ -79,6 +79,20 @@ local stdlib = {
       .. "central measurement sphere; returns {strength, cracks, curve}. With out = prefix each writes prefix.csv, "
       .. "prefix.png (gnuplot) and prefix.txt. quasi_static reruns run(model, rate) at half the rate from a "
       .. "checkpoint of the sample and returns {peak, peak_half, change, passed} (change < tolerance, 0.02)." },
+  { name = "calibrate", signature = "talus.calibrate.run{params = {{name, lo, hi, start}, ...}, targets = {macro = value}, "
+      .. "evaluate = function(params) -> macros [, weights, stages, cache, max_evals, xtol, ftol, log]} / "
+      .. "talus.calibrate.sweep(values, run) / talus.calibrate.extrapolate(rows [, at = 1])",
+    doc = "Calibration (thesis 4.3.3): minimises the weighted sum of squared relative misfits between evaluate's "
+      .. "macro-properties and the targets with bounded Nelder-Mead, stage by stage (each stage {params, targets} "
+      .. "moves only its parameters, from where the last left them); every trial is cached in the cache file "
+      .. "(written atomically after each), so a stopped calibration run again replays its trials from the cache "
+      .. "and goes on. Returns {params, macros, misfit, runs, cached, stages}. sweep runs run(v) for each value and "
+      .. "returns {{v, macros}, ...}; extrapolate fits each macro-property linearly in v and returns {macro = {value "
+      .. "at `at`, slope, r2}} (the thesis's extrapolation to CF 1). See [calibration.md](calibration.md)." },
+  { name = "optimize", signature = "talus.optimize.nelder_mead(f, start, lo, hi [, {step, xtol, ftol, max_evals}]) -> {x, f, evals, converged}",
+    doc = "Minimises f(x) (x a list of numbers) within lo <= x <= hi without derivatives: Nelder-Mead in variables "
+      .. "mapped onto the bounds by x = lo + (hi - lo)(1 + sin y)/2; deterministic (the same f gives the same trial "
+      .. "points)." },
   { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
     doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
       .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },

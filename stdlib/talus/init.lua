@@ -208,9 +208,11 @@ end
 
 function talus.help(x) print(talus.help_text(x)) end
 
+talus.calibrate = require "talus.calibrate"
 talus.gauge = require "talus.gauge"
 talus.genesis = require "talus.genesis"
 talus.lab = require "talus.lab"
+talus.optimize = require "talus.optimize"
 talus.psd = require "talus.psd"
 
 return talus

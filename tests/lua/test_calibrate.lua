@@ -1,0 +1,99 @@
+-- Calibration: the bounded optimiser on functions with known minima, recovery of known
+-- micro-properties of a cheap synthetic model and of a bonded lattice through its UCS
+-- test, resuming from the trial cache after an interruption, and extrapolation to CF 1.
+local talus = require "talus"
+local test = require "talus.test"
+
+test.case("bounded Nelder-Mead finds the Rosenbrock minimum, and a minimum outside the bounds on the bound", function()
+  local rosen = function(x) return 100 * (x[2] - x[1] ^ 2) ^ 2 + (1 - x[1]) ^ 2 end
+  local r = talus.optimize.nelder_mead(rosen, { -1.2, 1 }, { -2, -2 }, { 2, 2 }, { max_evals = 2000, xtol = 1e-9 })
+  test.is_true(r.converged, "converged in " .. r.evals .. " evaluations")
+  test.near(r.x[1], 1, 1e-6)
+  test.near(r.x[2], 1, 1e-6)
+  -- (x - 3)^2 on [0, 2]: the minimum is the bound x = 2
+  local b = talus.optimize.nelder_mead(function(x) return (x[1] - 3) ^ 2 end, { 0.5 }, { 0 }, { 2 }, { max_evals = 500 })
+  test.near(b.x[1], 2, 1e-6)
+  test.raises(function() talus.optimize.nelder_mead(rosen, { 5, 0 }, { -2, -2 }, { 2, 2 }) end, "outside its bounds")
+end)
+
+-- A synthetic "sample": macro-properties as smooth, invertible functions of three
+-- micro-properties, counting its evaluations.
+local truth = { emod = 15e9, fj_ten = 2.08e6, fj_coh = 24.1e6 }
+local calls = 0
+local function synthetic(p)
+  calls = calls + 1
+  return { E = 0.95 * p.emod, ucs = 3 * p.fj_ten ^ 0.6 * p.fj_coh ^ 0.4, T = 0.9 * p.fj_ten + 0.01 * p.fj_coh }
+end
+local targets = synthetic(truth)
+local params = { { name = "emod", lo = 5e9, hi = 30e9, start = 10e9 }, { name = "fj_ten", lo = 0.5e6, hi = 10e6, start = 1e6 },
+                 { name = "fj_coh", lo = 5e6, hi = 60e6, start = 40e6 } }
+-- ordered tuning: the modulus first, then both strengths against UCS and T
+local stages = { { params = { "emod" }, targets = { "E" } },
+                 { params = { "fj_coh", "fj_ten" }, targets = { "T", "ucs" } } }
+
+test.case("calibration recovers the micro-properties of a synthetic model, stage by stage", function()
+  local r = talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, stages = stages,
+                                 max_evals = 400, xtol = 1e-10, ftol = 1e-16 }
+  for k, v in pairs(truth) do test.near(r.params[k], v, 1e-6, k) end
+  test.is_true(r.misfit < 1e-12, "misfit " .. r.misfit)
+  test.is_true(r.stages[1].converged and r.stages[2].converged, "both stages converged")
+end)
+
+test.case("a calibration stopped half way resumes from its cache and ends where an unstopped one does", function()
+  local dir = test.out_dir("calibrate")
+  local path = dir .. "/trials.txt"
+  os.remove(path)
+  local opts = { params = params, targets = targets, stages = stages, max_evals = 150, xtol = 1e-8 }
+  local function run(evaluate, cache)
+    local o = { evaluate = evaluate, cache = cache }
+    for k, v in pairs(opts) do o[k] = v end
+    return talus.calibrate.run(o)
+  end
+  calls = 0
+  local whole = run(synthetic, nil)
+  local total = calls
+  -- stop after 25 evaluations (as a killed run would), then run again on the cache
+  calls = 0
+  local ok, err = pcall(run, function(p) if calls >= 25 then error("stopped") end return synthetic(p) end, path)
+  test.is_true(not ok and tostring(err):find("stopped") ~= nil, "the first run stopped")
+  test.equal(calls, 25)
+  calls = 0
+  local resumed = run(synthetic, path)
+  test.equal(resumed.cached >= 25, true, "trials read back from the cache")
+  test.equal(calls, total - 25, "only the trials not run before are run")
+  for k in pairs(truth) do test.equal(resumed.params[k], whole.params[k], k .. " as without the stop") end
+  os.remove(path)
+end)
+
+test.case("calibration of a bonded lattice's bond stiffness through its UCS test", function()
+  local R = 1e-3
+  local function lattice(pb_kn)
+    local m = talus.model{ seed = 1 }
+    m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, kn = 0, ks = 0, pb_kn = pb_kn,
+                     pb_ks = pb_kn / 2, pb_ten = 1e12, pb_coh = 1e12 }
+    for k = 0, 5 do for j = 0, 2 do for i = 0, 2 do
+      m:ball{ pos = {2 * R * i, 2 * R * j, R + 2 * R * k}, radius = R, damp = 0.7, group = "grains" }
+    end end end
+    m:update_forces()
+    m:bond{ gap = { -1, 1e-9 } }
+    return m
+  end
+  local function E_of(p)
+    local m = lattice(p.pb_kn)
+    local r = talus.lab.ucs{ model = m, rate = 10, max_strain = 5e-4, platen = { emod = 1e11 }, area = (6 * R) ^ 2 }
+    return { E = r.modulus.gauge.tangent }
+  end
+  local target = 3e13 * math.pi * R ^ 2 / (2 * R)  -- E = pb_kn pi R^2 / (2R)
+  local r = talus.calibrate.run{ params = { { name = "pb_kn", lo = 1e13, hi = 1e14, start = 6e13 } },
+                                 targets = { E = target }, evaluate = E_of, max_evals = 40, xtol = 1e-4 }
+  test.near(r.params.pb_kn, 3e13, 1e-2, "bond stiffness")
+  test.near(r.macros.E, target, 1e-2, "E")
+end)
+
+test.case("sweeps and linear extrapolation to CF 1", function()
+  local rows = talus.calibrate.sweep({ 3, 4, 5, 6 }, function(cf) return { ucs = 50e6 - 3e6 * cf, nu = 0.3 - 0.02 * cf } end)
+  local x = talus.calibrate.extrapolate(rows, 1)
+  test.near(x.ucs.value, 47e6, 1e-12)
+  test.near(x.nu.value, 0.28, 1e-12)
+  test.near(x.ucs.r2, 1, 1e-12)
+end)
