@@ -18,11 +18,7 @@ local r = talus.lab.ucs{ model = m, rate = p.rate, every = p.every, platen = { e
                          out = talus.out(string.format("ucs_cf%s", tostring(cf))),
                          label = string.format("UCS, Bentheimer core, CF %s, rate %g/s", tostring(cf), p.rate) }
 local wall = talus.clock() - t0
--- thesis Table 4-6 (FNL3D-A): UCS MPa, E GPa, nu at each CF
-local thesis = { [1.4] = { 44.48, 13.34, 0.22 }, [2] = { 41.65, 14.68, 0.23 }, [3] = { 39.3, 14.9, 0.23 },
-                 [4] = { 37.03, 15.4, 0.193 }, [5] = { 32.9, 16.5, 0.15 }, [6] = { 31.64, 16.3, 0.14 } }
-local lab = { 39.7, 14.85, 0.24 }
-local th = thesis[cf]
+local lab, th = talus.bentheimer.lab, talus.bentheimer.fnl3d_a_results[cf] or {}
 local function row(name, got, lab_v, th_v)
   print(string.format("  %-22s %10.4g %10.4g %+8.1f %%  %10s", name, got, lab_v, 100 * (got - lab_v) / lab_v,
     th_v and string.format("%.4g", th_v) or "-"))
@@ -30,9 +26,9 @@ end
 print(string.format("UCS test: %s after %d steps, %.0f s wall clock (%.3g ball-steps/s)", r.stopped, r.steps, wall,
   m:count("grains") * r.steps / wall))
 print(string.format("  %-22s %10s %10s %10s  %10s", "", "Talus", "lab", "vs lab", "thesis CF"))
-row("UCS (MPa)", r.ucs * 1e-6, lab[1], th and th[1])
-row("E, tangent (GPa)", r.E * 1e-9, lab[2], th and th[2])
-row("Poisson's ratio", r.nu or 0 / 0, lab[3], th and th[3])
+row("UCS (MPa)", r.ucs * 1e-6, lab.ucs * 1e-6, th.ucs and th.ucs * 1e-6)
+row("E, tangent (GPa)", r.E * 1e-9, lab.E * 1e-9, th.E and th.E * 1e-9)
+row("Poisson's ratio", r.nu or 0 / 0, lab.nu, th.nu)
 print(string.format("  E from sensors %.4g GPa, from platens %.4g GPa; cracks %d (tension %d, shear %d)",
   r.modulus.gauge.tangent * 1e-9, r.modulus.platen.tangent * 1e-9, r.cracks.total, r.cracks.tension, r.cracks.shear))
 print("files: " .. r.files.csv .. ", " .. tostring(r.files.png) .. ", " .. r.files.txt)

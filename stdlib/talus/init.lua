@@ -208,6 +208,7 @@ end
 
 function talus.help(x) print(talus.help_text(x)) end
 
+talus.bentheimer = require "talus.bentheimer"
 talus.calibrate = require "talus.calibrate"
 talus.gauge = require "talus.gauge"
 talus.genesis = require "talus.genesis"

@@ -1,0 +1,50 @@
+-- Calibration of a flat-jointed Bentheimer sample towards the lab values (thesis Table
+-- 4-2), from the thesis's FNL3D-A micro-properties (Table A-2), in the thesis's order
+-- (figure 4-17): the joint modulus against E first, then tensile strength and cohesion
+-- against T and UCS. Every trial builds a sample at the given CF and runs a UCS and a
+-- direct tension test on it; trials are cached in calibration_cf<CF>.txt in the output
+-- directory, so the run can be stopped and started again at any time. The coarse
+-- pre-calibration is cf=6; the refinement on the real resolution is cf=3 started from the
+-- coarse result (start=emod,ten,coh as printed by the coarse run).
+--   talus run scenarios/calibrate_fnl3d.lua cf=6 --out out/calibration
+--   talus run scenarios/calibrate_fnl3d.lua cf=3 start=1.5e10,2.1e6,2.4e7 --out out/calibration
+local talus = require "talus"
+local p = talus.param_table{ cf = 6, rate = 1.0, seed = 1, start = "", max_evals = 30 }
+local a = talus.bentheimer.fnl3d_a
+local start = { a.fj_emod, a.fj_ten, a.fj_coh }
+if p.start ~= "" then
+  local i = 0
+  for x in p.start:gmatch("[^,]+") do i = i + 1; start[i] = tonumber(x) end
+end
+local lab = talus.bentheimer.lab
+
+local function evaluate(x)
+  local t0 = talus.clock()
+  local m = talus.model{ seed = p.seed }
+  talus.bentheimer.sample{ model = m, cf = p.cf, vessel = { shape = "cylinder", radius = 0.01905, height = 0.0762 },
+                           bond = { fj_emod = x.fj_emod, fj_ten = x.fj_ten, fj_coh = x.fj_coh } }
+  local path = talus.out(string.format("calibration_trial_cf%g.h5", p.cf))
+  m:save(path)
+  local u = talus.lab.ucs{ model = m, rate = p.rate, every = 50, platen = { emod = x.fj_emod } }
+  local d = talus.lab.direct_tension{ model = talus.restore(path), rate = p.rate, every = 50 }
+  os.remove(path)
+  print(string.format("  fj_emod %.4g, fj_ten %.4g, fj_coh %.4g -> UCS %.4g MPa, E %.4g GPa, T %.4g MPa (%.0f s)",
+    x.fj_emod, x.fj_ten, x.fj_coh, u.ucs * 1e-6, u.E * 1e-9, d.strength * 1e-6, talus.clock() - t0))
+  return { ucs = u.ucs, E = u.E, T = d.strength, nu = u.nu or 0 }
+end
+
+local r = talus.calibrate.run{
+  params = { { name = "fj_emod", lo = 5e9, hi = 40e9, start = start[1] },
+             { name = "fj_ten", lo = 0.5e6, hi = 10e6, start = start[2] },
+             { name = "fj_coh", lo = 5e6, hi = 80e6, start = start[3] } },
+  targets = { E = lab.E, ucs = lab.ucs, T = lab.T },
+  stages = { { params = { "fj_emod" }, targets = { "E" } },
+             { params = { "fj_ten", "fj_coh" }, targets = { "T", "ucs" } } },
+  evaluate = evaluate, cache = talus.out(string.format("calibration_cf%g.txt", p.cf)), max_evals = p.max_evals,
+  xtol = 1e-3, log = true }
+print(string.format("CF %g: fj_emod %.4g, fj_ten %.4g, fj_coh %.4g (start=%.4g,%.4g,%.4g for the next run)", p.cf,
+  r.params.fj_emod, r.params.fj_ten, r.params.fj_coh, r.params.fj_emod, r.params.fj_ten, r.params.fj_coh))
+for _, k in ipairs{ "ucs", "E", "T" } do
+  print(string.format("  %-4s %.4g against lab %.4g (%+.1f %%)", k, r.macros[k], lab[k], 100 * (r.macros[k] - lab[k]) / lab[k]))
+end
+print(string.format("%d trials run now, %d from the cache; misfit %.3g", r.runs, r.cached, r.misfit))
