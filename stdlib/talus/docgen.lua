@@ -75,10 +75,15 @@ local stdlib = {
       .. "platen, tension}: UCS and confined tests from one stored sample, Mohr-Coulomb and Hoek-Brown fits, UCS/T. "
       .. "brazilian: a disc (disc_axis "
       .. "\"z\") squeezed along axis (\"x\"); returns {strength = 2P/(pi D t), peak_load, diameter, thickness, "
-      .. "cracks, curve}. direct_tension: grip layers (grip thick, 1.5 grain diameters) pulled apart; the stress of a "
+      .. "cracks, curve}. The post-peak stop waits for min_cracks (1) cracks; progress = n prints every n records. direct_tension: grip layers (grip thick, 1.5 grain diameters) pulled apart; the stress of a "
       .. "central measurement sphere; returns {strength, cracks, curve}. With out = prefix each writes prefix.csv, "
       .. "prefix.png (gnuplot) and prefix.txt. quasi_static reruns run(model, rate) at half the rate from a "
       .. "checkpoint of the sample and returns {peak, peak_half, change, passed} (change < tolerance, 0.02)." },
+  { name = "bentheimer", signature = "talus.bentheimer.sample{model, cf, vessel = {...} [, pressure, emod, kratio, gap_ratio, "
+      .. "slit, scatter, bond, record, log]} -> pack, finalise / .lab / .fnl3d_a / .fnl3d_a_results[cf]",
+    doc = "The thesis's rock: lab values (Table 4-2), the thesis's FNL3D-A results per coarsening factor (Table 4-6) "
+      .. "and flat-joint micro-properties (Table A-2); sample builds a flat-jointed sample from the built-in "
+      .. "Bentheimer curve by grain scaling and finalise (bond replaces FNL3D-A properties)." },
   { name = "calibrate", signature = "talus.calibrate.run{params = {{name, lo, hi, start}, ...}, targets = {macro = value}, "
       .. "evaluate = function(params) -> macros [, weights, stages, cache, max_evals, xtol, ftol, log]} / "
       .. "talus.calibrate.sweep(values, run) / talus.calibrate.extrapolate(rows [, at = 1])",

@@ -18,7 +18,8 @@ local COLUMNS = { "time", "closure", "load", "stress", "cracks" }
 function brazilian.run(t)
   local fn = "lab.brazilian"
   options.check(t, fn, { "model", "group", "axis", "disc_axis", "rate", "platen", "diameter", "thickness", "stop",
-                         "every", "ramp", "max_steps", "out", "label", "progress" })
+                         "every", "ramp", "max_steps", "out", "label", "progress",
+                         "min_cracks" })
   local m = options.need(t, "model", fn)
   local group = t.group or "grains"
   local a, d = platens.axis(t.axis or "x", fn), platens.axis(t.disc_axis or "z", fn)
@@ -38,6 +39,7 @@ function brazilian.run(t)
     return P
   end
   local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
+                           min_cracks = t.min_cracks,
                            ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
                            speed = function(f) platens.move(p, f * rate * D) end, record = record }
   platens.remove(p)

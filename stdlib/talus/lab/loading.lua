@@ -1,18 +1,20 @@
 -- The loading loop every lab test shares: speed up the loading over `ramp` steps (so the
 -- start sends no shock through the sample), cycle `every` steps, record, track the peak
 -- of the recorded stress, and stop once it has fallen below `stop` times the peak (armed
--- after the ramp), when the test says it is done, or at max_steps.
+-- after the ramp and the first crack), when the test says it is done, or at max_steps.
 local loading = {}
 
 -- opts: model, every, ramp, stop, max_steps, speed(fraction) (sets the loading speed to
 -- that fraction of full), record() -> stress (the value whose peak is tracked), done()
--- (optional: true ends the test), progress (print a line every that many records).
+-- (optional: true ends the test), progress (print a line every that many records),
+-- min_cracks (1: the post-peak stop waits for this many cracks; 0 for unbonded samples).
 -- Returns {stopped = "post-peak" | "done" | "max_steps",
 -- steps, peak, ipeak (record index of the peak)}.
 function loading.run(o)
   local m, every, ramp, stop = o.model, o.every, o.ramp, o.stop
   local max_steps = o.max_steps or math.huge
   local peak, ipeak, steps, i = -math.huge, 0, 0, 0
+  local cracks0, min_cracks = m.crack_count, o.min_cracks or 1
   local stopped
   while true do
     if steps < ramp then o.speed(math.min(1, (steps + every) / ramp)) end
@@ -23,7 +25,10 @@ function loading.run(o)
     if o.progress and i % o.progress == 0 then
       print(string.format("  step %d: stress %.4g Pa, peak %.4g Pa", steps, stress, peak))
     end
-    if steps > ramp and peak > 0 and i > ipeak and stress < stop * peak then stopped = "post-peak"; break end
+    -- armed after the ramp and once the sample has cracked (a seating slip at the start of
+    -- a bonded test also drops the load, with no crack: CF 20 Brazilian disc)
+    local armed = steps > ramp and m.crack_count - cracks0 >= min_cracks
+    if armed and peak > 0 and i > ipeak and stress < stop * peak then stopped = "post-peak"; break end
     if o.done and o.done() then stopped = "done"; break end
     if steps >= max_steps then stopped = "max_steps"; break end
   end

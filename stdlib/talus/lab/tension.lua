@@ -20,7 +20,7 @@ local COLUMNS = { "time", "strain", "stress", "cracks" }
 function tension.run(t)
   local fn = "lab.direct_tension"
   options.check(t, fn, { "model", "group", "rate", "grip", "sphere_radius", "stop", "every", "ramp", "max_steps",
-                         "out", "label", "progress" })
+                         "out", "label", "progress", "min_cracks" })
   local m = options.need(t, "model", fn)
   local group = t.group or "grains"
   local rate, stop, every = loading.check(t, fn)
@@ -56,6 +56,7 @@ function tension.run(t)
     m:set("vel", { 0, 0, v }, "lab.grip.top"); m:set("vel", { 0, 0, -v }, "lab.grip.bottom")
   end
   local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
+                           min_cracks = t.min_cracks,
                            ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius), speed = speed,
                            record = record }
   m:free("vel", "lab.grip.top"); m:free("vel", "lab.grip.bottom")

@@ -29,7 +29,7 @@ local function sensors(m, g, group)
 end
 
 local UCS_OPTIONS = { "model", "group", "rate", "platen", "area", "stop", "max_strain", "every", "sphere_radius",
-                      "out", "max_steps", "label", "ramp", "progress" }
+                      "out", "max_steps", "label", "ramp", "progress", "min_cracks" }
 ucs.OPTIONS = UCS_OPTIONS
 
 -- The axial loading stage, shared with the confined test: platens p (already placed)
@@ -69,6 +69,7 @@ function ucs.axial(m, t, g, p, area, confining)
     return stress
   end
   local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
+                           min_cracks = t.min_cracks,
                            ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
                            speed = function(f) platens.move(p, f * speed) end, record = record,
                            done = function() return c.strain_platen[#c.time] >= max_strain end }
