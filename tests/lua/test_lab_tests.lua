@@ -130,6 +130,15 @@ test.case("confined test: the membrane's stress is read in the sample within 2 %
   test.is_true(r.E > 0 and r.deviator_peak > 0, "deviatoric loading")
 end)
 
+test.case("confined test between rigid servo walls: the confinement holds within 5 %", function()
+  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  local r = lab.triaxial{ model = m, confining = 2e5, confinement = "walls", rate = 2, platen = { emod = 1e8 },
+                          max_strain = 0.002, settle_steps = 3000 }
+  test.equal(r.confinement, "walls")
+  test.near(r.confining_measured, 2e5, 0.05, "mean lateral stress over the sample's cross-section")
+  test.equal(m.wall_count, 0, "walls and platens removed")
+end)
+
 test.case("failure envelope: UCS and a confined test from one stored sample, Mohr-Coulomb, Hoek-Brown, UCS/T", function()
   local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
   local prefix = test.out_dir("lab") .. "/envelope"

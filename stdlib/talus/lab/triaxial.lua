@@ -5,20 +5,22 @@
 -- (lab/ucs.lua). E and nu are read from the deviatoric stress sigma1 - sigma3.
 local platens = require "talus.lab.platens"
 local membrane = require "talus.lab.membrane"
+local confining_walls = require "talus.lab.confining_walls"
 local ucs = require "talus.lab.ucs"
 local options = require "talus.options"
 
 local triaxial = {}
 
--- Options: those of lab.ucs, plus confining (sigma3, Pa, required), membrane = {radius
--- (0.5 of the mean grain radius), emod (the platens')}, settle_steps (most steps for the
--- hydrostatic stage, 20000). Returns what lab.ucs returns with peak (sigma1 at failure),
+-- Options: those of lab.ucs, plus confining (sigma3, Pa, required), confinement
+-- ("membrane", or "walls": rigid servo walls, lab/confining_walls.lua), membrane =
+-- {radius (0.5 of the mean grain radius), emod (the platens')}, walls = {count (16), emod},
+-- settle_steps (most steps for the hydrostatic stage, 20000). Returns what lab.ucs returns with peak (sigma1 at failure),
 -- confining, deviator_peak, confining_measured (the mean lateral stress over the
 -- sample's cross-section at the end of the hydrostatic stage), settled (the stage met
 -- its criteria) and settle_steps.
 function triaxial.run(t)
   local fn = "lab.triaxial"
-  local allowed = { "confining", "membrane", "settle_steps" }
+  local allowed = { "confining", "membrane", "settle_steps", "confinement", "walls" }
   for _, k in ipairs(ucs.OPTIONS) do allowed[#allowed + 1] = k end
   options.check(t, fn, allowed)
   local m = options.need(t, "model", fn)
@@ -30,14 +32,25 @@ function triaxial.run(t)
   local platen = options.need(t, "platen", fn)
   local g = platens.geometry(m, group, 3)
   local area = t.area or math.pi * g.radius ^ 2
-  local mo = t.membrane or {}
-  local density = m:get("density", group)[1]
-  -- the membrane first: its rules must come before the platens' (the first match wins)
-  local mb = membrane.build(m, g, { radius = mo.radius or 0.5 * g.mean_radius, emod = mo.emod or platen.emod,
-                                    density = density })
+  -- the confinement first: its rules must come before the platens' (the first match wins)
+  local kind = t.confinement or "membrane"
+  local side, mb
+  if kind == "membrane" then
+    local mo = t.membrane or {}
+    side = membrane
+    mb = membrane.build(m, g, { radius = mo.radius or 0.5 * g.mean_radius, emod = mo.emod or platen.emod,
+                                density = m:get("density", group)[1] })
+  elseif kind == "walls" then
+    local wo = t.walls or {}
+    side = confining_walls
+    mb = confining_walls.build(m, g, { emod = wo.emod or platen.emod, count = wo.count })
+    mb.max_speed = 10 * (t.rate or 0.1) * g.radius
+  else
+    error(fn .. ": confinement must be \"membrane\" or \"walls\", got " .. tostring(kind), 2)
+  end
   local p = platens.place(m, g, platen, fn)
   local function gap() return g.lo + p.bottom.disp.z, g.hi + p.top.disp.z end
-  membrane.confine(m, mb, sigma3, gap)
+  side.confine(m, mb, sigma3, gap)
 
   -- hydrostatic stage: both platens servo to sigma3, until the platen stress is within
   -- 1 % of it and the lateral stress in the sample within 2 %, twice in a row
@@ -75,10 +88,11 @@ function triaxial.run(t)
   local o = setmetatable({ fn = fn }, { __index = t })
   local r = ucs.axial(m, o, g, p, area, sigma3)
   platens.remove(p)
-  membrane.remove(m, mb)
+  side.remove(m, mb)
   r.deviator_peak = r.peak - sigma3
   r.confining_measured, r.settle_steps, r.settled = lateral, steps, good >= 2
-  r.membrane_balls = mb.count
+  r.membrane_balls = kind == "membrane" and mb.count or nil
+  r.confinement = kind
   if t.out then r.files = ucs.write(t.out, r, t.label or string.format("Confined test, %.3g MPa", sigma3 * 1e-6)) end
   return r
 end
