@@ -25,7 +25,9 @@ run: build
 
 # Benchmarks (not part of test): timings, written to bench/results/.
 bench: build
+	@bash scripts/install-peers.sh
 	$(BUILD)/talus run bench/run.lua
+	$(BUILD)/talus run bench/granular_peers.lua
 
 clean:
 	rm -rf $(BUILD)

@@ -1,0 +1,228 @@
+-- Benchmark case 1 side by side (issue 7): frictional balls (radii 0.4-0.6 mm) settled in
+-- a box, written once to a LAMMPS data file that every code reads; then `steps` steps of
+-- Hooke contacts with tangential history and Coulomb friction under gravity, no damping,
+-- the same fixed time step, in Talus and in LAMMPS (pair gran/hooke/history, fix
+-- wall/gran), at 1 and 2 threads (MPI ranks for LAMMPS). Prints particle-steps per
+-- second, peak memory per particle, the ratio Talus/peer, and the physics check: the
+-- centre-of-mass height and the kinetic energy after the run, which must agree within
+-- the stated tolerances so that a faster number is never a different problem.
+--   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps]
+local talus = require "talus"
+local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps", only = "", threads = 1, data = "",
+                             dt = 1e-6 }
+
+local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
+local function box_side(n) return (n * (4 / 3 * math.pi * 0.5e-3 ^ 3) / 0.45) ^ (1 / 3) end
+
+local function peak_rss_kb()
+  local f = io.open("/proc/self/status")
+  if not f then return 0 end
+  for line in f:lines() do
+    local kb = line:match("^VmHWM:%s+(%d+)")
+    if kb then f:close(); return tonumber(kb) end
+  end
+  f:close()
+  return 0
+end
+
+-- The data file: LAMMPS's atom_style sphere (id type diameter density x y z), with
+-- velocities and spins, all in SI units.
+local function write_data(path, m, side)
+  local pos, rad, vel, spin = m:get("pos"), m:get("radius"), m:get("vel"), m:get("spin")
+  local lines = { "Talus benchmark case 1: settled frictional balls", "", string.format("%d atoms", #rad), "1 atom types",
+    string.format("%.17g %.17g xlo xhi", -1e-3, side + 1e-3), string.format("%.17g %.17g ylo yhi", -1e-3, side + 1e-3),
+    string.format("%.17g %.17g zlo zhi", -1e-3, 3 * side + 1e-3), "", "Atoms # sphere", "" }
+  for i = 1, #rad do
+    lines[#lines + 1] = string.format("%d 1 %.17g %.17g %.17g %.17g %.17g", i, 2 * rad[i], RHO, pos[3 * i - 2],
+      pos[3 * i - 1], pos[3 * i])
+  end
+  lines[#lines + 1] = ""
+  lines[#lines + 1] = "Velocities"
+  lines[#lines + 1] = ""
+  for i = 1, #rad do
+    lines[#lines + 1] = string.format("%d %.17g %.17g %.17g %.17g %.17g %.17g", i, vel[3 * i - 2], vel[3 * i - 1],
+      vel[3 * i], spin[3 * i - 2], spin[3 * i - 1], spin[3 * i])
+  end
+  require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
+end
+
+local function read_data(path)
+  local f = assert(io.open(path))
+  local section, pos, rad, vel, spin = nil, {}, {}, {}, {}
+  for line in f:lines() do
+    if line:match("^Atoms") then section = "atoms"
+    elseif line:match("^Velocities") then section = "vel"
+    elseif section and line:match("%S") then
+      local v = {}
+      for x in line:gmatch("%S+") do v[#v + 1] = tonumber(x) end
+      local i = math.tointeger(v[1])
+      if section == "atoms" then
+        rad[i] = v[3] / 2
+        pos[3 * i - 2], pos[3 * i - 1], pos[3 * i] = v[5], v[6], v[7]
+      else
+        vel[3 * i - 2], vel[3 * i - 1], vel[3 * i] = v[2], v[3], v[4]
+        spin[3 * i - 2], spin[3 * i - 1], spin[3 * i] = v[5], v[6], v[7]
+      end
+    end
+  end
+  f:close()
+  return pos, rad, vel, spin
+end
+
+-- The shared starting state: the pile of bench/run.lua's granular case, settled with
+-- damping in Talus, then written out.
+local function make_data(path, n)
+  local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 } }
+  local side = box_side(n)
+  m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { side, side, 3 * side } }
+  m:contact_model{ model = "linear", kn = KN, ks = KT, fric = MU, dp_nratio = 0.1 }
+  local per = math.floor(side / 1.25e-3)
+  local pos, rad = {}, {}
+  local k = 0
+  while #rad < n do
+    for j = 0, per - 1 do for i = 0, per - 1 do
+      if #rad < n then
+        pos[#pos + 1] = (i + 0.5) * side / per; pos[#pos + 1] = (j + 0.5) * side / per
+        pos[#pos + 1] = (k + 0.5) * 1.25e-3
+        rad[#rad + 1] = m:random(0.4e-3, 0.6e-3)
+      end
+    end end
+    k = k + 1
+  end
+  m:create_balls{ pos = pos, radius = rad, density = RHO, damp = 0.3 }
+  m:solve{ ratio = 1e-2, max_ratio = 1, steps = 20000 }
+  write_data(path, m, side)
+end
+
+-- Centre-of-mass height and kinetic energy (translation and rotation) of state arrays.
+local function summary(pos, rad, vel, spin)
+  local M, zc, ke = 0, 0, 0
+  for i = 1, #rad do
+    local mass = RHO * 4 / 3 * math.pi * rad[i] ^ 3
+    local inertia = 0.4 * mass * rad[i] ^ 2
+    M, zc = M + mass, zc + mass * pos[3 * i]
+    ke = ke + 0.5 * mass * (vel[3 * i - 2] ^ 2 + vel[3 * i - 1] ^ 2 + vel[3 * i] ^ 2)
+      + 0.5 * inertia * (spin[3 * i - 2] ^ 2 + spin[3 * i - 1] ^ 2 + spin[3 * i] ^ 2)
+  end
+  return zc / M, ke
+end
+
+-- One Talus run in this process: prints a RESULT line.
+if p.only == "talus" then
+  local pos, rad, vel, spin = read_data(p.data)
+  local side = box_side(#rad)
+  local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 }, threads = p.threads, timestep = p.dt }
+  m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { side, side, 3 * side } }
+  m:contact_model{ model = "linear", kn = KN, ks = KT, fric = MU }
+  m:create_balls{ pos = pos, radius = rad, density = RHO, damp = 0 }
+  m:set("vel", vel); m:set("spin", spin)
+  local t0 = talus.clock()
+  m:cycle(p.steps)
+  local seconds = talus.clock() - t0
+  local z, ke = summary(m:get("pos"), m:get("radius"), m:get("vel"), m:get("spin"))
+  print(string.format("RESULT talus %d %d %.6g %.0f %.10g %.10g", p.threads, #rad, #rad * p.steps / seconds,
+    1024 * peak_rss_kb() / #rad, z, ke))
+  return
+end
+
+local function lammps_deck(path, data, side, steps, dt)
+  local deck = table.concat({
+    "# Benchmark case 1 for LAMMPS, written by bench/granular_peers.lua",
+    "units si", "atom_style sphere", "boundary f f f", "newton off", "comm_modify vel yes",
+    "read_data " .. data,
+    "neighbor 2e-4 bin", "neigh_modify delay 0",
+    string.format("pair_style gran/hooke/history %g %g 0 0 %g 0", KN, KT, MU), "pair_coeff * *",
+    string.format("timestep %.17g", dt),
+    "fix move all nve/sphere", "fix down all gravity 9.81 vector 0 0 -1",
+    string.format("fix wx all wall/gran hooke/history %g %g 0 0 %g 0 xplane 0 %.17g", KN, KT, MU, side),
+    string.format("fix wy all wall/gran hooke/history %g %g 0 0 %g 0 yplane 0 %.17g", KN, KT, MU, side),
+    string.format("fix wz all wall/gran hooke/history %g %g 0 0 %g 0 zplane 0 %.17g", KN, KT, MU, 3 * side),
+    "compute rot all erotate/sphere", "compute tr all ke", "compute com all com",
+    "variable ke equal c_tr+c_rot", "variable zc equal c_com[3]",
+    "thermo_style custom step v_zc v_ke", "thermo_modify format float %.10g", string.format("thermo %d", steps),
+    string.format("run %d", steps),
+  }, "\n") .. "\n"
+  require("talus.files").write_atomic(path, deck, "bench")
+end
+
+local function run_lammps(deck, threads, n, steps)
+  local cmd = string.format("env OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np %d lmp -log none -in %s 2>&1",
+    threads, deck)
+  local out = io.popen("/usr/bin/time -f 'MAXRSS %M' " .. cmd .. " 2>&1"):read("a")
+  local loop = tonumber(out:match("Loop time of (%S+)"))
+  if not loop then error("bench: LAMMPS failed:\n" .. out) end
+  local last
+  for line in out:gmatch("[^\n]+") do
+    local s, z, ke = line:match("^%s*(%d+)%s+(%S+)%s+(%S+)%s*$")
+    if s and tonumber(s) == steps then last = { tonumber(z), tonumber(ke) } end
+  end
+  local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
+  -- mpirun's resident set is one rank's; each rank holds its share of the balls
+  return n * steps / loop, 1024 * rss * threads / n, last[1], last[2]
+end
+
+local function has(cmd) local ok = os.execute("command -v " .. cmd .. " >/dev/null 2>&1"); return ok == true or ok == 0 end
+
+-- The comparison
+os.execute("mkdir -p bench/results")
+local data = string.format("bench/results/granular_%d.data", p.balls)
+if not io.open(data) then
+  print("building the shared starting state: " .. data)
+  make_data(data, p.balls)
+end
+local n = #select(2, read_data(data))
+local side = box_side(n)
+local rows = {}
+for code in p.codes:gmatch("[^,]+") do
+  for _, threads in ipairs{ 1, 2 } do
+    local rate, bytes, z, ke
+    if code == "talus" then
+      local cmd = string.format("%s run bench/granular_peers.lua only=talus threads=%d data=%s steps=%d dt=%.17g --threads %d",
+        talus.executable, threads, data, p.steps, p.dt, threads)
+      local out = io.popen(cmd):read("a")
+      local r, b, zz, kk = out:match("RESULT talus %d+ %d+ (%S+) (%S+) (%S+) (%S+)")
+      if not r then error("bench: Talus failed:\n" .. out) end
+      rate, bytes, z, ke = tonumber(r), tonumber(b), tonumber(zz), tonumber(kk)
+    elseif code == "lammps" then
+      if not has("lmp") then error("bench: lmp not found (apt-get install lammps)") end
+      local deck = "bench/results/granular_lammps.in"
+      lammps_deck(deck, data, side, p.steps, p.dt)
+      rate, bytes, z, ke = run_lammps(deck, threads, n, p.steps)
+    else
+      error("bench: unknown code '" .. code .. "' (talus, lammps)")
+    end
+    rows[#rows + 1] = { code = code, threads = threads, rate = rate, bytes = bytes, z = z, ke = ke }
+    print(string.format("%-7s threads %d  %.3g particle-steps/s  %.0f B/particle  COM z %.6g m  KE %.4g J", code,
+      threads, rate, bytes, z, ke))
+  end
+end
+-- ratios and the physics check against Talus at the same thread count
+local z0, ke0 = summary(read_data(data))
+print(string.format("start: COM z %.6g m, KE %.4g J", z0, ke0))
+local ok = true
+for _, r in ipairs(rows) do
+  if r.code ~= "talus" then
+    for _, t in ipairs(rows) do
+      if t.code == "talus" and t.threads == r.threads then
+        local dz = math.abs(t.z - r.z) / math.abs(z0)
+        local dke = math.abs(t.ke - r.ke) / math.max(t.ke, r.ke, 1e-300)
+        local agree = dz < 1e-3 and dke < 0.2
+        ok = ok and agree
+        print(string.format("Talus/%s at %d: %.2f x; COM z differs by %.2g (tolerance 1e-3), KE by %.2g (0.2): %s",
+          r.code, r.threads, t.rate / r.rate, dz, dke, agree and "same physics" or "PHYSICS DIFFERS"))
+      end
+    end
+  end
+end
+local date = os.date("!%Y-%m-%d")
+local commit = (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown"
+local machine = (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
+local lines = { "date,commit,machine,code,case,threads,balls,steps,particle_steps_per_s,peak_bytes_per_particle,com_z,ke" }
+for _, r in ipairs(rows) do
+  lines[#lines + 1] = string.format("%s,%s,%s,%s,granular,%d,%d,%d,%.6g,%.0f,%.10g,%.10g", date, commit, machine, r.code,
+    r.threads, n, p.steps, r.rate, r.bytes, r.z, r.ke)
+end
+local path = string.format("bench/results/%s-granular-peers.csv", date)
+require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
+print("results: " .. path)
+if not ok then error("bench: the codes do not compute the same physics", 0) end
