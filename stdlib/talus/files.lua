@@ -15,4 +15,12 @@ function files.write_atomic(path, text, who)
   return path
 end
 
+-- A fresh temporary path ending in `suffix` (os.tmpname creates the bare name as an empty
+-- file, which is removed so nothing is left behind).
+function files.temp_path(suffix)
+  local base = os.tmpname()
+  os.remove(base)
+  return base .. (suffix or "")
+end
+
 return files

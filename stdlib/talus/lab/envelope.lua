@@ -21,7 +21,7 @@ return function(t)
   if type(levels) ~= "table" or #levels < 1 then error(fn .. ": confining must list at least one stress", 2) end
   local path = t.sample
   if not path then
-    path = os.tmpname() .. ".h5"
+    path = require("talus.files").temp_path(".h5")
     options.need(t, "model", fn):save(path)
   end
   local restore = require("talus.core").restore

@@ -12,7 +12,7 @@ return function(t)
   local m, run, rate = options.need(t, "model", fn), options.need(t, "run", fn), options.need(t, "rate", fn)
   if type(run) ~= "function" then error(fn .. ": run must be a function(model, rate) returning the peak stress", 2) end
   local tol = t.tolerance or 0.02
-  local path = t.path or os.tmpname() .. ".h5"
+  local path = t.path or require("talus.files").temp_path(".h5")
   m:save(path)
   local restore = require("talus.core").restore
   local peak = run(restore(path), rate)
