@@ -1,0 +1,110 @@
+-- The confined test with the flexible membrane and with rigid servo walls, the
+-- membrane's force shares, and the failure envelope, on small flat-jointed samples
+-- from genesis (split from test_lab_tests.lua so the two run side by side).
+local talus = require "talus"
+local test = require "talus.test"
+local lab = talus.lab
+
+-- A simple cubic lattice of nx x nx x nz balls of radius R, parallel-bonded (no linear
+-- part): each column is a chain of bonds of stiffness k = pb_kn pi R^2, so its Young's
+-- modulus is k / (2R) over the cell area (2R)^2 and, with no lateral coupling, nu = 0.
+local R, nx, nz, K = 1e-3, 4, 8, 1e14
+local function lattice()
+  local m = talus.model{ seed = 1 }
+  m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, kn = 0, ks = 0, pb_kn = K, pb_ks = K / 2,
+                   pb_ten = 1e12, pb_coh = 1e12 }
+  for k = 0, nz - 1 do for j = 0, nx - 1 do for i = 0, nx - 1 do
+    m:ball{ pos = {2 * R * i, 2 * R * j, R + 2 * R * k}, radius = R, damp = 0.7, group = "grains" }
+  end end end
+  m:update_forces()
+  m:bond{ gap = { -1, 1e-9 } }
+  return m
+end
+
+-- Radii uniform in 0.8-1.2 mm.
+local uniform_psd = {
+  sample_volume = function(_, V, u)
+    local out, total = {}, 0
+    while total < V do
+      local r = 0.8e-3 + 0.4e-3 * u()
+      out[#out + 1] = r
+      total = total + 4 / 3 * math.pi * r ^ 3
+    end
+    return out
+  end,
+}
+local TEN = 1e5
+local function sample(vessel)
+  local m = talus.model{ seed = 5 }
+  vessel.model, vessel.modulus = m, 1e8
+  local v = talus.genesis.vessel(vessel)
+  talus.genesis.pack{ model = m, vessel = v, psd = uniform_psd, pressure = 1e5, emod = 1e8 }
+  talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.1, bond = { model = "flatjoint", fj_emod = 1e8,
+    fj_kratio = 2, fj_nal = 3, fj_ten = TEN, fj_coh = 10 * TEN, fj_fric = 0.5 } }
+  return m
+end
+test.case("confined test: the membrane's stress is read in the sample within 2 %, and it strengthens it", function()
+  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  local s3 = 2e5
+  local r = lab.triaxial{ model = m, confining = s3, rate = 2, platen = { emod = 1e8 }, max_strain = 0.004,
+                          settle_steps = 6000 }
+  test.near(r.confining_measured, s3, 0.02, "mean lateral stress over the sample's cross-section")
+  test.near(r.curve.stress[1], s3, 0.05, "axial stress starts from the confinement")
+  test.is_true(r.membrane_balls > 1000, "membrane of " .. r.membrane_balls .. " balls")
+  test.equal(m:count("lab.membrane"), 0, "membrane removed afterwards")
+  test.equal(m.wall_count, 0, "platens removed")
+  test.is_true(r.E > 0 and r.deviator_peak > 0, "deviatoric loading")
+end)
+
+test.case("confined test between rigid servo walls: the confinement holds within 5 %", function()
+  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  local r = lab.triaxial{ model = m, confining = 2e5, confinement = "walls", rate = 2, platen = { emod = 1e8 },
+                          max_strain = 0.002, settle_steps = 3000 }
+  test.equal(r.confinement, "walls")
+  test.near(r.confining_measured, 2e5, 0.05, "mean lateral stress over the sample's cross-section")
+  test.equal(m.wall_count, 0, "walls and platens removed")
+end)
+
+test.case("failure envelope: UCS and a confined test from one stored sample, Mohr-Coulomb, Hoek-Brown, UCS/T", function()
+  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  local prefix = test.out_dir("lab") .. "/envelope"
+  local e = lab.envelope{ model = m, confining = { 1e5 }, platen = { emod = 1e8 }, rate = 5, settle_steps = 2000,
+                          tension = true, out = prefix }
+  test.equal(#e.points, 2)
+  test.equal(e.points[1][1], 0)
+  test.equal(e.points[1][2], e.tests[1].peak, "UCS point")
+  test.equal(e.points[2][2], e.tests[2].peak, "confined point")
+  test.equal(e.tests[2].stopped, "post-peak", "the confined sample failed")
+  test.is_true(e.points[2][2] > e.points[1][2] + 1e5, "confinement strengthens by more than sigma3")
+  local mc = lab.fit_mohr_coulomb(e.points)
+  test.equal(e.mohr_coulomb.cohesion, mc.cohesion)
+  test.is_true(e.mohr_coulomb.friction_angle > 20 and e.mohr_coulomb.friction_angle < 60,
+               "friction angle " .. e.mohr_coulomb.friction_angle)
+  test.near(e.ucs_t, e.ucs / e.tensile, 1e-15, "UCS/T")
+  test.is_true(e.ucs_t > 3 and e.ucs_t < 30, "UCS/T " .. e.ucs_t .. " of a flat-jointed sample")
+  local f = assert(io.open(prefix .. "_summary.csv"))
+  test.equal(f:read("l"), "confining,peak,E,nu")
+  f:close()
+end)
+
+test.case("the membrane pushes each ball with the confining stress times its share of the current height", function()
+  local membrane = require "talus.lab.membrane"
+  local platens = require "talus.lab.platens"
+  local m = lattice()
+  local g = platens.geometry(m, "grains", 3)
+  local mb = membrane.build(m, g, { radius = 0.5e-3, emod = 1e8, density = 2650 })
+  local lo, hi = g.lo + 0.3 * g.length, g.hi  -- the platens' gap covers the upper 70 %
+  membrane.confine(m, mb, 1e5, function() return lo, hi end)
+  local f, pos = m:get("applied_force", "lab.membrane"), m:get("pos", "lab.membrane")
+  local total, radial = 0, true
+  for i = 1, #f, 3 do
+    local fr = math.sqrt(f[i] ^ 2 + f[i + 1] ^ 2)
+    total = total + fr
+    local dx, dy = pos[i] - g.center[1], pos[i + 1] - g.center[2]
+    radial = radial and f[i + 2] == 0 and (fr == 0 or math.abs(f[i] * dy - f[i + 1] * dx) <= 1e-12 * fr * math.sqrt(dx * dx + dy * dy))
+  end
+  test.near(total, 1e5 * 2 * math.pi * g.radius * (hi - lo), 1e-12, "total radial force = sigma3 * lateral area")
+  test.is_true(radial, "every force points at the axis")
+  membrane.remove(m, mb)
+end)
+
