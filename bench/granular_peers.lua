@@ -1,14 +1,15 @@
 -- Benchmark case 1 side by side (issue 7): frictional balls (radii 0.4-0.6 mm) settled in
 -- a box, written once to a LAMMPS data file that every code reads; then `steps` steps of
 -- Hooke contacts with tangential history and Coulomb friction under gravity, no damping,
--- the same fixed time step, in Talus and in LAMMPS (pair gran/hooke/history, fix
--- wall/gran), at 1 and 2 threads (MPI ranks for LAMMPS). Prints particle-steps per
+-- the same fixed time step, in Talus, LAMMPS (pair gran/hooke/history, fix wall/gran)
+-- and LIGGGHTS (gran model hooke/stiffness), at 1 and 2 threads (MPI ranks for the
+-- peers). Prints particle-steps per
 -- second, peak memory per particle, the ratio Talus/peer, and the physics check: the
 -- centre-of-mass height and the kinetic energy after the run, which must agree within
 -- the stated tolerances so that a faster number is never a different problem.
---   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps]
+--   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts]
 local talus = require "talus"
-local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps", only = "", threads = 1, data = "",
+local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps,liggghts", only = "", threads = 1, data = "",
                              dt = 1e-6 }
 
 local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
@@ -145,19 +146,50 @@ local function lammps_deck(path, data, side, steps, dt)
   require("talus.files").write_atomic(path, deck, "bench")
 end
 
-local function run_lammps(deck, threads, n, steps)
-  local cmd = string.format("env OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np %d lmp -log none -in %s 2>&1",
-    threads, deck)
+-- LIGGGHTS (a LAMMPS derivative): the same problem with its hooke/stiffness model,
+-- whose constants are per type pair, and one wall fix per plane.
+local function liggghts_deck(path, data, side, steps, dt)
+  local lines = {
+    "# Benchmark case 1 for LIGGGHTS, written by bench/granular_peers.lua",
+    "atom_style granular", "atom_modify map array", "boundary f f f", "newton off", "communicate single vel yes",
+    "units si", "read_data " .. data, "neighbor 2e-4 bin", "neigh_modify delay 0",
+    string.format("fix m1 all property/global kn peratomtypepair 1 %g", KN),
+    string.format("fix m2 all property/global kt peratomtypepair 1 %g", KT),
+    "fix m3 all property/global gamman peratomtypepair 1 0", "fix m4 all property/global gammat peratomtypepair 1 0",
+    string.format("fix m5 all property/global coefficientFriction peratomtypepair 1 %g", MU),
+    "pair_style gran model hooke/stiffness tangential history", "pair_coeff * *",
+    string.format("timestep %.17g", dt), "fix down all gravity 9.81 vector 0 0 -1",
+  }
+  local planes = { { "xplane", 0 }, { "xplane", side }, { "yplane", 0 }, { "yplane", side }, { "zplane", 0 },
+                   { "zplane", 3 * side } }
+  for i, pl in ipairs(planes) do
+    lines[#lines + 1] = string.format("fix w%d all wall/gran model hooke/stiffness tangential history primitive type 1 %s %.17g",
+      i, pl[1], pl[2])
+  end
+  for _, l in ipairs{ "fix move all nve/sphere", "compute rot all erotate/sphere", "compute tr all ke",
+                      "compute com all com", "variable ke equal c_tr+c_rot", "variable zc equal c_com[3]",
+                      "thermo_style custom step v_zc v_ke", "thermo_modify format float %.10g",
+                      string.format("thermo %d", steps), string.format("run %d", steps) } do
+    lines[#lines + 1] = l
+  end
+  require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
+end
+
+-- Runs a LAMMPS-family code (`exe`: lmp or liggghts) on `threads` MPI ranks; both print
+-- their loop time and the thermo line of the last step.
+local function run_mpi(exe, deck, threads, n, steps)
+  local cmd = string.format("env OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np %d %s -log none -in %s 2>&1",
+    threads, exe, deck)
   local out = io.popen("/usr/bin/time -f 'MAXRSS %M' " .. cmd .. " 2>&1"):read("a")
   local loop = tonumber(out:match("Loop time of (%S+)"))
-  if not loop then error("bench: LAMMPS failed:\n" .. out) end
+  if not loop then error("bench: " .. exe .. " failed:\n" .. out) end
   local last
   for line in out:gmatch("[^\n]+") do
     local s, z, ke = line:match("^%s*(%d+)%s+(%S+)%s+(%S+)%s*$")
     if s and tonumber(s) == steps then last = { tonumber(z), tonumber(ke) } end
   end
   local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
-  -- mpirun's resident set is one rank's; each rank holds its share of the balls
+  -- time reports the largest rank's resident set; each rank holds its share of the balls
   return n * steps / loop, 1024 * rss * threads / n, last[1], last[2]
 end
 
@@ -183,13 +215,15 @@ for code in p.codes:gmatch("[^,]+") do
       local r, b, zz, kk = out:match("RESULT talus %d+ %d+ (%S+) (%S+) (%S+) (%S+)")
       if not r then error("bench: Talus failed:\n" .. out) end
       rate, bytes, z, ke = tonumber(r), tonumber(b), tonumber(zz), tonumber(kk)
-    elseif code == "lammps" then
-      if not has("lmp") then error("bench: lmp not found (apt-get install lammps)") end
-      local deck = "bench/results/granular_lammps.in"
-      lammps_deck(deck, data, side, p.steps, p.dt)
-      rate, bytes, z, ke = run_lammps(deck, threads, n, p.steps)
+    elseif code == "lammps" or code == "liggghts" then
+      local exe = code == "lammps" and "lmp" or "liggghts"
+      if not has(exe) then error("bench: " .. exe .. " not found (make bench installs it)") end
+      local deck = "bench/results/granular_" .. code .. ".in"
+      local write = code == "lammps" and lammps_deck or liggghts_deck
+      write(deck, data, side, p.steps, p.dt)
+      rate, bytes, z, ke = run_mpi(exe, deck, threads, n, p.steps)
     else
-      error("bench: unknown code '" .. code .. "' (talus, lammps)")
+      error("bench: unknown code '" .. code .. "' (talus, lammps, liggghts)")
     end
     rows[#rows + 1] = { code = code, threads = threads, rate = rate, bytes = bytes, z = z, ke = ke }
     print(string.format("%-7s threads %d  %.3g particle-steps/s  %.0f B/particle  COM z %.6g m  KE %.4g J", code,
@@ -222,7 +256,7 @@ for _, r in ipairs(rows) do
   lines[#lines + 1] = string.format("%s,%s,%s,%s,granular,%d,%d,%d,%.6g,%.0f,%.10g,%.10g", date, commit, machine, r.code,
     r.threads, n, p.steps, r.rate, r.bytes, r.z, r.ke)
 end
-local path = string.format("bench/results/%s-granular-peers.csv", date)
+local path = string.format("bench/results/%s-granular-peers-%d.csv", date, n)
 require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 print("results: " .. path)
 if not ok then error("bench: the codes do not compute the same physics", 0) end
