@@ -21,6 +21,8 @@ local PSD = {}
 PSD.__index = PSD
 PSD.__name = "talus.psd"
 
+local options = require "talus.options"
+
 local log, exp, huge = math.log, math.exp, math.huge
 
 local function is_finite(x) return type(x) == "number" and x == x and x > -huge and x < huge end
@@ -28,20 +30,6 @@ local function is_finite(x) return type(x) == "number" and x == x and x > -huge 
 local function fmt(x) return string.format("%.6g", x) end
 
 local function um(d) return string.format("%.1f um", d * 1e6) end
-
--- Checks that opts is a table whose keys are all in `allowed` (a list of names).
-local function check_options(where, opts, allowed)
-  if type(opts) ~= "table" then
-    error(string.format("%s: expected a table of options {%s}, got %s", where, table.concat(allowed, ", "), type(opts)), 3)
-  end
-  local set = {}
-  for _, k in ipairs(allowed) do set[k] = true end
-  for k in pairs(opts) do
-    if not set[k] then
-      error(string.format("%s: unknown option '%s' (expected %s)", where, tostring(k), table.concat(allowed, ", ")), 3)
-    end
-  end
-end
 
 local function is_psd(x) return getmetatable(x) == PSD end
 
@@ -111,7 +99,7 @@ end
 -- talus.psd.curve{diameters = {...}, passing = {...}}: a measured cumulative curve.
 function psd.curve(opts)
   local where = "talus.psd.curve"
-  check_options(where, opts, { "diameters", "passing" })
+  options.check(opts, where, { "diameters", "passing" })
   local d, p = check_list(where, opts, "diameters"), check_list(where, opts, "passing")
   if #d < 2 then error(string.format("%s: 'diameters' needs at least two points, got %d", where, #d), 2) end
   if #p ~= #d then
@@ -126,7 +114,7 @@ end
 -- volume fraction f_i between d_{i-1} and d_i (spread uniformly in log d); normalised.
 function psd.bins(opts)
   local where = "talus.psd.bins"
-  check_options(where, opts, { "diameters", "fractions" })
+  options.check(opts, where, { "diameters", "fractions" })
   local d, f = check_list(where, opts, "diameters"), check_list(where, opts, "fractions")
   if #f < 1 or #d ~= #f + 1 then
     error(string.format("%s: n bins need n + 1 edges in 'diameters': it has %d values and 'fractions' %d", where, #d, #f), 2)
@@ -202,7 +190,7 @@ local function normal_cdf(x) return 0.5 * erfc(-x / math.sqrt(2)) end
 -- diameter (ln d normal with mean ln(median) and standard deviation sigma), truncated to
 -- [d_min, d_max] and renormalised, tabulated at `points` diameters spaced evenly in log d.
 function psd.lognormal(opts)
-  check_options("talus.psd.lognormal", opts, { "median", "sigma", "d_min", "d_max", "points" })
+  options.check(opts, "talus.psd.lognormal", { "median", "sigma", "d_min", "d_max", "points" })
   for _, k in ipairs({ "median", "sigma", "d_min", "d_max" }) do
     local v = opts[k]
     if not is_finite(v) or v <= 0 then
@@ -260,7 +248,7 @@ psd.bentheimer_porosity = 0.22
 
 function psd.bentheimer(opts)
   opts = opts or {}
-  check_options("talus.psd.bentheimer", opts, { "replace_fines" })
+  options.check(opts, "talus.psd.bentheimer", { "replace_fines" })
   local curve = psd.lognormal{ median = 0.35e-3, sigma = 0.37, d_min = 18e-6, d_max = 500e-6, points = 64 }
   if opts.replace_fines == false then return curve end
   return curve:replace_fines(0.08, 0.2e-3)
