@@ -337,6 +337,37 @@ int m_remove_callback(lua_State* L) {
   return 0;
 }
 
+// m:pressure_layer{group, stress, arc, height [, point, axis, lo_wall, hi_wall]} -> id
+int m_pressure_layer(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const char* fn = "model:pressure_layer";
+  check_table(L, 2, fn);
+  check_keys(L, 2, fn, {"group", "stress", "arc", "height", "point", "axis", "lo_wall", "hi_wall"});
+  Model& m = *lm.model;
+  PressureLayer p;
+  p.group = m.group_names.mask(req_string(L, 2, "group", fn));
+  p.stress = req_finite(L, 2, "stress", fn);
+  p.arc = req_finite(L, 2, "arc", fn);
+  p.height = req_finite(L, 2, "height", fn);
+  p.point = opt_vec3(L, 2, "point", Vec3::Zero());
+  p.axis = opt_vec3(L, 2, "axis", Vec3::UnitZ());
+  for (auto [key, id] : {std::pair{"lo_wall", &p.lo_wall}, std::pair{"hi_wall", &p.hi_wall}}) {
+    if (get_field(L, 2, key)) {
+      auto* h = static_cast<WallHandle*>(check_udata(L, -1, kWallT, std::string(fn) + ": " + key));
+      *id = handle_wall(L, *h).id;
+      lua_pop(L, 1);
+    }
+  }
+  lua_pushinteger(L, m.add_pressure_layer(p));
+  return 1;
+}
+
+int m_remove_pressure_layer(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  lm.model->remove_pressure_layer(int(check_integer(L, 2, "model:remove_pressure_layer: id")));
+  return 0;
+}
+
 const char* kEventNames[4] = {"contact_created", "contact_deleted", "slip_changed", "bond_break"};
 
 void deliver(LuaModel& lm, const std::vector<ContactEvent>& evs) {
@@ -453,6 +484,13 @@ const std::vector<Method> kModelOwnMethods = {
     {"every", guarded<m_every>, "m:every(n, function(m) ... end [, \"after\" | \"before\"]) -> handle",
      "Calls the function every n steps, after (default) or before the force computation."},
     {"remove_callback", guarded<m_remove_callback>, "m:remove_callback(handle)", "Removes a callback added with every."},
+    {"pressure_layer", guarded<m_pressure_layer>,
+     "m:pressure_layer{group = name, stress = s, arc = a, height = h [, point = {0, 0, 0}, axis = {0, 0, 1}, lo_wall, hi_wall]} -> id",
+     "Pushes every ball of the group towards the axis (through point, along axis) with stress * arc * share every "
+     "step (its applied force), share the part of its row [x - h/2, x + h/2] along the axis between the pivots of "
+     "lo_wall and hi_wall (the platens): the flexible membrane of the confined test, with no Lua call per step."},
+    {"remove_pressure_layer", guarded<m_remove_pressure_layer>, "m:remove_pressure_layer(id)",
+     "Removes a pressure layer (the balls keep their last applied force)."},
     {"on", guarded<m_on>,
      "m:on(\"contact_created\" | \"contact_deleted\" | \"slip_changed\" | \"bond_break\", function(ev) ... end)",
      "Calls the function for each event, after the step's forces; ev has event, type, ball1, ball2 or wall "

@@ -213,6 +213,7 @@ void Model::one_step() {
   forces_valid_ = false;
   if (domain.active) apply_domain();
   move_walls(dt);
+  if (!pressure_layers_.empty()) apply_pressure_layers();
   time_ += dt;
   ++step_;
   dt_ = dt;

@@ -24,6 +24,7 @@
 #include "measure/crack.hpp"
 #include "measure/energy.hpp"
 #include "measure/history.hpp"
+#include "motion/pressure_layer.hpp"
 
 namespace talus {
 
@@ -147,6 +148,12 @@ class Model {
   Wall& wall(const std::string& name);
   std::vector<Wall> walls;  // do not add or remove directly: use add_wall / delete_wall
 
+  // ---- pressure layers (membranes: balls pushed towards an axis; motion/pressure_layer.hpp)
+  // Adds a layer (validated; applied at once and every step) and returns its id.
+  int add_pressure_layer(PressureLayer p);
+  void remove_pressure_layer(int id);
+  const std::vector<PressureLayer>& pressure_layers() const { return pressure_layers_; }
+
   // ---- groups
   GroupNames group_names;
   void set_ball_group(BallId id, const std::string& group, bool member = true);
@@ -254,6 +261,7 @@ class Model {
   void integrate_clumps(double dt);
   void move_walls(double dt);
   void apply_domain();
+  void apply_pressure_layers();
   bool rebuild_needed() const;
   // restoring: rebuild from the saved reference positions without resetting them.
   void rebuild(bool restoring = false);
@@ -280,6 +288,8 @@ class Model {
   std::vector<double> wall_travel_;    // wall vertex travel bound since the last rebuild
   std::vector<std::uint32_t> wall_slot_;  // wall id -> index into walls, or kNoWall
   std::vector<Hook> hooks_;
+  std::vector<PressureLayer> pressure_layers_;
+  int next_pressure_layer_id_ = 1;
   std::vector<ContactEvent> events_;
   Energy energy_;
   double time_ = 0, dt_ = 0, skin_ = 0, measured_dt_ = kInf;

@@ -94,17 +94,35 @@ test.case("the membrane pushes each ball with the confining stress times its sha
   local g = platens.geometry(m, "grains", 3)
   local mb = membrane.build(m, g, { radius = 0.5e-3, emod = 1e8, density = 2650 })
   local lo, hi = g.lo + 0.3 * g.length, g.hi  -- the platens' gap covers the upper 70 %
-  membrane.confine(m, mb, 1e5, function() return lo, hi end)
-  local f, pos = m:get("applied_force", "lab.membrane"), m:get("pos", "lab.membrane")
-  local total, radial = 0, true
-  for i = 1, #f, 3 do
-    local fr = math.sqrt(f[i] ^ 2 + f[i + 1] ^ 2)
-    total = total + fr
-    local dx, dy = pos[i] - g.center[1], pos[i + 1] - g.center[2]
-    radial = radial and f[i + 2] == 0 and (fr == 0 or math.abs(f[i] * dy - f[i + 1] * dx) <= 1e-12 * fr * math.sqrt(dx * dx + dy * dy))
+  local p = { bottom = m:wall_plane{ origin = { 0, 0, lo }, normal = { 0, 0, 1 }, size = 0.1 },
+              top = m:wall_plane{ origin = { 0, 0, hi }, normal = { 0, 0, -1 }, size = 0.1 } }
+  membrane.confine(m, mb, 1e5, p)
+  local function check(what)
+    local f, pos = m:get("applied_force", "lab.membrane"), m:get("pos", "lab.membrane")
+    local total, radial = 0, true
+    for i = 1, #f, 3 do
+      local fr = math.sqrt(f[i] ^ 2 + f[i + 1] ^ 2)
+      total = total + fr
+      local dx, dy = pos[i] - g.center[1], pos[i + 1] - g.center[2]
+      radial = radial and f[i + 2] == 0 and math.abs(f[i] * dy - f[i + 1] * dx) <= 1e-12 * fr * math.sqrt(dx * dx + dy * dy)
+    end
+    test.near(total, 1e5 * 2 * math.pi * g.radius * (hi - lo), 1e-12, what .. ": total radial force = sigma3 * lateral area")
+    test.is_true(radial, what .. ": every force points at the axis")
   end
-  test.near(total, 1e5 * 2 * math.pi * g.radius * (hi - lo), 1e-12, "total radial force = sigma3 * lateral area")
-  test.is_true(radial, "every force points at the axis")
+  check("at once")
+  -- the top platen comes down 20 %: the loaded height follows it, step by step (the
+  -- lattice is only the geometry here: it goes, and the membrane is held in place)
+  m:delete_balls("grains")
+  m:fix("vel", "lab.membrane")
+  m.timestep = 1e-6
+  p.top.velocity = { 0, 0, -0.2 * (hi - lo) / 100e-6 }
+  m:cycle(100)
+  p.top.velocity = { 0, 0, 0 }
+  hi = p.top.pivot.z
+  m:cycle(1)
+  check("after the platen moved")
   membrane.remove(m, mb)
+  test.equal(m:count("lab.membrane"), 0)
+  test.raises(function() m:pressure_layer{ group = "grains", stress = 1, arc = -1, height = 1 } end, "arc")
+  test.raises(function() m:pressure_layer{ group = "grains", stres = 1, arc = 1, height = 1 } end, "stres")
 end)
-

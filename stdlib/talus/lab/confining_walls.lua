@@ -25,11 +25,11 @@ function confining_walls.build(m, g, o)
   return { walls = walls, side = side, count = n }
 end
 
--- Servo every wall to sigma * side * (current gap), the target renewed every 100 steps
--- as the sample shortens; gap() returns the platens' lo, hi.
-function confining_walls.confine(m, cw, sigma, gap)
+-- Servo every wall to sigma * side * (the platens' current gap), the target renewed
+-- every 100 steps as the sample shortens.
+function confining_walls.confine(m, cw, sigma, p)
   local function target()
-    local lo, hi = gap()
+    local lo, hi = p.bottom.pivot.z, p.top.pivot.z
     for i, w in ipairs(cw.walls) do
       local a = 2 * math.pi * (i - 1) / cw.count
       w:servo{ force = sigma * cw.side * (hi - lo), axis = { -math.cos(a), -math.sin(a), 0 }, max_speed = cw.max_speed }

@@ -38,33 +38,20 @@ function membrane.build(m, g, o)
   m:create_balls{ pos = pos, radius = r, density = o.density * (g.mean_radius / r) ^ 2, damp = 0.7, group = GROUP }
   m:fix("vz", GROUP)
   return { count = #pos // 3, per_ring = n, rows = rows, arc = 2 * math.pi * g.radius / n, height = dz,
-           center = c, callback = nil }
+           center = c }
 end
 
--- Applies the confining stress `sigma` every step: each ball gets sigma * arc * (the
--- part of its row's height inside the platens' gap), towards the axis. gap() returns
--- the current lo, hi of the platens.
-function membrane.confine(m, mb, sigma, gap)
-  local cx, cy, h = mb.center[1], mb.center[2], 0.5 * mb.height
-  local function update()
-    local lo, hi = gap()
-    local pos = m:get("pos", GROUP)
-    local f = {}
-    for i = 1, #pos, 3 do
-      local dx, dy, z = pos[i] - cx, pos[i + 1] - cy, pos[i + 2]
-      local d = math.sqrt(dx * dx + dy * dy)
-      local share = math.max(0, math.min(z + h, hi) - math.max(z - h, lo))
-      local F = d > 0 and sigma * mb.arc * share / d or 0
-      f[i], f[i + 1], f[i + 2] = -F * dx, -F * dy, 0
-    end
-    m:set("applied_force", f, GROUP)
-  end
-  update()
-  mb.callback = m:every(1, update, "before")
+-- Applies the confining stress `sigma` every step through the engine's pressure layer
+-- (m:pressure_layer): each ball gets sigma * arc * (the part of its row's height between
+-- the platens p.bottom and p.top), towards the axis.
+function membrane.confine(m, mb, sigma, p)
+  mb.layer = m:pressure_layer{ group = GROUP, stress = sigma, arc = mb.arc, height = mb.height,
+                               point = { mb.center[1], mb.center[2], 0 }, axis = { 0, 0, 1 },
+                               lo_wall = p.bottom, hi_wall = p.top }
 end
 
 function membrane.remove(m, mb)
-  if mb.callback then m:remove_callback(mb.callback) end
+  if mb.layer then m:remove_pressure_layer(mb.layer) end
   m:delete_balls(GROUP)
 end
 

@@ -49,8 +49,7 @@ function triaxial.run(t)
     error(fn .. ": confinement must be \"membrane\" or \"walls\", got " .. tostring(kind), 2)
   end
   local p = platens.place(m, g, platen, fn)
-  local function gap() return g.lo + p.bottom.disp.z, g.hi + p.top.disp.z end
-  side.confine(m, mb, sigma3, gap)
+  side.confine(m, mb, sigma3, p)
 
   -- hydrostatic stage: both platens servo to sigma3, until the platen stress is within
   -- 1 % of it and the lateral stress in the sample within 2 %, twice in a row
