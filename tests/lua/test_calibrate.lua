@@ -3,6 +3,7 @@
 -- test, resuming from the trial cache after an interruption, and extrapolation to CF 1.
 local talus = require "talus"
 local test = require "talus.test"
+local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
 
 test.case("bounded Nelder-Mead finds the Rosenbrock minimum, and a minimum outside the bounds on the bound", function()
   local rosen = function(x) return 100 * (x[2] - x[1] ^ 2) ^ 2 + (1 - x[1]) ^ 2 end
@@ -67,19 +68,8 @@ end)
 
 test.case("calibration of a bonded lattice's bond stiffness through its UCS test", function()
   local R = 1e-3
-  local function lattice(pb_kn)
-    local m = talus.model{ seed = 1 }
-    m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, kn = 0, ks = 0, pb_kn = pb_kn,
-                     pb_ks = pb_kn / 2, pb_ten = 1e12, pb_coh = 1e12 }
-    for k = 0, 5 do for j = 0, 2 do for i = 0, 2 do
-      m:ball{ pos = {2 * R * i, 2 * R * j, R + 2 * R * k}, radius = R, damp = 0.7, group = "grains" }
-    end end end
-    m:update_forces()
-    m:bond{ gap = { -1, 1e-9 } }
-    return m
-  end
   local function E_of(p)
-    local m = lattice(p.pb_kn)
+    local m = fixtures.lattice{ R = R, nx = 3, nz = 6, K = p.pb_kn }
     local r = talus.lab.ucs{ model = m, rate = 10, max_strain = 5e-4, platen = { emod = 1e11 }, area = (6 * R) ^ 2 }
     return { E = r.modulus.gauge.tangent }
   end

@@ -2,19 +2,9 @@
 -- the same seed gives the same sample, and bad options are errors.
 local talus = require "talus"
 local test = require "talus.test"
+local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
 
--- Radii uniform in 0.8-1.2 mm, drawn until the solid volume is reached.
-local uniform_psd = {
-  sample_volume = function(_, V, u)
-    local out, total = {}, 0
-    while total < V do
-      local r = 0.8e-3 + 0.4e-3 * u()
-      out[#out + 1] = r
-      total = total + 4 / 3 * math.pi * r ^ 3
-    end
-    return out
-  end,
-}
+local uniform_psd = fixtures.uniform_psd  -- radii uniform in 0.8-1.2 mm
 
 local function pack(seed)
   local m = talus.model{ seed = seed }

@@ -4,45 +4,10 @@
 local talus = require "talus"
 local test = require "talus.test"
 local lab = talus.lab
+local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
 
--- A simple cubic lattice of nx x nx x nz balls of radius R, parallel-bonded (no linear
--- part): each column is a chain of bonds of stiffness k = pb_kn pi R^2, so its Young's
--- modulus is k / (2R) over the cell area (2R)^2 and, with no lateral coupling, nu = 0.
-local R, nx, nz, K = 1e-3, 4, 8, 1e14
-local function lattice()
-  local m = talus.model{ seed = 1 }
-  m:contact_model{ model = "linearpbond", type = "ball-ball", gap = 1e-9, kn = 0, ks = 0, pb_kn = K, pb_ks = K / 2,
-                   pb_ten = 1e12, pb_coh = 1e12 }
-  for k = 0, nz - 1 do for j = 0, nx - 1 do for i = 0, nx - 1 do
-    m:ball{ pos = {2 * R * i, 2 * R * j, R + 2 * R * k}, radius = R, damp = 0.7, group = "grains" }
-  end end end
-  m:update_forces()
-  m:bond{ gap = { -1, 1e-9 } }
-  return m
-end
+local lattice, sample = fixtures.lattice, fixtures.flat_jointed
 
--- Radii uniform in 0.8-1.2 mm.
-local uniform_psd = {
-  sample_volume = function(_, V, u)
-    local out, total = {}, 0
-    while total < V do
-      local r = 0.8e-3 + 0.4e-3 * u()
-      out[#out + 1] = r
-      total = total + 4 / 3 * math.pi * r ^ 3
-    end
-    return out
-  end,
-}
-local TEN = 1e5
-local function sample(vessel)
-  local m = talus.model{ seed = 5 }
-  vessel.model, vessel.modulus = m, 1e8
-  local v = talus.genesis.vessel(vessel)
-  talus.genesis.pack{ model = m, vessel = v, psd = uniform_psd, pressure = 1e5, emod = 1e8 }
-  talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.1, bond = { model = "flatjoint", fj_emod = 1e8,
-    fj_kratio = 2, fj_nal = 3, fj_ten = TEN, fj_coh = 10 * TEN, fj_fric = 0.5 } }
-  return m
-end
 test.case("confined test: the membrane's stress is read in the sample within 2 %, and it strengthens it", function()
   local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
   local s3 = 2e5
