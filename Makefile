@@ -25,7 +25,7 @@ run: build
 
 # Benchmarks (not part of test): timings, written to bench/results/.
 bench: build
-	@bash scripts/install-peers.sh
+	@bash scripts/install-deps.sh lammps liggghts yade esys-particle openmpi-bin time
 	$(BUILD)/talus run bench/run.lua
 	$(BUILD)/talus run bench/granular_peers.lua
 

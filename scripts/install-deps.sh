@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian packages Talus builds with, only those that are missing.
+# Installs Debian packages, only those that are missing: by default the ones Talus builds
+# with; given package names (make bench: the peer codes), those instead.
 set -euo pipefail
 pkgs=(cmake make g++ pkg-config libeigen3-dev liblua5.4-dev libhdf5-dev doctest-dev libedit-dev gnuplot-nox)
+[ $# -gt 0 ] && pkgs=("$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
