@@ -9,11 +9,11 @@
 -- the stated tolerances so that a faster number is never a different problem.
 --   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts]
 local talus = require "talus"
+local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/pile.lua")
 local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps,liggghts", only = "", threads = 1, data = "",
                              dt = 1e-6 }
 
 local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
-local function box_side(n) return (n * (4 / 3 * math.pi * 0.5e-3 ^ 3) / 0.45) ^ (1 / 3) end
 
 local function peak_rss_kb()
   local f = io.open("/proc/self/status")
@@ -70,29 +70,11 @@ local function read_data(path)
   return pos, rad, vel, spin
 end
 
--- The shared starting state: the pile of bench/run.lua's granular case, settled with
--- damping in Talus, then written out.
+-- The shared starting state: the pile of bench/pile.lua, settled with damping in Talus,
+-- then written out.
 local function make_data(path, n)
   local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 } }
-  local side = box_side(n)
-  m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { side, side, 3 * side } }
-  m:contact_model{ model = "linear", kn = KN, ks = KT, fric = MU, dp_nratio = 0.1 }
-  local per = math.floor(side / 1.25e-3)
-  local pos, rad = {}, {}
-  local k = 0
-  while #rad < n do
-    for j = 0, per - 1 do for i = 0, per - 1 do
-      if #rad < n then
-        pos[#pos + 1] = (i + 0.5) * side / per; pos[#pos + 1] = (j + 0.5) * side / per
-        pos[#pos + 1] = (k + 0.5) * 1.25e-3
-        rad[#rad + 1] = m:random(0.4e-3, 0.6e-3)
-      end
-    end end
-    k = k + 1
-  end
-  m:create_balls{ pos = pos, radius = rad, density = RHO, damp = 0.3 }
-  m:solve{ ratio = 1e-2, max_ratio = 1, steps = 20000 }
-  write_data(path, m, side)
+  write_data(path, m, pile.settle(m, n))
 end
 
 -- Centre-of-mass height and kinetic energy (translation and rotation) of state arrays.
@@ -111,7 +93,7 @@ end
 -- One Talus run in this process: prints a RESULT line.
 if p.only == "talus" then
   local pos, rad, vel, spin = read_data(p.data)
-  local side = box_side(#rad)
+  local side = pile.side(#rad)
   local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 }, threads = p.threads, timestep = p.dt }
   m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { side, side, 3 * side } }
   m:contact_model{ model = "linear", kn = KN, ks = KT, fric = MU }
@@ -203,7 +185,7 @@ if not io.open(data) then
   make_data(data, p.balls)
 end
 local n = #select(2, read_data(data))
-local side = box_side(n)
+local side = pile.side(n)
 local rows = {}
 for code in p.codes:gmatch("[^,]+") do
   for _, threads in ipairs{ 1, 2 } do

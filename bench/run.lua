@@ -4,6 +4,7 @@
 -- YADE, ESyS-Particle) are not driven yet: see bench/README.md.
 --   talus run bench/run.lua [balls=50000] [steps=2000] [cases=granular,bonded,flatjoint]
 local talus = require "talus"
+local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/pile.lua")
 local p = talus.param_table{ balls = 50000, steps = 2000, cases = "granular,bonded,flatjoint", only = "", threads = 1 }
 
 local function peak_rss_kb()
@@ -23,24 +24,7 @@ end
 local builders = {}
 function builders.granular(n, threads)
   local m = talus.model{ seed = 1, gravity = {0, 0, -9.81}, threads = threads }
-  local side = (n * (4 / 3 * math.pi * 0.5e-3 ^ 3) / 0.45) ^ (1 / 3)
-  m:wall_box{ name = "box", lo = {0, 0, 0}, hi = {side, side, 3 * side} }
-  m:contact_model{ model = "linear", kn = 1e4, ks = 1e4, fric = 0.5, dp_nratio = 0.1 }
-  local per = math.floor(side / 1.25e-3)
-  local pos, rad = {}, {}
-  local k = 0
-  while #rad < n do
-    for j = 0, per - 1 do for i = 0, per - 1 do
-      if #rad < n then
-        pos[#pos + 1] = (i + 0.5) * side / per; pos[#pos + 1] = (j + 0.5) * side / per
-        pos[#pos + 1] = (k + 0.5) * 1.25e-3
-        rad[#rad + 1] = m:random(0.4e-3, 0.6e-3)
-      end
-    end end
-    k = k + 1
-  end
-  m:create_balls{ pos = pos, radius = rad, damp = 0.3 }
-  m:solve{ ratio = 1e-2, max_ratio = 1, steps = 20000 }
+  pile.settle(m, n)
   return m
 end
 local function block(n, threads, props)
@@ -104,12 +88,10 @@ local commit = (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or
 local machine = (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
 os.execute("mkdir -p bench/results")
 local path = "bench/results/" .. date .. ".csv"
-local f = assert(io.open(path .. ".tmp", "w"))
-f:write("date,commit,machine,code,case,threads,balls,contacts,particle_steps_per_s,peak_bytes_per_particle\n")
+local lines = { "date,commit,machine,code,case,threads,balls,contacts,particle_steps_per_s,peak_bytes_per_particle" }
 for _, r in ipairs(rows) do
-  f:write(string.format("%s,%s,%s,talus,%s,%d,%d,%d,%.6g,%.0f\n", date, commit, machine, r.case, r.threads, r.balls,
-    r.contacts, r.rate, r.bytes))
+  lines[#lines + 1] = string.format("%s,%s,%s,talus,%s,%d,%d,%d,%.6g,%.0f", date, commit, machine, r.case, r.threads,
+    r.balls, r.contacts, r.rate, r.bytes)
 end
-f:close()
-assert(os.rename(path .. ".tmp", path))
+require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 print("results: " .. path)
