@@ -28,7 +28,7 @@ function brazilian.run(t)
   local g = platens.geometry(m, group, a)
   local D, thick = t.diameter or g.length, t.thickness or 2 * g.half_width[d]
   local p = platens.place(m, g, options.need(t, "platen", fn), fn)
-  local cracks0, t0 = m.crack_count, m.time
+  local cracks0 = m.crack_count
   local c = {}
   for _, k in ipairs(COLUMNS) do c[k] = {} end
   local function record()
@@ -45,28 +45,19 @@ function brazilian.run(t)
   platens.remove(p)
   local r = { strength = analysis.brazilian_strength(math.max(0, run.peak), D, thick), peak_load = run.peak,
               diameter = D, thickness = thick, stopped = run.stopped, steps = run.steps, curve = c,
-              cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
-                         shear = #m:cracks{ mode = "shear", from = t0 } } }
+              cracks = run.cracks }
   if t.out then r.files = brazilian.write(t.out, r, t.label or "Brazilian test") end
   return r
 end
 
 -- Writes prefix.csv, prefix.png (load against platen closure) and prefix.txt.
 function brazilian.write(prefix, r, label)
-  local files = { csv = report.csv(prefix .. ".csv", COLUMNS, r.curve) }
-  local png, why = report.plot(prefix .. ".png", files.csv, COLUMNS,
-    { { x = "closure", y = "load", title = "platen load", scale_x = 1e3, scale_y = 1e-3 } },
-    { xlabel = "platen closure (mm)", ylabel = "load (kN)", title = label })
-  files.png = png
-  files.txt = report.text(prefix .. ".txt", label, {
-    { "tensile strength", string.format("%.4g MPa (2P/(pi D t))", r.strength * 1e-6) },
-    { "peak load", string.format("%.4g N", r.peak_load) },
-    { "disc", string.format("diameter %.4g m, thickness %.4g m", r.diameter, r.thickness) },
-    { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
-    { "cracks", string.format("%d (tension %d, shear %d)", r.cracks.total, r.cracks.tension, r.cracks.shear) },
-    { "plot", png or why },
-  })
-  return files
+  return report.test_files(prefix, r, { label = label, columns = COLUMNS,
+    series = { { x = "closure", y = "load", title = "platen load", scale_x = 1e3, scale_y = 1e-3 } },
+    xlabel = "platen closure (mm)", ylabel = "load (kN)",
+    rows = { { "tensile strength", string.format("%.4g MPa (2P/(pi D t))", r.strength * 1e-6) },
+             { "peak load", string.format("%.4g N", r.peak_load) },
+             { "disc", string.format("diameter %.4g m, thickness %.4g m", r.diameter, r.thickness) } } })
 end
 
 return brazilian

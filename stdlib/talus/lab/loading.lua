@@ -9,12 +9,13 @@ local loading = {}
 -- (optional: true ends the test), progress (print a line every that many records),
 -- min_cracks (1: the post-peak stop waits for this many cracks; 0 for unbonded samples).
 -- Returns {stopped = "post-peak" | "done" | "max_steps",
--- steps, peak, ipeak (record index of the peak)}.
+-- steps, peak, ipeak (record index of the peak), cracks = {total, tension, shear} (the
+-- bond failures during the loading)}.
 function loading.run(o)
   local m, every, ramp, stop = o.model, o.every, o.ramp, o.stop
   local max_steps = o.max_steps or math.huge
   local peak, ipeak, steps, i = -math.huge, 0, 0, 0
-  local cracks0, min_cracks = m.crack_count, o.min_cracks or 1
+  local cracks0, t0, min_cracks = m.crack_count, m.time, o.min_cracks or 1
   local stopped
   while true do
     if steps < ramp then o.speed(math.min(1, (steps + every) / ramp)) end
@@ -33,7 +34,9 @@ function loading.run(o)
     if steps >= max_steps then stopped = "max_steps"; break end
   end
   o.speed(0)
-  return { stopped = stopped, steps = steps, peak = peak, ipeak = ipeak }
+  local cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
+                   shear = #m:cracks{ mode = "shear", from = t0 } }
+  return { stopped = stopped, steps = steps, peak = peak, ipeak = ipeak, cracks = cracks }
 end
 
 -- The default ramp: 20 steps per grain diameter of sample length (a few times the time

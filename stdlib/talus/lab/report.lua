@@ -62,4 +62,22 @@ function report.text(path, title, rows)
   return files.write_atomic(path, table.concat(lines, "\n") .. "\n", "lab")
 end
 
+-- The files of one test: prefix.csv (columns of r.curve), prefix.png (the series of
+-- o.series against o.xlabel, o.ylabel) and prefix.txt (o.rows, then how the test stopped,
+-- its cracks and the plot). Returns {csv, png, txt}.
+function report.test_files(prefix, r, o)
+  local files = { csv = report.csv(prefix .. ".csv", o.columns, r.curve) }
+  local png, why = report.plot(prefix .. ".png", files.csv, o.columns, o.series,
+                               { xlabel = o.xlabel, ylabel = o.ylabel, title = o.label })
+  files.png = png
+  local rows = {}
+  for i, row in ipairs(o.rows) do rows[i] = row end
+  rows[#rows + 1] = { "stopped", string.format("%s after %d steps", r.stopped, r.steps) }
+  rows[#rows + 1] = { "cracks", string.format("%d (tension %d, shear %d)", r.cracks.total, r.cracks.tension,
+                                              r.cracks.shear) }
+  rows[#rows + 1] = { "plot", png or why }
+  files.txt = report.text(prefix .. ".txt", o.label, rows)
+  return files
+end
+
 return report

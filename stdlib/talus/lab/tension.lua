@@ -41,7 +41,7 @@ function tension.run(t)
   local sphere = { sphere = { center = c0, radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.25 * g.length) } }
   local L0 = g.length - 2 * grip
   local z0 = m:get("pos", "lab.grip.top")[3] - m:get("pos", "lab.grip.bottom")[3]
-  local cracks0, t0 = m.crack_count, m.time
+  local cracks0 = m.crack_count
   local c = {}
   for _, k in ipairs(COLUMNS) do c[k] = {} end
   local function record()
@@ -61,27 +61,18 @@ function tension.run(t)
                            record = record }
   m:free("vel", "lab.grip.top"); m:free("vel", "lab.grip.bottom")
   local r = { strength = run.peak, stopped = run.stopped, steps = run.steps, grip = grip, curve = c,
-              cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
-                         shear = #m:cracks{ mode = "shear", from = t0 } } }
+              cracks = run.cracks }
   if t.out then r.files = tension.write(t.out, r, t.label or "Direct tension test") end
   return r
 end
 
 -- Writes prefix.csv, prefix.png (sphere stress against grip strain) and prefix.txt.
 function tension.write(prefix, r, label)
-  local files = { csv = report.csv(prefix .. ".csv", COLUMNS, r.curve) }
-  local png, why = report.plot(prefix .. ".png", files.csv, COLUMNS,
-    { { x = "strain", y = "stress", title = "axial stress, measurement sphere", scale_x = 100, scale_y = 1e-6 } },
-    { xlabel = "strain between the grips (%), tension positive", ylabel = "axial stress (MPa)", title = label })
-  files.png = png
-  files.txt = report.text(prefix .. ".txt", label, {
-    { "tensile strength", string.format("%.4g MPa", r.strength * 1e-6) },
-    { "grips", string.format("%.4g m thick", r.grip) },
-    { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
-    { "cracks", string.format("%d (tension %d, shear %d)", r.cracks.total, r.cracks.tension, r.cracks.shear) },
-    { "plot", png or why },
-  })
-  return files
+  return report.test_files(prefix, r, { label = label, columns = COLUMNS,
+    series = { { x = "strain", y = "stress", title = "axial stress, measurement sphere", scale_x = 100, scale_y = 1e-6 } },
+    xlabel = "strain between the grips (%), tension positive", ylabel = "axial stress (MPa)",
+    rows = { { "tensile strength", string.format("%.4g MPa", r.strength * 1e-6) },
+             { "grips", string.format("%.4g m thick", r.grip) } } })
 end
 
 return tension

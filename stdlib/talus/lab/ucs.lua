@@ -43,7 +43,7 @@ function ucs.axial(m, t, g, p, area, confining)
   local sphere = { sphere = { center = g.center,
                               radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.5 * g.length) } }
   local s = sensors(m, g, group)
-  local cracks0, t0, strain0 = m.crack_count, m.time, platens.strain(p)
+  local cracks0, strain0 = m.crack_count, platens.strain(p)
   local speed = rate * g.length
 
   local c = {}
@@ -86,8 +86,7 @@ function ucs.axial(m, t, g, p, area, confining)
     r.poisson[src] = ok and nu or nil
   end
   r.nu = r.poisson.sphere
-  r.cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
-               shear = #m:cracks{ mode = "shear", from = t0 } }
+  r.cracks = run.cracks
   return r
 end
 
@@ -114,22 +113,12 @@ end
 -- Writes prefix.csv (the curves), prefix.png (stress against the three axial strains and
 -- the lateral strains) and prefix.txt (the report). Returns {csv, png, txt}.
 function ucs.write(prefix, r, label)
-  local files = { csv = report.csv(prefix .. ".csv", COLUMNS, r.curve) }
-  local png, why = report.plot(prefix .. ".png", files.csv, COLUMNS, {
-    { x = "strain_platen", y = "stress", title = "axial, platens", scale_x = 100, scale_y = 1e-6 },
-    { x = "strain_sphere", y = "stress", title = "axial, measurement sphere", scale_x = 100, scale_y = 1e-6 },
-    { x = "strain_gauge", y = "stress", title = "axial, sensor balls", scale_x = 100, scale_y = 1e-6 },
-    { x = "lateral_sphere", y = "stress", title = "lateral, measurement sphere", scale_x = 100, scale_y = 1e-6 },
-    { x = "lateral_gauge", y = "stress", title = "lateral, sensor balls", scale_x = 100, scale_y = 1e-6 },
-  }, { xlabel = "strain (%), compression positive", ylabel = "axial stress (MPa)", title = label })
-  files.png = png
   local function mpa(x) return string.format("%.4g MPa", x * 1e-6) end
   local function gpa(x) return string.format("%.4g GPa", x * 1e-9) end
   local rows = {
     { r.confining > 0 and "peak axial stress" or "UCS", mpa(r.peak) },
     { "confining stress", r.confining > 0 and string.format("%s applied, %s read in the sphere at the start",
         mpa(r.confining), mpa(r.curve.lateral_stress[1])) or "none" },
-    { "stopped", string.format("%s after %d steps", r.stopped, r.steps) },
     { "sample", string.format("length %.4g m, radius %.4g m, area %.4g m^2", r.length, r.radius, r.area) },
   }
   for _, src in ipairs({ "sphere", "gauge", "platen" }) do
@@ -140,11 +129,14 @@ function ucs.write(prefix, r, label)
   for _, src in ipairs({ "sphere", "gauge" }) do
     rows[#rows + 1] = { "Poisson's ratio (" .. src .. ")", r.poisson[src] and string.format("%.4f", r.poisson[src]) or "n/a" }
   end
-  rows[#rows + 1] = { "cracks", string.format("%d (tension %d, shear %d)", r.cracks.total, r.cracks.tension,
-                                              r.cracks.shear) }
-  rows[#rows + 1] = { "plot", png or why }
-  files.txt = report.text(prefix .. ".txt", label, rows)
-  return files
+  return report.test_files(prefix, r, { label = label, columns = COLUMNS, rows = rows,
+    series = {
+      { x = "strain_platen", y = "stress", title = "axial, platens", scale_x = 100, scale_y = 1e-6 },
+      { x = "strain_sphere", y = "stress", title = "axial, measurement sphere", scale_x = 100, scale_y = 1e-6 },
+      { x = "strain_gauge", y = "stress", title = "axial, sensor balls", scale_x = 100, scale_y = 1e-6 },
+      { x = "lateral_sphere", y = "stress", title = "lateral, measurement sphere", scale_x = 100, scale_y = 1e-6 },
+      { x = "lateral_gauge", y = "stress", title = "lateral, sensor balls", scale_x = 100, scale_y = 1e-6 },
+    }, xlabel = "strain (%), compression positive", ylabel = "axial stress (MPa)" })
 end
 
 return ucs
