@@ -288,9 +288,10 @@ function genesis.finalise(t)
   -- (it moved by less than `settled` times the packing pressure over a round of 500
   -- steps) and is that small itself. (Mean ratio only: a grain held by a single contact
   -- keeps a max ratio near 1.)
-  local function stress_scale(s)
+  -- the largest component of a - b (of a when b is nil)
+  local function largest(a, b)
     local big = 0
-    for i = 1, 3 do for j = 1, 3 do big = math.max(big, math.abs(s[i][j])) end end
+    for i = 1, 3 do for j = 1, 3 do big = math.max(big, math.abs(a[i][j] - (b and b[i][j] or 0))) end end
     return big
   end
   local settled = (t.settled or 1e-3) * p_pack
@@ -302,9 +303,7 @@ function genesis.finalise(t)
     eq.steps, eq.converged, eq.mean_ratio, eq.max_ratio = eq.steps + s.steps, s.converged, s.mean_ratio, s.max_ratio
     if region and settled > 0 and not eq.converged then
       local now = m:measure(region).stress
-      local moved = 0
-      for i = 1, 3 do for j = 1, 3 do moved = math.max(moved, math.abs(now[i][j] - last[i][j])) end end
-      if moved <= settled and stress_scale(now) <= settled then eq.converged, eq.settled = true, true end
+      if largest(now, last) <= settled and largest(now) <= settled then eq.converged, eq.settled = true, true end
       last = now
     end
   end
