@@ -24,7 +24,7 @@ function brazilian.run(t)
   local group = t.group or "grains"
   local a, d = platens.axis(t.axis or "x", fn), platens.axis(t.disc_axis or "z", fn)
   if a == d then error(fn .. ": the loading axis must lie in the disc's plane (axis ~= disc_axis)", 2) end
-  local rate, stop, every = loading.check(t, fn)
+  local rate = loading.check(t, fn)
   local g = platens.geometry(m, group, a)
   local D, thick = t.diameter or g.length, t.thickness or 2 * g.half_width[d]
   local p = platens.place(m, g, options.need(t, "platen", fn), fn)
@@ -38,9 +38,7 @@ function brazilian.run(t)
     c.stress[i] = analysis.brazilian_strength(P, D, thick)
     return P
   end
-  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
-                           min_cracks = t.min_cracks,
-                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
+  local run = loading.run{ model = m, test = t, geometry = g,
                            speed = function(f) platens.move(p, f * rate * D) end, record = record }
   platens.remove(p)
   local r = { strength = analysis.brazilian_strength(math.max(0, run.peak), D, thick), peak_load = run.peak,

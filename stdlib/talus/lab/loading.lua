@@ -4,18 +4,24 @@
 -- after the ramp and the first crack), when the test says it is done, or at max_steps.
 local loading = {}
 
--- opts: model, every, ramp, stop, max_steps, speed(fraction) (sets the loading speed to
--- that fraction of full), record() -> stress (the value whose peak is tracked), done()
--- (optional: true ends the test), progress (print a line every that many records),
--- min_cracks (1: the post-peak stop waits for this many cracks; 0 for unbonded samples).
+local EVERY, STOP, RATE = 20, 0.7, 0.1  -- defaults: steps between records, post-peak fraction, 1/s
+
+-- opts: model, test (the test's options, checked by loading.check: every, stop,
+-- max_steps, progress (print a line every that many records), min_cracks (1: the
+-- post-peak stop waits for this many cracks; 0 for unbonded samples), ramp (default:
+-- loading.default_ramp of the geometry)), geometry (platens.geometry), speed(fraction)
+-- (sets the loading speed to that fraction of full), record() -> stress (the value
+-- whose peak is tracked), done() (optional: true ends the test).
 -- Returns {stopped = "post-peak" | "done" | "max_steps",
 -- steps, peak, ipeak (record index of the peak), cracks = {total, tension, shear} (the
 -- bond failures during the loading)}.
 function loading.run(o)
-  local m, every, ramp, stop = o.model, o.every, o.ramp, o.stop
-  local max_steps = o.max_steps or math.huge
+  local m, t, g = o.model, o.test, o.geometry
+  local every, stop = t.every or EVERY, t.stop or STOP
+  local ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius)
+  local max_steps = t.max_steps or math.huge
   local peak, ipeak, steps, i = -math.huge, 0, 0, 0
-  local cracks0, t0, min_cracks = m.crack_count, m.time, o.min_cracks or 1
+  local cracks0, t0, min_cracks = m.crack_count, m.time, t.min_cracks or 1
   local stopped
   while true do
     if steps < ramp then o.speed(math.min(1, (steps + every) / ramp)) end
@@ -23,7 +29,7 @@ function loading.run(o)
     steps, i = steps + every, i + 1
     local stress = o.record()
     if stress > peak then peak, ipeak = stress, i end
-    if o.progress and i % o.progress == 0 then
+    if t.progress and i % t.progress == 0 then
       print(string.format("  step %d: stress %.4g Pa, peak %.4g Pa", steps, stress, peak))
     end
     -- armed after the ramp and once the sample has cracked (a seating slip at the start of
@@ -43,15 +49,16 @@ end
 -- a wave takes to cross it, at a few steps per grain).
 function loading.default_ramp(length, mean_radius) return math.ceil(20 * length / (2 * mean_radius)) end
 
--- Checks the options every loading test takes; returns rate, stop, every.
+-- Checks the options every loading test takes (those loading.run reads, and the rate);
+-- returns the rate.
 function loading.check(t, fn)
-  local rate, stop, every = t.rate or 0.1, t.stop or 0.7, t.every or 20
+  local rate, stop, every = t.rate or RATE, t.stop or STOP, t.every or EVERY
   if not (type(rate) == "number" and rate > 0) then error(fn .. ": rate must be positive (1/s)", 3) end
   if not (type(stop) == "number" and stop > 0 and stop < 1) then
     error(fn .. ": stop must be a fraction of the peak, 0 < stop < 1", 3)
   end
   if not (math.type(every) == "integer" and every > 0) then error(fn .. ": every must be a positive integer", 3) end
-  return rate, stop, every
+  return rate
 end
 
 return loading

@@ -23,7 +23,7 @@ function tension.run(t)
                          "out", "label", "progress", "min_cracks" })
   local m = options.need(t, "model", fn)
   local group = t.group or "grains"
-  local rate, stop, every = loading.check(t, fn)
+  local rate = loading.check(t, fn)
   local g = platens.geometry(m, group, 3)
   local grip = t.grip or 3 * g.mean_radius
   if not (type(grip) == "number" and grip > 0 and 2 * grip < g.length) then
@@ -55,9 +55,7 @@ function tension.run(t)
     local v = 0.5 * f * rate * L0
     m:set("vel", { 0, 0, v }, "lab.grip.top"); m:set("vel", { 0, 0, -v }, "lab.grip.bottom")
   end
-  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
-                           min_cracks = t.min_cracks,
-                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius), speed = speed,
+  local run = loading.run{ model = m, test = t, geometry = g, speed = speed,
                            record = record }
   m:free("vel", "lab.grip.top"); m:free("vel", "lab.grip.bottom")
   local r = { strength = run.peak, stopped = run.stopped, steps = run.steps, grip = grip, curve = c,

@@ -38,7 +38,7 @@ ucs.OPTIONS = UCS_OPTIONS
 -- from zero here.
 function ucs.axial(m, t, g, p, area, confining)
   local group = t.group or "grains"
-  local rate, stop, every = loading.check(t, t.fn)
+  local rate = loading.check(t, t.fn)
   local max_strain = t.max_strain or 0.05
   local sphere = { sphere = { center = g.center,
                               radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.5 * g.length) } }
@@ -68,9 +68,7 @@ function ucs.axial(m, t, g, p, area, confining)
     c.lateral_gauge[i] = -0.5 * (s:axial_strain(3, 4) + s:axial_strain(5, 6))
     return stress
   end
-  local run = loading.run{ model = m, every = every, stop = stop, max_steps = t.max_steps, progress = t.progress,
-                           min_cracks = t.min_cracks,
-                           ramp = t.ramp or loading.default_ramp(g.length, g.mean_radius),
+  local run = loading.run{ model = m, test = t, geometry = g,
                            speed = function(f) platens.move(p, f * speed) end, record = record,
                            done = function() return c.strain_platen[#c.time] >= max_strain end }
 
