@@ -15,16 +15,7 @@ local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps
 
 local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
 
-local function peak_rss_kb()
-  local f = io.open("/proc/self/status")
-  if not f then return 0 end
-  for line in f:lines() do
-    local kb = line:match("^VmHWM:%s+(%d+)")
-    if kb then f:close(); return tonumber(kb) end
-  end
-  f:close()
-  return 0
-end
+local peak_rss_kb = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/memory.lua")
 
 -- The data file: LAMMPS's atom_style sphere (id type diameter density x y z), with
 -- velocities and spins, all in SI units.

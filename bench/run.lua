@@ -7,16 +7,7 @@ local talus = require "talus"
 local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/pile.lua")
 local p = talus.param_table{ balls = 50000, steps = 2000, cases = "granular,bonded,flatjoint", only = "", threads = 1 }
 
-local function peak_rss_kb()
-  local f = io.open("/proc/self/status")
-  if not f then return 0 end
-  for line in f:lines() do
-    local kb = line:match("^VmHWM:%s+(%d+)")
-    if kb then f:close(); return tonumber(kb) end
-  end
-  f:close()
-  return 0
-end
+local peak_rss_kb = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/memory.lua")
 
 -- Case 1: frictional balls (radii 0.4-0.6 mm) settled in a box, then timed under gravity.
 -- Cases 2 and 3: a bonded cubic-ish block (parallel bonds, flat joints 3 x 1) under gravity
