@@ -236,71 +236,76 @@ void ContactGroup<M>::compute(ForceContext& x) {
   sink_.resize(std::size_t(omp_get_max_threads()));
   for (auto& v : sink_) v.clear();
   auto& sink = sink_;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    ContactCommon& cc = common[i];
-    const std::uint32_t p = cc.pair;
-    Kinematics k;
-    PairResults* res;
-    Vec3 v1c, v2c;
-    if (cc.type == ContactType::BallBall) {
-      const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
-      const Vec3 d = B.pos[b] - B.pos[a];
-      const double dist = d.norm();
-      k.n = dist > 0 ? Vec3(d / dist) : cc.normal;
-      k.gap = dist - B.radius[a] - B.radius[b];
-      k.point = B.pos[a] + (B.radius[a] + 0.5 * k.gap) * k.n;
-      v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
-      v2c = B.vel[b] + B.spin[b].cross(k.point - B.pos[b]);
-      k.wrel = B.spin[b] - B.spin[a];
-      k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
-      k.r1 = B.radius[a];
-      k.r2 = B.radius[b];
-      k.mc = B.mass[a] * B.mass[b] / (B.mass[a] + B.mass[b]);
-      res = &x.bb.res;
-    } else {
-      const std::uint32_t s = x.bf.ball[p];
-      const Wall& w = x.walls[x.bf.wall[p]];
-      const Vec3 d = x.bf.closest[p] - B.pos[s];
-      const double dist = d.norm();
-      k.n = dist > 0 ? Vec3(d / dist) : cc.normal;
-      k.gap = dist - B.radius[s];
-      k.point = B.pos[s] + (B.radius[s] + 0.5 * k.gap) * k.n;
-      v1c = B.vel[s] + B.spin[s].cross(k.point - B.pos[s]);
-      v2c = w.velocity_at(k.point);
-      k.wrel = w.spin - B.spin[s];
-      k.wmean = 0.5 * (w.spin + B.spin[s]);
-      k.r1 = B.radius[s];
-      k.r2 = 0;
-      k.mc = B.mass[s];
-      res = &x.bf.res;
-    }
-    k.type = cc.type;
-    k.vrel = v2c - v1c;
-    k.dt = x.dt;
-    k.first = cc.fresh;
-    k.n_old = cc.fresh ? k.n : cc.normal;
-    ForceResult out;
+#pragma omp parallel
+  {
     auto& mine = sink[omp_get_thread_num()];
-    const std::size_t before = mine.size();
-    out.breaks = &mine;
-    M::force(state[i], k, out);
-    for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
-    cc.fresh = false;
-    cc.normal = k.n;
-    cc.point = k.point;
-    cc.gap = k.gap;
-    cc.force = out.force;
-    cc.moment = out.moment;
-    res->f[p] = out.force;
-    res->m[p] = out.moment;
-    res->point[p] = k.point;
-    res->k_tran[p] = out.k_tran;
-    res->k_rot[p] = out.k_rot;
-    e_strain[i] = out.e_strain;
-    de_slip[i] = out.de_slip;
-    de_dashpot[i] = out.de_dashpot;
-    slip_changed[i] = out.slip_changed;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      ContactCommon& cc = common[i];
+      const std::uint32_t p = cc.pair;
+      Kinematics k;
+      PairResults* res;
+      Vec3 v1c, v2c;
+      if (cc.type == ContactType::BallBall) {
+        const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
+        const Vec3 d = B.pos[b] - B.pos[a];
+        const double dist = d.norm();
+        k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
+        k.gap = dist - B.radius[a] - B.radius[b];
+        k.point = B.pos[a] + (B.radius[a] + 0.5 * k.gap) * k.n;
+        v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
+        v2c = B.vel[b] + B.spin[b].cross(k.point - B.pos[b]);
+        k.wrel = B.spin[b] - B.spin[a];
+        k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
+        k.r1 = B.radius[a];
+        k.r2 = B.radius[b];
+        k.m1 = B.mass[a];
+        k.m2 = B.mass[b];
+        res = &x.bb.res;
+      } else {
+        const std::uint32_t s = x.bf.ball[p];
+        const Wall& w = x.walls[x.bf.wall[p]];
+        const Vec3 d = x.bf.closest[p] - B.pos[s];
+        const double dist = d.norm();
+        k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
+        k.gap = dist - B.radius[s];
+        k.point = B.pos[s] + (B.radius[s] + 0.5 * k.gap) * k.n;
+        v1c = B.vel[s] + B.spin[s].cross(k.point - B.pos[s]);
+        v2c = w.velocity_at(k.point);
+        k.wrel = w.spin - B.spin[s];
+        k.wmean = 0.5 * (w.spin + B.spin[s]);
+        k.r1 = B.radius[s];
+        k.r2 = 0;
+        k.m1 = B.mass[s];
+        k.m2 = kInf;
+        res = &x.bf.res;
+      }
+      k.type = cc.type;
+      k.vrel = v2c - v1c;
+      k.dt = x.dt;
+      k.first = cc.fresh;
+      k.n_old = cc.fresh ? k.n : cc.normal;
+      ForceResult out;
+      const std::size_t before = mine.size();
+      out.breaks = &mine;
+      M::force(state[i], k, out);
+      for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
+      cc.fresh = false;
+      cc.normal = k.n;
+      cc.point = k.point;
+      cc.gap = k.gap;
+      cc.force = out.force;
+      cc.moment = out.moment;
+      res->f[p] = out.force;
+      res->m[p] = out.moment;
+      res->point[p] = k.point;
+      res->k_tran[p] = out.k_tran;
+      res->k_rot[p] = out.k_rot;
+      e_strain[i] = out.e_strain;
+      de_slip[i] = out.de_slip;
+      de_dashpot[i] = out.de_dashpot;
+      slip_changed[i] = out.slip_changed;
+    }
   }
   breaks.clear();
   for (const auto& part : sink) breaks.insert(breaks.end(), part.begin(), part.end());

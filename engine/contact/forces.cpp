@@ -17,7 +17,7 @@ void Model::compute_forces(double dt) {
   }
 }
 
-void Model::gather() {
+void Model::gather(bool stiffness) {
   const std::size_t n = balls.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n; ++s) {
@@ -34,8 +34,10 @@ void Model::gather() {
         F -= f;
         M -= arm.cross(f) + r.m[p];
       }
-      kt += r.k_tran[p];
-      kr += r.k_tran[p] * arm.squaredNorm() + r.k_rot[p];
+      if (stiffness) {
+        kt += r.k_tran[p];
+        kr += r.k_tran[p] * arm.squaredNorm() + r.k_rot[p];
+      }
       load += f.norm();
     };
     for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
@@ -48,8 +50,10 @@ void Model::gather() {
     }
     balls.force[s] = F;
     balls.moment[s] = M;
-    balls.k_tran[s] = kt;
-    balls.k_rot[s] = kr;
+    if (stiffness) {
+      balls.k_tran[s] = kt;
+      balls.k_rot[s] = kr;
+    }
     balls.load[s] = load;
   }
   for (auto& w : walls) w.force.setZero(), w.moment.setZero(), w.stiffness = 0;

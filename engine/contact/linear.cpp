@@ -40,6 +40,7 @@ void linear_init(LinearState& s, const InitContext& c) {
 }
 
 double dashpot_timestep_factor(double beta) {
+  if (beta <= 0) return 1;
   const double f = std::sqrt(1 + beta * beta) - beta;
   return f * f;
 }
@@ -51,8 +52,9 @@ bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double 
   if (limit <= 0 && fs.squaredNorm() == 0) return stiffness > 0 && dus.squaredNorm() > 0;
   const Vec3 fs_rot = rotate_into_plane(fs, k);
   fs = fs_rot - stiffness * dus;
-  const double mag = fs.norm();
-  if (mag <= limit) return false;
+  const double mag2 = fs.squaredNorm();
+  if (limit >= 0 && mag2 <= limit * limit) return false;
+  const double mag = std::sqrt(mag2);
   fs = mag > 0 ? Vec3(fs * (limit / mag)) : Vec3::Zero();
   // Slip energy: the shear work not stored in the spring.
   const Vec3 elastic = stiffness > 0 ? Vec3((fs_rot - fs) / stiffness) : Vec3::Zero();
@@ -62,16 +64,17 @@ bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double 
 
 Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double beta_s,
                    std::int64_t mode, bool sliding, const Kinematics& k, ForceResult& out) {
+  if (beta_n <= 0 && beta_s <= 0) return Vec3::Zero();
   const double vn = k.vrel.dot(k.n);
   const Vec3 vs = k.vrel - vn * k.n;
   double fdn = 0;
   Vec3 fds = Vec3::Zero();
   if (beta_n > 0) {
-    fdn = -2 * beta_n * std::sqrt(k.mc * kn) * vn;
+    fdn = -2 * beta_n * std::sqrt(k.mc() * kn) * vn;
     if ((mode == 1 || mode == 3) && fn + fdn < 0) fdn = -fn;
   }
   if (beta_s > 0 && !((mode == 2 || mode == 3) && sliding))
-    fds = -2 * beta_s * std::sqrt(k.mc * ks) * vs;
+    fds = -2 * beta_s * std::sqrt(k.mc() * ks) * vs;
   const Vec3 fd = fdn * k.n + fds;
   out.de_dashpot += -fd.dot(k.vrel) * k.dt;
   return fd;

@@ -1,5 +1,6 @@
 #pragma once
 // What the engine hands a contact model's force law each step, and what it gets back.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -21,9 +22,11 @@ struct Kinematics {
   Vec3 wmean;      // mean spin of the two pieces (turns the contact frame about n)
   double dt;
   double r1, r2;   // radii (r2 = 0 for a facet)
-  double mc;       // effective mass m1 m2/(m1 + m2); a wall counts as infinite mass
+  double m1, m2;   // masses (m2 unused for a facet: a wall counts as infinite mass)
   ContactType type;
   bool first;      // created this step
+  // Effective mass m1 m2/(m1 + m2), computed only by the laws that need it.
+  double mc() const { return type == ContactType::BallFacet ? m1 : m1 * m2 / (m1 + m2); }
 };
 
 // A bond, or one element of a flat joint, that failed this step: reported by the force
@@ -60,13 +63,13 @@ struct InitContext {
 // Applies the contact-frame rotation (tilt of the normal, spin about it) to a vector that
 // lives in the contact plane, keeping its length (PFC's shear-force update).
 inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
-  if (k.first || v.squaredNorm() == 0) return v;
-  const double len = v.norm();
+  const double len2 = v.squaredNorm();
+  if (k.first || len2 == 0) return v;
   Vec3 w = v + (k.n_old.cross(k.n)).cross(v);
   w += (k.wmean.dot(k.n) * k.dt) * k.n.cross(w);
   w -= w.dot(k.n) * k.n;
-  const double wl = w.norm();
-  return wl > 0 ? Vec3(w * (len / wl)) : Vec3::Zero();
+  const double wl2 = w.squaredNorm();
+  return wl2 > 0 ? Vec3(w * std::sqrt(len2 / wl2)) : Vec3::Zero();
 }
 
 }  // namespace talus

@@ -192,14 +192,16 @@ void Model::update_forces() {
 
 // `dt` is the time since the last force computation: the increments of incremental laws
 // (shear springs, bonds) are taken over it, so a refresh without a step adds nothing.
-void Model::refresh_forces(double dt) {
+void Model::refresh_forces(double dt, bool stiffness) {
   if (rebuild_needed())
     rebuild();
   else if (rules_dirty_)
     match_rules();
   narrow_phase();
   compute_forces(dt);
-  gather();
+  stiffness = stiffness || needs_stiffness();
+  gather(stiffness);
+  stiffness_valid_ = stiffness;
   forces_valid_ = true;
 }
 
@@ -327,6 +329,7 @@ void Model::set_state_after_restore(double time, std::uint64_t step, double dt, 
   wall_travel_.resize(walls.size(), 0.0);
   if (balls.size() > 0) rebuild(true);
   forces_valid_ = forces_valid;
+  stiffness_valid_ = forces_valid;  // the saved per-ball stiffnesses
 }
 
 }  // namespace talus

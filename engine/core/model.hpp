@@ -270,10 +270,13 @@ class Model {
   void narrow_phase();
   void create_contact(ContactType t, std::uint32_t pair);
   void delete_contact(std::uint8_t model, std::uint32_t index);
-  void refresh_forces(double dt);
+  // `stiffness`: also sum the per-ball timestep stiffnesses (the automatic time step
+  // always gets them; a fixed time step skips that work).
+  void refresh_forces(double dt, bool stiffness = false);
+  bool needs_stiffness() const;
   void compute_forces(double dt);
   void collect_breaks();
-  void gather();
+  void gather(bool stiffness);
   void run_hooks(HookPoint at);
   void deliver_events();
   void reorder_balls();
@@ -298,6 +301,7 @@ class Model {
   WallId next_wall_id_ = 1;
   int next_hook_ = 1;
   bool forces_valid_ = false, need_rebuild_ = true, rules_dirty_ = true;
+  bool stiffness_valid_ = false;  // balls.k_tran and k_rot are from the last force gather
   bool relaxing_ = false;  // FIRE solve in progress: local damping is off
   FireState fire_;
   int threads_ = 0;

@@ -199,14 +199,11 @@ void Model::map_contacts_to_pairs() {
         if (pass == 0 && pieces_exist && G.persistent(std::uint32_t(i))) {
           if (c.type == ContactType::BallBall) {
             const std::uint32_t sb = balls.slot(c.piece2);
-            const std::size_t p = bb_.size();
             bb_.a.push_back(*sa), bb_.b.push_back(sb);
             bb_.contact.push_back(kNoContact), bb_.model.push_back(0), bb_.rule.push_back(0);
-            bb_.gap.push_back(kInf);
             bb_.res.f.emplace_back(Vec3::Zero()), bb_.res.m.emplace_back(Vec3::Zero());
             bb_.res.point.emplace_back(Vec3::Zero());
             bb_.res.k_tran.push_back(0), bb_.res.k_rot.push_back(0);
-            (void)p;
           } else {
             // Keep bf pairs sorted by ball slot: insert at the right place.
             const std::uint32_t w = std::uint32_t(wall_index(key_wall(c.piece2)));
@@ -214,7 +211,7 @@ void Model::map_contacts_to_pairs() {
             auto ins = [&](auto& v, auto x) { v.insert(v.begin() + std::ptrdiff_t(at), x); };
             ins(bf_.ball, *sa), ins(bf_.wall, w), ins(bf_.facet, key_facet(c.piece2));
             ins(bf_.contact, kNoContact), ins(bf_.model, std::uint8_t(0)), ins(bf_.rule, std::uint16_t(0));
-            ins(bf_.gap, kInf), ins(bf_.closest, Vec3(Vec3::Zero()));
+            ins(bf_.closest, Vec3(Vec3::Zero()));
             ins(bf_.res.f, Vec3(Vec3::Zero())), ins(bf_.res.m, Vec3(Vec3::Zero()));
             ins(bf_.res.point, Vec3(Vec3::Zero()));
             ins(bf_.res.k_tran, 0.0), ins(bf_.res.k_rot, 0.0);
@@ -276,14 +273,16 @@ void Model::narrow_phase() {
   run_chunks(bb_.size(), [&](std::size_t lo, std::size_t hi, int t) {
     for (std::size_t p = lo; p < hi; ++p) {
       const std::uint32_t a = bb_.a[p], b = bb_.b[p];
-      const double gap = (balls.pos[b] - balls.pos[a]).norm() - balls.radius[a] - balls.radius[b];
-      bb_.gap[p] = gap;
+      // gap <= g compared as squared distances: no square root per candidate pair
+      const double d2 = (balls.pos[b] - balls.pos[a]).squaredNorm();
+      const double rsum = balls.radius[a] + balls.radius[b];
+      auto within = [&](double g) { return rsum + g >= 0 && d2 <= (rsum + g) * (rsum + g); };
       const std::int32_t c = bb_.contact[p];
       if (c < 0) {
         // pebbles of one clump do not touch each other
         if (balls.clump[a] >= 0 && balls.clump[a] == balls.clump[b]) continue;
-        if (gap <= assignment.rule(bb_.rule[p]).gap) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
-      } else if (gap > contact_gap(bb_.model[p], c) && !groups_[bb_.model[p]]->persistent(c)) {
+        if (within(assignment.rule(bb_.rule[p]).gap)) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
+      } else if (!within(contact_gap(bb_.model[p], c)) && !groups_[bb_.model[p]]->persistent(c)) {
         bb_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
       }
     }
@@ -325,7 +324,6 @@ void Model::narrow_phase() {
           }
         }
       }
-      bf_.gap[p] = gap;
       bf_.closest[p] = cp.p;
       const std::int32_t c = bf_.contact[p];
       if (c < 0) {

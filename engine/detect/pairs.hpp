@@ -37,7 +37,6 @@ struct BallBallPairs {
   std::vector<std::int32_t> contact;  // index in its model's group, or kNoContact
   std::vector<std::uint8_t> model;    // the group, when contact >= 0
   std::vector<std::uint16_t> rule;    // assignment rule matching the pair
-  std::vector<double> gap;            // this step's gap
   PairResults res;
   std::size_t size() const { return a.size(); }
   void resize(std::size_t n) {
@@ -46,7 +45,6 @@ struct BallBallPairs {
     contact.assign(n, kNoContact);
     model.assign(n, 0);
     rule.assign(n, 0);
-    gap.assign(n, kInf);
     res.resize(n);
   }
 };
@@ -59,7 +57,6 @@ struct BallFacetPairs {
   std::vector<std::int32_t> contact;
   std::vector<std::uint8_t> model;
   std::vector<std::uint16_t> rule;
-  std::vector<double> gap;      // +inf when the feature belongs to a neighbour
   std::vector<Vec3> closest;    // closest point on the facet
   PairResults res;
   std::size_t size() const { return ball.size(); }
@@ -70,7 +67,6 @@ struct BallFacetPairs {
     contact.assign(n, kNoContact);
     model.assign(n, 0);
     rule.assign(n, 0);
-    gap.assign(n, kInf);
     closest.assign(n, Vec3::Zero());
     res.resize(n);
   }

@@ -10,12 +10,27 @@
 namespace talus {
 
 namespace {
-// One degree of freedom: local damping F_d = -alpha |F| sign(v) (physics.md), then
-// v += (F + F_d)/m dt. Returns the damping force.
-inline double advance(double& v, double F, double inv_m, double alpha, double dt) {
-  const double fd = v > 0 ? -alpha * std::abs(F) : (v < 0 ? alpha * std::abs(F) : 0.0);
-  v += (F + fd) * inv_m * dt;
+// Local damping F_d = -alpha |F| sign(v) (physics.md), per component.
+inline Vec3 local_damping(const Vec3& F, const Vec3& v, double alpha) {
+  Vec3 fd;
+  for (int k = 0; k < 3; ++k)
+    fd[k] = v[k] > 0 ? -alpha * std::abs(F[k]) : (v[k] < 0 ? alpha * std::abs(F[k]) : 0.0);
   return fd;
+}
+// v += (F + F_d)/m dt for the free components (fixity bits `fix`, shifted to 0..2).
+inline Vec3 advance(Vec3& v, const Vec3& F, double inv_m, double alpha, double dt, unsigned fix) {
+  const Vec3 fd = alpha > 0 ? local_damping(F, v, alpha) : Vec3::Zero();
+  const Vec3 dv = (F + fd) * (inv_m * dt);
+  if (fix == 0) {
+    v += dv;
+    return fd;
+  }
+  Vec3 held = fd;
+  for (int k = 0; k < 3; ++k) {
+    if (fix & (1u << k)) held[k] = 0;
+    else v[k] += dv[k];
+  }
+  return held;
 }
 }  // namespace
 
@@ -28,18 +43,15 @@ void Model::integrate(double dt) {
 #pragma omp parallel for schedule(static) reduction(min : bad)
   for (std::size_t s = 0; s < n; ++s) {
     if ((balls.flags[s] & kGhost) || balls.clump[s] >= 0) continue;  // pebbles move with their clump
-    const double m = balls.mass[s], I = balls.inertia[s], alpha = relaxing_ ? 0.0 : balls.damp[s];
-    const std::uint8_t fix = balls.fix[s];
+    const double m = balls.mass[s], alpha = relaxing_ ? 0.0 : balls.damp[s];
+    const unsigned fix = balls.fix[s];
     const Vec3 body = balls.applied_force[s] + m * gravity;
     const Vec3 F = balls.force[s] + body;
     const Vec3 M = balls.moment[s] + balls.applied_moment[s];
     Vec3& v = balls.vel[s];
     Vec3& w = balls.spin[s];
-    Vec3 fd = Vec3::Zero(), md = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) {
-      if (!(fix & (1u << k))) fd[k] = advance(v[k], F[k], 1.0 / m, alpha, dt);
-      if (!(fix & (8u << k))) md[k] = advance(w[k], M[k], 1.0 / I, alpha, dt);
-    }
+    const Vec3 fd = advance(v, F, 1.0 / m, alpha, dt, fix & 7u);
+    const Vec3 md = advance(w, M, 1.0 / balls.inertia[s], alpha, dt, fix >> 3);
     const Vec3 dx = v * dt;
     balls.pos[s] += dx;
     balls.disp[s] += dx;
@@ -47,7 +59,8 @@ void Model::integrate(double dt) {
       damp_work[s] = -(fd.dot(dx) + md.dot(w * dt));
       body_work[s] = body.dot(dx) + balls.applied_moment[s].dot(w * dt);
     }
-    if (!balls.pos[s].allFinite() || dx.norm() > balls.radius[s]) bad = std::min(bad, balls.id[s]);
+    // (written so that a NaN step counts as too long)
+    if (!(dx.squaredNorm() <= balls.radius[s] * balls.radius[s])) bad = std::min(bad, balls.id[s]);
   }
   if (bad != none) {
     const std::uint32_t s = balls.slot(bad);

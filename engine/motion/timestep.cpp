@@ -7,6 +7,12 @@
 
 namespace talus {
 
+bool Model::needs_stiffness() const {
+  return timestep.kind == TimestepMode::Auto ||
+         (timestep.kind == TimestepMode::Measure &&
+          (step_ < timestep.measure_steps || !std::isfinite(measured_dt_)));
+}
+
 double Model::compute_dt() {
   if (timestep.kind == TimestepMode::Fixed) {
     require_positive("timestep", "fixed", timestep.fixed);
@@ -17,6 +23,7 @@ double Model::compute_dt() {
     return measured_dt_;
   require_range("timestep", "safety", timestep.safety, 1e-6, 1.0);
   require_positive("timestep", "max", timestep.max);
+  if (!stiffness_valid_) refresh_forces(0, true);  // the last gather ran with a fixed time step
   const std::size_t n = balls.size();
   // Kinematic limit: no ball travels more than a twentieth of the skin in one step,
   // |v| dt + |a| dt^2 <= tol, so an approaching pair cannot jump deep into overlap and

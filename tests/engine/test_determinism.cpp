@@ -16,6 +16,7 @@ struct Snapshot {
   std::vector<Vec3> pos, vel, spin, force;
   std::vector<Vec3> wall_force;
   double time;
+  std::size_t most_contacts;  // during the run
 };
 
 Snapshot settle(int threads, bool fire = false) {
@@ -40,6 +41,8 @@ Snapshot settle(int threads, bool fire = false) {
         m.add_ball(b);
       }
   m.wall("box.xmax").velocity = Vec3(-0.01, 0, 0);
+  std::size_t most = 0;
+  m.add_hook(Model::HookPoint::AfterForces, [&](Model& x) { most = std::max(most, x.contact_count()); });
   if (fire) {
     SolveLimits lim;
     lim.fire = true;
@@ -59,6 +62,7 @@ Snapshot settle(int threads, bool fire = false) {
   s.force = m.balls.force;
   for (const auto& w : m.walls) s.wall_force.push_back(w.force);
   s.time = m.time();
+  s.most_contacts = most;
   return s;
 }
 
@@ -76,9 +80,9 @@ TEST_CASE("1 and 2 threads give bit-identical results") {
            a.force[s] == b.force[s];
   CHECK(same);
   CHECK(a.wall_force == b.wall_force);
-  // The packing did something: balls are in contact and moving.
-  double fmax = 0;
-  for (const auto& f : a.force) fmax = std::max(fmax, f.norm());
-  CHECK(fmax > 0);
+  // The packing did something: balls touched during the run (the last step may catch
+  // them all in flight).
+  CHECK(a.most_contacts == b.most_contacts);
+  CHECK(a.most_contacts > 0);
 }
 }

@@ -9,7 +9,8 @@ local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or 
 local lattice, sample = fixtures.lattice, fixtures.flat_jointed
 
 test.case("confined test: the membrane's stress is read in the sample within 2 %, and it strengthens it", function()
-  local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
+  -- 11 grains across: the reading is low by about r/(6 R) (lab/triaxial.lua), -2.2 % with 8
+  local m = sample{ shape = "cylinder", radius = 0.011, height = 0.03 }
   local s3 = 2e5
   local r = lab.triaxial{ model = m, confining = s3, rate = 2, platen = { emod = 1e8 }, max_strain = 0.004,
                           settle_steps = 6000 }

@@ -61,7 +61,9 @@ function triaxial.run(t)
   -- The confinement is read over the sample's cross-section (a cylinder of the sample's
   -- radius over its middle 60 %): a small sample is too heterogeneous for a sphere inside
   -- it to show 2 % (898 grains, 8 across: the sphere of 0.5 R read -13 % and -9 % in x
-  -- and y, the cross-section -1.5 % and -2.0 %).
+  -- and y, the cross-section -1.5 % to -2.9 %). The cross-section reads low by about a
+  -- sixth of the grain radius over R: the membrane balls sit in the gaps between the outer
+  -- grains, inside the radius R its force shares are taken on (11 grains across: -1.3 %).
   local c = g.center
   local section = { cylinder = { base = { c[1], c[2], g.lo + 0.2 * g.length }, top = { c[1], c[2], g.hi - 0.2 * g.length },
                                  radius = g.radius } }
