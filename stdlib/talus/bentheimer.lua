@@ -27,17 +27,21 @@ bentheimer.fnl3d_a_results = {
 -- 15 GPa, kratio 2.5, friction 0.5; installation gap 0.035 CF mm).
 bentheimer.fnl3d_a = { fj_emod = 15e9, fj_kratio = 2.5, fj_nr = 1, fj_nal = 3, fj_ten = 2.08e6, fj_coh = 24.1e6,
                        fj_fa = 0, fj_fric = 0.1 }
+-- Table A-2's linear group: the grain-grain contacts that form after bonding ("Existing
+-- Contacts: FJM, New Contacts: Linear Contact Model", thesis chapter 5). The table also lists
+-- dp_nratio 0.7 next to these, with no group; left out here.
+bentheimer.fnl3d_a_new_contacts = { model = "linear", emod = 15e9, kratio = 2.5, fric = 0.5 }
 
 -- Builds a flat-jointed Bentheimer sample in model `model`: vessel (the options of
 -- genesis.vessel without model and modulus), cf, pressure (1e5), emod and kratio of the
 -- packing (15e9, 2.5), gap_ratio (0.35, times the smallest grain radius: 0.035 CF mm for
 -- the Bentheimer curve), slit (0), scatter (0.2: +-20 % on fj_ten and fj_coh), bond
--- (properties replacing FNL3D-A's), record (more metadata). Returns the pack and
--- finalise results.
+-- (properties replacing FNL3D-A's), new_contacts (the model of contacts that form later:
+-- FNL3D-A's linear group), record (more metadata). Returns the pack and finalise results.
 function bentheimer.sample(t)
   local fn = "bentheimer.sample"
   options.check(t, fn, { "model", "vessel", "cf", "pressure", "emod", "kratio", "gap_ratio", "slit", "scatter", "bond",
-                         "record", "log" })
+                         "new_contacts", "record", "log" })
   local m, cf = options.need(t, "model", fn), options.need(t, "cf", fn)
   local emod = t.emod or 15e9
   local vo = { model = m, modulus = emod }
@@ -64,7 +68,7 @@ function bentheimer.sample(t)
   t0 = clock()
   local fin = genesis.finalise{ model = m, vessel = v, gap_ratio = t.gap_ratio or 0.35, slit = t.slit or 0, bond = bond,
     scatter = s > 0 and { { property = "fj_ten", uniform = s }, { property = "fj_coh", uniform = s } } or nil,
-    record = record }
+    new_contacts = t.new_contacts or bentheimer.fnl3d_a_new_contacts, record = record }
   fin.time = clock() - t0
   say(string.format("bonded %d joints (%d slit) in %.1f s", fin.bonded, fin.slit, fin.time))
   return pack, fin

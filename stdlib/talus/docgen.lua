@@ -47,9 +47,11 @@ local stdlib = {
       .. "rho (r_max / r)^2, so all share the largest grain's time step; restored afterwards); optional removal of floaters (min_contacts). Returns {balls, pressure, "
       .. "converged, iterations, scale, porosity, coordination, steps, history}. "
       .. "talus.genesis.finalise{model, vessel, bond = {model = ..., properties}, gap | gap_ratio, slit, gapped, "
-      .. "gapped_gap, scatter = {{property, uniform | sd}, ...}, release = true, record = {...}} installs the bond "
+      .. "gapped_gap, scatter = {{property, uniform | sd}, ...}, new_contacts = {model = ..., properties}, release = true, "
+      .. "record = {...}} installs the bond "
       .. "model at grain-grain contacts within the installation gap, draws slit and gapped fractions from the model's "
-      .. "generator, scatters strengths, releases the vessel, re-equilibrates (until the mean force ratio is below "
+      .. "generator, scatters strengths, gives grain-grain contacts that form later new_contacts' model (default: the "
+      .. "bond model, unbonded), releases the vessel, re-equilibrates (until the mean force ratio is below "
       .. "ratio, 1e-4, or the stress in the vessel's region has settled below settled (1e-3) times the packing "
       .. "pressure; at most steps, 50000) and records the recipe with m:meta; returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}." },
   { name = "lab", signature = "talus.lab.brazilian_strength(P, D, t) / fit_mohr_coulomb({{s3, s1}, ...}) / "
@@ -81,10 +83,12 @@ local stdlib = {
       .. "prefix.png (gnuplot) and prefix.txt. quasi_static reruns run(model, rate) at half the rate from a "
       .. "checkpoint of the sample and returns {peak, peak_half, change, passed} (change < tolerance, 0.02)." },
   { name = "bentheimer", signature = "talus.bentheimer.sample{model, cf, vessel = {...} [, pressure, emod, kratio, gap_ratio, "
-      .. "slit, scatter, bond, record, log]} -> pack, finalise / .lab / .fnl3d_a / .fnl3d_a_results[cf]",
+      .. "slit, scatter, bond, new_contacts, record, log]} -> pack, finalise / .lab / .fnl3d_a / .fnl3d_a_new_contacts / "
+      .. ".fnl3d_a_results[cf]",
     doc = "The thesis's rock: lab values (Table 4-2), the thesis's FNL3D-A results per coarsening factor (Table 4-6) "
       .. "and flat-joint micro-properties (Table A-2); sample builds a flat-jointed sample from the built-in "
-      .. "Bentheimer curve by grain scaling and finalise (bond replaces FNL3D-A properties)." },
+      .. "Bentheimer curve by grain scaling and finalise (bond replaces FNL3D-A properties; contacts that form "
+      .. "later get new_contacts, by default the table's linear group)." },
   { name = "calibrate", signature = "talus.calibrate.run{params = {{name, lo, hi, start}, ...}, targets = {macro = value}, "
       .. "evaluate = function(params) -> macros [, weights, stages, cache, max_evals, xtol, ftol, log]} / "
       .. "talus.calibrate.sweep(values, run) / talus.calibrate.extrapolate(rows [, at = 1])",

@@ -222,14 +222,16 @@ end
 --   gap (absolute installation gap) or gap_ratio (times the smallest grain radius),
 --   slit (fraction, 0), gapped (fraction, 0), gapped_gap (fj_gap0 of gapped joints),
 --   scatter = {{property = "fj_ten", uniform = 0.2}, ...}, fric (grain friction after
---   bonding, in the bond properties), release (true: delete the vessel walls),
+--   bonding, in the bond properties), new_contacts = {model = ..., <properties>} (the
+--   model of grain-grain contacts that form after bonding, as PFC's contact-model table
+--   would give them; nil: the bond model, unbonded), release (true: delete the vessel walls),
 --   equilibrium ratio (1e-4) or settled (1e-3: the stress in the vessel's region is below
 --   and has moved by less than this times the packing pressure over 500 steps), steps
 --   (cap, 50000), record = {name = value, ...} (more metadata).
 function genesis.finalise(t)
   local fn = "genesis.finalise"
   check_options(t, fn, { "model", "vessel", "group", "bond", "gap", "gap_ratio", "slit", "gapped", "gapped_gap",
-                         "scatter", "release", "ratio", "record", "steps", "settled" })
+                         "scatter", "release", "ratio", "record", "steps", "settled", "new_contacts" })
   local m = need(t, "model", fn)
   local group = t.group or "grains"
   local bond = need(t, "bond", fn)
@@ -248,8 +250,11 @@ function genesis.finalise(t)
   for k, v in pairs(bond) do rule[k] = v end
   m:contact_rules_clear()
   m:contact_rule(rule)
-  if t.vessel then m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear",
-                                   emod = 1e9, kratio = 1, fric = 0 } end
+  local function vessel_rule()
+    if t.vessel then m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear",
+                                     emod = 1e9, kratio = 1, fric = 0 } end
+  end
+  vessel_rule()
   m:contact_apply()
   m:update_forces()
   -- 2. bond all within the installation gap, then draw the slit and gapped ones
@@ -275,6 +280,18 @@ function genesis.finalise(t)
   -- 3. strength scatter
   for _, sc in ipairs(t.scatter or {}) do
     m:scatter{ model = bond.model, property = sc.property, uniform = sc.uniform, sd = sc.sd }
+  end
+  -- Contacts that form from now on get new_contacts' model (from touching: the rule has
+  -- no creation gap); the joints keep theirs (a rule change does not re-create contacts).
+  if t.new_contacts then
+    if type(t.new_contacts) ~= "table" or not t.new_contacts.model then
+      error(fn .. ": new_contacts must be a table {model = ..., <properties>}", 2)
+    end
+    local later = { name = "grain-grain new", type = "ball-ball", groups = { group, group } }
+    for k, v in pairs(t.new_contacts) do later[k] = v end
+    m:contact_rules_clear()
+    m:contact_rule(later)
+    vessel_rule()
   end
   -- 4. release and re-equilibrate
   if t.release ~= false and t.vessel then
@@ -312,6 +329,7 @@ function genesis.finalise(t)
                    ["genesis.slit_fraction"] = slit, ["genesis.gapped_fraction"] = gapped,
                    ["genesis.bonds"] = n - n_slit - n_gapped, ["genesis.grains"] = #radii }
   for k, v in pairs(bond) do record["genesis.bond." .. k] = v end
+  for k, v in pairs(t.new_contacts or {}) do record["genesis.new_contacts." .. k] = v end
   for _, sc in ipairs(t.scatter or {}) do
     record["genesis.scatter." .. sc.property] = sc.uniform and ("uniform " .. sc.uniform) or ("sd " .. tostring(sc.sd))
   end

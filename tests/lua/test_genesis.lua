@@ -69,6 +69,33 @@ test.case("finalising bonds the grains within the installation gap, with the sli
   os.remove(path)
 end)
 
+test.case("contacts that form after finalising get new_contacts' model; the joints keep theirs", function()
+  local m, v = pack(3)
+  local f = talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.05,
+    bond = { model = "flatjoint", fj_emod = 1e8, fj_kratio = 2, fj_nal = 3, fj_ten = 1e6, fj_coh = 1e7, fj_fric = 0.1 },
+    new_contacts = { model = "linear", emod = 1e8, kratio = 2.5, fric = 0.5 } }
+  local joints = 0
+  for _, c in ipairs(m:contacts{ type = "ball-ball", model = "flatjoint" }) do
+    if c.fj_nbond == 3 then joints = joints + 1 end
+  end
+  test.equal(joints, f.bonded, "every joint is still a bonded flat joint")
+  -- a new grain touching an existing one: its contact is linear with the given properties
+  local g = m:balls("grains")()
+  local x, r = g.pos, g.radius
+  m:ball{ pos = { x.x, x.y, x.z + 1.99 * r }, radius = r, group = "grains" }
+  m:update_forces()
+  local fresh
+  for _, c in ipairs(g:contacts()) do
+    if c.model == "linear" then fresh = c end
+  end
+  test.is_true(fresh ~= nil, "the new contact is linear")
+  test.equal(fresh.fric, 0.5)
+  test.near(fresh.kn, math.pi * r ^ 2 * 1e8 / (2 * r), 1e-12, "kn from emod (pi r^2 E / (2 r))")
+  test.equal(m:meta("genesis.new_contacts.model"), "linear")
+  test.raises(function() talus.genesis.finalise{ model = m, gap = 0, bond = { model = "flatjoint" }, new_contacts = "linear" } end,
+    "new_contacts must be a table")
+end)
+
 test.case("a zoned sample: fine grains in the zone, coarse outside, packed together without voids", function()
   local L, zt = 0.012, 0.004
   local m = talus.model{ seed = 11 }
