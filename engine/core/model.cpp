@@ -192,14 +192,14 @@ void Model::update_forces() {
 
 // `dt` is the time since the last force computation: the increments of incremental laws
 // (shear springs, bonds) are taken over it, so a refresh without a step adds nothing.
-void Model::refresh_forces(double dt, bool stiffness) {
+void Model::refresh_forces(double dt) {
   if (rebuild_needed())
     rebuild();
   else if (rules_dirty_)
     match_rules();
   narrow_phase();
   compute_forces(dt);
-  stiffness = stiffness || needs_stiffness();
+  const bool stiffness = needs_stiffness();
   gather(stiffness);
   stiffness_valid_ = stiffness;
   forces_valid_ = true;

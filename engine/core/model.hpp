@@ -270,9 +270,9 @@ class Model {
   void narrow_phase();
   void create_contact(ContactType t, std::uint32_t pair);
   void delete_contact(std::uint8_t model, std::uint32_t index);
-  // `stiffness`: also sum the per-ball timestep stiffnesses (the automatic time step
-  // always gets them; a fixed time step skips that work).
-  void refresh_forces(double dt, bool stiffness = false);
+  void refresh_forces(double dt);
+  // The per-ball timestep stiffnesses are summed only when the time step is computed
+  // from them (a fixed time step skips that work).
   bool needs_stiffness() const;
   void compute_forces(double dt);
   void collect_breaks();

@@ -23,7 +23,8 @@ double Model::compute_dt() {
     return measured_dt_;
   require_range("timestep", "safety", timestep.safety, 1e-6, 1.0);
   require_positive("timestep", "max", timestep.max);
-  if (!stiffness_valid_) refresh_forces(0, true);  // the last gather ran with a fixed time step
+  // (here needs_stiffness() holds, so the refresh sums them)
+  if (!stiffness_valid_) refresh_forces(0);  // the last gather ran with a fixed time step
   const std::size_t n = balls.size();
   // Kinematic limit: no ball travels more than a twentieth of the skin in one step,
   // |v| dt + |a| dt^2 <= tol, so an approaching pair cannot jump deep into overlap and

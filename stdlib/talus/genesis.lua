@@ -282,7 +282,8 @@ function genesis.finalise(t)
     m:scatter{ model = bond.model, property = sc.property, uniform = sc.uniform, sd = sc.sd }
   end
   -- Contacts that form from now on get new_contacts' model (from touching: the rule has
-  -- no creation gap); the joints keep theirs (a rule change does not re-create contacts).
+  -- no creation gap); the joints keep theirs (a rule change does not re-create contacts),
+  -- and unbonded ones (slit, gapped) end once their gap is open, as contacts of that rule.
   if t.new_contacts then
     if type(t.new_contacts) ~= "table" or not t.new_contacts.model then
       error(fn .. ": new_contacts must be a table {model = ..., <properties>}", 2)

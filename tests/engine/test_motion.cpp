@@ -25,6 +25,27 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-12).scale(0));
 }
 
+TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed step skipped are redone") {
+  // With a fixed time step the gather skips the per-ball stiffness sums; switching to the
+  // automatic one must not use stale (zero) sums, which would give the maximum step.
+  const double kn = 1e6, R = 0.01;
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 0), R));
+  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+  m.timestep.kind = TimestepMode::Fixed;
+  m.timestep.fixed = 1e-7;
+  m.cycle(3);
+  CHECK(m.balls.k_tran[0] == 0);  // never summed yet
+  m.timestep.kind = TimestepMode::Auto;
+  m.cycle(1);
+  const double mass = m.balls.mass[0], I = m.balls.inertia[0];
+  const double arm = (m.balls.pos[1] - m.balls.pos[0]).norm() / 2;
+  const double expected = 0.8 * std::min(std::sqrt(mass / kn), std::sqrt(I / (kn * arm * arm)));
+  CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-6));
+  CHECK(m.balls.k_tran[0] > 0);
+}
+
 TEST_CASE("automatic time step: kinematic limit for a fast free ball") {
   Model m;
   m.skin = 1e-3;
