@@ -1,5 +1,6 @@
 -- Measurement regions (m:measure): porosity with exact overlap volumes, strain rate of
--- an affine velocity field, average stress against the load on a lattice, coordination.
+-- an affine velocity field, average stress against the load on a lattice and the wall
+-- stress of a hydrostatically packed sample, coordination.
 local talus = require "talus"
 local test = require "talus.test"
 local pi = math.pi
@@ -72,4 +73,35 @@ test.case("average stress of a uniaxially strained bonded lattice equals the loa
   -- only the vertical bonds carry force: 2 per ball inside, 1 for the top and bottom layers
   local all = m:measure{ box = { lo = {-R, -R, -R}, hi = {2 * n * R, 2 * n * R, 2 * n * R} } }
   test.near(all.coordination, (2 * (n - 2) + 2) / n, 1e-12, "coordination number")
+end)
+
+test.case("in a hydrostatically packed sample the vessel's stress is the wall stress; a central sphere reads it", function()
+  -- 4,000 grains packed by grain scaling to 0.1 MPa in a frictionless box of 15 grain
+  -- diameters, well equilibrated (mean force ratio 1e-4)
+  local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
+  local L = 0.03
+  local m = talus.model{ seed = 4 }
+  local v = talus.genesis.vessel{ model = m, shape = "box", lo = {0, 0, 0}, hi = {L, L, L}, modulus = 1e8 }
+  local r = talus.genesis.pack{ model = m, vessel = v, psd = fixtures.uniform_psd, pressure = 1e5, emod = 1e8,
+                                ratio = 1e-4 }
+  test.is_true(r.balls > 3500, r.balls .. " grains")
+  local wall = 0
+  for _, w in ipairs(v.walls) do wall = wall + math.abs(w.force.x) + math.abs(w.force.y) + math.abs(w.force.z) end
+  wall = wall / (6 * L * L)
+  local function pressure(x) local s = x.stress; return -(s[1][1] + s[2][2] + s[3][3]) / 3 end
+  -- Every contact inside a region around the whole vessel, wall contacts included: the
+  -- sum of f (x) l over them is the wall forces times the box size, exactly in static
+  -- equilibrium (the unbalanced forces left at ratio 1e-4 are the difference).
+  local e = 1e-3
+  local all = m:measure{ box = { lo = {-e, -e, -e}, hi = {L + e, L + e, L + e} } }
+  test.near(pressure(all) * all.volume / L ^ 3, wall, 1e-3, "the whole vessel's stress is the wall stress")
+  -- A sphere of radius 0.4 L (about 1,100 grains) reads the interior, which carries a few
+  -- per cent more than the walls at this size: the frictionless walls order the grains
+  -- beside them into looser layers that carry less of the stress along the wall (measured:
+  -- +1.5 % and +2.5 % at seeds 4 and 3, and +3.6 % at seed 3 equilibrated to 1e-5; the
+  -- excess falls as the sample grows, about as the grain size over the sample size).
+  local sphere = m:measure{ sphere = { center = {L / 2, L / 2, L / 2}, radius = 0.4 * L } }
+  test.is_true(sphere.balls > 1000, sphere.balls .. " grains in the sphere")
+  test.near(pressure(sphere), wall, 0.05, "the central sphere reads the wall stress")
+  for a = 1, 3 do test.near(-sphere.stress[a][a], wall, 0.06, "sigma_" .. a .. a) end
 end)
