@@ -1,16 +1,17 @@
 -- Benchmark case 1 side by side (issue 7): frictional balls (radii 0.4-0.6 mm) settled in
 -- a box, written once to a LAMMPS data file that every code reads; then `steps` steps of
 -- Hooke contacts with tangential history and Coulomb friction under gravity, no damping,
--- the same fixed time step, in Talus, LAMMPS (pair gran/hooke/history, fix wall/gran)
--- and LIGGGHTS (gran model hooke/stiffness), at 1 and 2 threads (MPI ranks for the
--- peers). Prints particle-steps per
+-- the same fixed time step, in Talus, LAMMPS (pair gran/hooke/history, fix wall/gran),
+-- LIGGGHTS (gran model hooke/stiffness), YADE (ViscElPhys without viscosity) and
+-- ESyS-Particle (RotFrictionPrms), at 1 and 2 threads (MPI ranks for LAMMPS and
+-- LIGGGHTS, OpenMP threads for YADE, MPI workers for ESyS). Prints particle-steps per
 -- second, peak memory per particle, the ratio Talus/peer, and the physics check: the
 -- centre-of-mass height and the kinetic energy after the run, which must agree within
 -- the stated tolerances so that a faster number is never a different problem.
---   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts]
+--   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts,yade,esys]
 local talus = require "talus"
 local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/pile.lua")
-local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps,liggghts", only = "", threads = 1, data = "",
+local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps,liggghts,yade,esys", only = "", threads = 1, data = "",
                              dt = 1e-6 }
 
 local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
@@ -148,6 +149,131 @@ local function liggghts_deck(path, data, side, steps, dt)
   require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 end
 
+-- YADE (Python-driven): the same problem with its ViscElMat/ViscElPhys contacts, whose
+-- material kn, ks are springs in series (each body 2 kn, so every pair, walls included, has
+-- exactly kn; FrictMat's harmonic mean of E r cannot give walls and grains one kn), no
+-- viscosity, Coulomb friction, walls as planes, no numerical damping. The deck reads the
+-- shared data file itself and prints a RESULT line like Talus's.
+local function yade_deck(path, data, side, steps, dt)
+  local deck = table.concat({
+    "# Benchmark case 1 for YADE, written by bench/granular_peers.lua",
+    "import math, time",
+    string.format("K, KT, MU, RHO, SIDE, STEPS = %.17g, %.17g, %.17g, %.17g, %.17g, %d", KN, KT, MU, RHO, side, steps),
+    "mat = O.materials.append(ViscElMat(kn=2*K, ks=2*KT, cn=0, cs=0, frictionAngle=math.atan(MU), density=RHO))",
+    "atoms, section = {}, None",
+    "for line in open(" .. string.format("%q", data) .. "):",
+    "    w = line.split()",
+    "    if line.startswith('Atoms'): section = 'a'",
+    "    elif line.startswith('Velocities'): section = 'v'",
+    "    elif section and w:",
+    "        i = int(w[0]); x = [float(t) for t in w[1:]]",
+    "        if section == 'a': atoms[i] = [x[1] / 2, x[3:6], None]",
+    "        else: atoms[i][2] = x",
+    "for i in sorted(atoms):",
+    "    r, p, v = atoms[i]",
+    "    b = O.bodies[O.bodies.append(utils.sphere(p, r, material=mat))]",
+    "    b.state.vel = Vector3(*v[0:3]); b.state.angVel = Vector3(*v[3:6])",
+    "for axis, lo, hi in ((0, 0, SIDE), (1, 0, SIDE), (2, 0, 3 * SIDE)):",
+    "    O.bodies.append(utils.wall(lo, axis=axis, sense=1, material=mat))",
+    "    O.bodies.append(utils.wall(hi, axis=axis, sense=-1, material=mat))",
+    "O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]),",
+    "  InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [Ip2_ViscElMat_ViscElMat_ViscElPhys()],",
+    "                  [Law2_ScGeom_ViscElPhys_Basic()]),",
+    "  NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]",
+    string.format("O.dt = %.17g", dt),
+    "t0 = time.time(); O.run(STEPS, True); seconds = time.time() - t0",
+    "M = zc = ke = 0",
+    "for b in O.bodies:",
+    "    if not isinstance(b.shape, Sphere): continue",
+    "    r = b.shape.radius; m = RHO * 4 / 3 * math.pi * r ** 3",
+    "    M += m; zc += m * b.state.pos[2]",
+    "    ke += 0.5 * m * b.state.vel.squaredNorm() + 0.5 * 0.4 * m * r * r * b.state.angVel.squaredNorm()",
+    "print('RESULT yade %d %.6g %.10g %.10g' % (len(atoms), len(atoms) * STEPS / seconds, zc / M, ke))",
+  }, "\n") .. "\n"
+  require("talus.files").write_atomic(path, deck, "bench")
+end
+
+-- Runs YADE on `threads` OpenMP threads; returns rate, bytes per particle, COM z, KE.
+local function run_yade(deck, threads, n)
+  local cmd = string.format("/usr/bin/time -f 'MAXRSS %%M' yade -n -j %d -x %s 2>&1", threads, deck)
+  local out = io.popen(cmd):read("a")
+  local rate, z, ke = out:match("RESULT yade %d+ (%S+) (%S+) (%S+)")
+  if not rate then error("bench: yade failed:\n" .. out) end
+  local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
+  return tonumber(rate), 1024 * rss / n, tonumber(z), tonumber(ke)
+end
+
+-- ESyS-Particle: rotational spheres with RotFrictionPrms (unscaled spring constants kn,
+-- ks, static = dynamic friction 0.5), the nearest it has to Hooke with history. Its walls
+-- (NRotElasticWallPrms) differ: frictionless, and their stiffness grows with the ball
+-- (normalK pi r, measured on single balls), so normalK = kn / (pi r_mean) gives kn at the
+-- mean radius and +-20 % over the radii. A master process and `workers` MPI workers, the
+-- domain cut along x between them.
+local function esys_deck(path, data, side, steps, dt, workers)
+  local deck = table.concat({
+    "# Benchmark case 1 for ESyS-Particle, written by bench/granular_peers.lua",
+    "import math, time",
+    "from esys.lsm import *",
+    "from esys.lsm.util import Vec3, BoundingBox",
+    string.format("K, KT, MU, RHO, SIDE, STEPS, DT, WORKERS = %.17g, %.17g, %.17g, %.17g, %.17g, %d, %.17g, %d",
+      KN, KT, MU, RHO, side, steps, dt, workers),
+    "atoms, section = {}, None",
+    "for line in open(" .. string.format("%q", data) .. "):",
+    "    w = line.split()",
+    "    if line.startswith('Atoms'): section = 'a'",
+    "    elif line.startswith('Velocities'): section = 'v'",
+    "    elif section and w:",
+    "        i = int(w[0]); x = [float(t) for t in w[1:]]",
+    "        if section == 'a': atoms[i] = [x[1] / 2, x[3:6], None]",
+    "        else: atoms[i][2] = x",
+    "rmax = max(a[0] for a in atoms.values()); rmean = sum(a[0] for a in atoms.values()) / len(atoms)",
+    "sim = LsmMpi(numWorkerProcesses=WORKERS, mpiDimList=[WORKERS, 1, 1])",
+    "sim.initNeighbourSearch(particleType='RotSphere', gridSpacing=2.5 * rmax, verletDist=2e-4)",
+    "sim.setNumTimeSteps(STEPS)",
+    "sim.setTimeStepSize(DT)",
+    "sim.setSpatialDomain(BoundingBox(Vec3(-1e-3, -1e-3, -1e-3), Vec3(SIDE + 1e-3, SIDE + 1e-3, 3 * SIDE + 1e-3)))",
+    "# one batch (createParticle per ball takes minutes for 50,000), then the density and velocities",
+    "from esys.lsm.geometry import SimpleSphere",
+    "sim.createParticles([SimpleSphere(id=i, centre=Vec3(*a[1]), radius=a[0]) for i, a in sorted(atoms.items())])",
+    "sim.setParticleDensity(tag=0, mask=-1, Density=RHO)",
+    "for i, a in atoms.items():",
+    "    sim.setParticleVelocity(i, Vec3(*a[2][0:3])); sim.setParticleAngularVelocity(i, Vec3(*a[2][3:6]))",
+    "sim.createInteractionGroup(GravityPrms(name='gravity', acceleration=Vec3(0, 0, -9.81)))",
+    "sim.createInteractionGroup(RotFrictionPrms(name='friction', normalK=K, dynamicMu=MU, staticMu=MU, shearK=KT,",
+    "                                           scaling=False))",
+    "for name, posn, normal in (('x0', (0, 0, 0), (1, 0, 0)), ('x1', (SIDE, 0, 0), (-1, 0, 0)),",
+    "                           ('y0', (0, 0, 0), (0, 1, 0)), ('y1', (0, SIDE, 0), (0, -1, 0)),",
+    "                           ('z0', (0, 0, 0), (0, 0, 1)), ('z1', (0, 0, 3 * SIDE), (0, 0, -1))):",
+    "    sim.createWall(name=name, posn=Vec3(*posn), normal=Vec3(*normal))",
+    "    sim.createInteractionGroup(NRotElasticWallPrms(name=name + '-contact', wallName=name, normalK=K / (math.pi * rmean)))",
+    "# step by step: run() ends the workers, so the state could not be read afterwards",
+    "t0 = time.time()",
+    "for _ in range(STEPS): sim.runTimeStep()",
+    "seconds = time.time() - t0",
+    "M = zc = ke = 0",
+    "for b in sim.getParticleList():",
+    "    r = b.getRadius(); m = b.getMass(); v = b.getVelocity(); w = b.getAngularVelocity()",
+    "    assert abs(m / (RHO * 4 / 3 * math.pi * r ** 3) - 1) < 1e-9, 'mass %g of a ball of radius %g' % (m, r)",
+    "    M += m; zc += m * b.getPosn()[2]",
+    "    ke += 0.5 * m * (v[0] ** 2 + v[1] ** 2 + v[2] ** 2) + 0.5 * 0.4 * m * r * r * (w[0] ** 2 + w[1] ** 2 + w[2] ** 2)",
+    "print('RESULT esys %d %.6g %.10g %.10g' % (len(atoms), len(atoms) * STEPS / seconds, zc / M, ke))",
+    "sim.exit()",
+  }, "\n") .. "\n"
+  require("talus.files").write_atomic(path, deck, "bench")
+end
+
+-- Runs ESyS-Particle with `threads` workers (and its master); returns rate, bytes per
+-- particle (the largest process's resident set times the process count), COM z, KE.
+local function run_esys(deck, threads, n)
+  local cmd = string.format("/usr/bin/time -f 'MAXRSS %%M' mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s 2>&1",
+    threads + 1, deck)
+  local out = io.popen(cmd):read("a")
+  local rate, z, ke = out:match("RESULT esys %d+ (%S+) (%S+) (%S+)")
+  if not rate then error("bench: esysparticle failed:\n" .. out) end
+  local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
+  return tonumber(rate), 1024 * rss * (threads + 1) / n, tonumber(z), tonumber(ke)
+end
+
 -- Runs a LAMMPS-family code (`exe`: lmp or liggghts) on `threads` MPI ranks; both print
 -- their loop time and the thermo line of the last step.
 local function run_mpi(exe, deck, threads, n, steps)
@@ -195,8 +321,18 @@ for code in p.codes:gmatch("[^,]+") do
       local write = code == "lammps" and lammps_deck or liggghts_deck
       write(deck, data, side, p.steps, p.dt)
       rate, bytes, z, ke = run_mpi(exe, deck, threads, n, p.steps)
+    elseif code == "yade" then
+      if not has("yade") then error("bench: yade not found (make bench installs it)") end
+      local deck = "bench/results/granular_yade.py"
+      yade_deck(deck, data, side, p.steps, p.dt)
+      rate, bytes, z, ke = run_yade(deck, threads, n)
+    elseif code == "esys" then
+      if not has("esysparticle") then error("bench: esysparticle not found (make bench installs esys-particle)") end
+      local deck = "bench/results/granular_esys.py"
+      esys_deck(deck, data, side, p.steps, p.dt, threads)
+      rate, bytes, z, ke = run_esys(deck, threads, n)
     else
-      error("bench: unknown code '" .. code .. "' (talus, lammps, liggghts)")
+      error("bench: unknown code '" .. code .. "' (talus, lammps, liggghts, yade, esys)")
     end
     rows[#rows + 1] = { code = code, threads = threads, rate = rate, bytes = bytes, z = z, ke = ke }
     print(string.format("%-7s threads %d  %.3g particle-steps/s  %.0f B/particle  COM z %.6g m  KE %.4g J", code,
