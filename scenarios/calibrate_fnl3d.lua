@@ -1,11 +1,13 @@
 -- Calibration of a flat-jointed Bentheimer sample towards the lab values (thesis Table
 -- 4-2), from the thesis's FNL3D-A micro-properties (Table A-2), in the thesis's order
 -- (figure 4-17): the joint modulus against E first, then tensile strength and cohesion
--- against T and UCS. Every trial builds a sample at the given CF and runs a UCS and a
--- direct tension test on it; trials are cached in calibration_cf<CF>.txt in the output
--- directory, so the run can be stopped and started again at any time. The coarse
--- pre-calibration is cf=6; the refinement on the real resolution is cf=3 started from the
--- coarse result (start=emod,ten,coh as printed by the coarse run).
+-- against T and UCS. The grains are packed once (saved as packed_cf<CF>_seed<S>.h5 in
+-- the output directory, and reused by a later run with the same seed); every trial
+-- restores that packing, bonds it with its micro-properties and runs a UCS and a direct
+-- tension test on it; trials are cached in calibration_cf<CF>.txt, so the run can be
+-- stopped and started again at any time. The coarse pre-calibration is cf=6; the
+-- refinement on the real resolution is cf=3 started from the coarse result
+-- (start=emod,ten,coh as printed by the coarse run).
 --   talus run scenarios/calibrate_fnl3d.lua cf=6 --out out/calibration
 --   talus run scenarios/calibrate_fnl3d.lua cf=3 start=1.5e10,2.1e6,2.4e7 --out out/calibration
 local talus = require "talus"
@@ -18,11 +20,30 @@ if p.start ~= "" then
 end
 local lab = talus.bentheimer.lab
 
+-- the packing every trial starts from (the vessel's geometry comes from genesis.vessel
+-- on an empty model; its walls from the restored one)
+local packed = talus.out(string.format("packed_cf%g_seed%d.h5", p.cf, p.seed))
+local VESSEL = { shape = "cylinder", radius = 0.01905, height = 0.0762 }
+local vessel
+local saved = io.open(packed)
+if saved then
+  saved:close()
+  print("packing: " .. packed .. " (reused)")
+  local opts = { model = talus.model{ seed = p.seed }, modulus = 15e9 }
+  for k, v in pairs(VESSEL) do opts[k] = v end
+  vessel = talus.genesis.vessel(opts)
+else
+  local m = talus.model{ seed = p.seed }
+  local _
+  _, vessel = talus.bentheimer.pack{ model = m, cf = p.cf, vessel = VESSEL, log = true }
+  m:save(packed)
+end
+
 local function evaluate(x)
   local t0 = talus.clock()
-  local m = talus.model{ seed = p.seed }
-  talus.bentheimer.sample{ model = m, cf = p.cf, vessel = { shape = "cylinder", radius = 0.01905, height = 0.0762 },
-                           bond = { fj_emod = x.fj_emod, fj_ten = x.fj_ten, fj_coh = x.fj_coh } }
+  local m = talus.restore(packed)
+  talus.bentheimer.bond{ model = m, vessel = talus.genesis.vessel_in(m, vessel), cf = p.cf,
+                         bond = { fj_emod = x.fj_emod, fj_ten = x.fj_ten, fj_coh = x.fj_coh } }
   local path = talus.out(string.format("calibration_trial_cf%g.h5", p.cf))
   m:save(path)
   local u = talus.lab.ucs{ model = m, rate = p.rate, every = 50, platen = { emod = x.fj_emod } }

@@ -32,16 +32,13 @@ bentheimer.fnl3d_a = { fj_emod = 15e9, fj_kratio = 2.5, fj_nr = 1, fj_nal = 3, f
 -- dp_nratio 0.7 next to these, with no group; left out here.
 bentheimer.fnl3d_a_new_contacts = { model = "linear", emod = 15e9, kratio = 2.5, fric = 0.5 }
 
--- Builds a flat-jointed Bentheimer sample in model `model`: vessel (the options of
--- genesis.vessel without model and modulus), cf, pressure (1e5), emod and kratio of the
--- packing (15e9, 2.5), gap_ratio (0.35, times the smallest grain radius: 0.035 CF mm for
--- the Bentheimer curve), slit (0), scatter (0.2: +-20 % on fj_ten and fj_coh), bond
--- (properties replacing FNL3D-A's), new_contacts (the model of contacts that form later:
--- FNL3D-A's linear group), record (more metadata). Returns the pack and finalise results.
-function bentheimer.sample(t)
-  local fn = "bentheimer.sample"
-  options.check(t, fn, { "model", "vessel", "cf", "pressure", "emod", "kratio", "gap_ratio", "slit", "scatter", "bond",
-                         "new_contacts", "record", "log" })
+-- Packs a Bentheimer sample in model `model` (the first half of bentheimer.sample): vessel
+-- (the options of genesis.vessel without model and modulus), cf, pressure (1e5), emod and
+-- kratio of the packing (15e9, 2.5), log. Returns the pack result (with .time) and the vessel.
+local PACK_OPTIONS = { "model", "vessel", "cf", "pressure", "emod", "kratio", "log" }
+function bentheimer.pack(t)
+  local fn = "bentheimer.pack"
+  options.check(t, fn, PACK_OPTIONS)
   local m, cf = options.need(t, "model", fn), options.need(t, "cf", fn)
   local emod = t.emod or 15e9
   local vo = { model = m, modulus = emod }
@@ -59,18 +56,51 @@ function bentheimer.sample(t)
   say(string.format("packed %d grains to %.4g Pa (%s, %d scalings) in %.1f s; porosity %.3f, coordination %.2f",
     pack.balls, pack.pressure, pack.converged and "converged" or "NOT converged", pack.iterations, pack.time,
     pack.porosity, pack.coordination))
+  return pack, v
+end
+
+-- Bonds a packed Bentheimer sample with FNL3D-A's flat joints (the second half of
+-- bentheimer.sample): model, vessel (from bentheimer.pack, or genesis.vessel_in for a
+-- restored copy), cf and pressure (recorded), gap_ratio (0.35, times the smallest grain
+-- radius: 0.035 CF mm for the Bentheimer curve), slit (0), scatter (0.2: +-20 % on fj_ten
+-- and fj_coh), bond (properties replacing FNL3D-A's), new_contacts (the model of contacts
+-- that form later: FNL3D-A's linear group), record (more metadata), log. Returns the
+-- finalise result (with .time).
+local BOND_OPTIONS = { "model", "vessel", "cf", "pressure", "gap_ratio", "slit", "scatter", "bond", "new_contacts",
+                       "record", "log" }
+function bentheimer.bond(t)
+  local fn = "bentheimer.bond"
+  options.check(t, fn, BOND_OPTIONS)
+  local m, v, cf = options.need(t, "model", fn), options.need(t, "vessel", fn), options.need(t, "cf", fn)
   local bond = { model = "flatjoint" }
   for k, x in pairs(bentheimer.fnl3d_a) do bond[k] = x end
   for k, x in pairs(t.bond or {}) do bond[k] = x end
   local s = t.scatter == nil and 0.2 or t.scatter
   local record = { sample = "Bentheimer", ["sample.cf"] = cf, ["sample.pressure"] = t.pressure or 1e5 }
   for k, x in pairs(t.record or {}) do record[k] = x end
-  t0 = clock()
+  local clock = require("talus.core").clock
+  local t0 = clock()
   local fin = genesis.finalise{ model = m, vessel = v, gap_ratio = t.gap_ratio or 0.35, slit = t.slit or 0, bond = bond,
     scatter = s > 0 and { { property = "fj_ten", uniform = s }, { property = "fj_coh", uniform = s } } or nil,
     new_contacts = t.new_contacts or bentheimer.fnl3d_a_new_contacts, record = record }
   fin.time = clock() - t0
-  say(string.format("bonded %d joints (%d slit) in %.1f s", fin.bonded, fin.slit, fin.time))
+  if t.log then print(string.format("bonded %d joints (%d slit) in %.1f s", fin.bonded, fin.slit, fin.time)) end
+  return fin
+end
+
+-- Builds a flat-jointed Bentheimer sample: bentheimer.pack, then bentheimer.bond, with the
+-- options of both. Returns the pack and finalise results.
+function bentheimer.sample(t)
+  local fn = "bentheimer.sample"
+  local all = {}
+  for _, k in ipairs(PACK_OPTIONS) do all[#all + 1] = k end
+  for _, k in ipairs(BOND_OPTIONS) do if k ~= "model" and k ~= "vessel" and k ~= "cf" and k ~= "pressure" and k ~= "log" then all[#all + 1] = k end end
+  options.check(t, fn, all)
+  local pack, v = bentheimer.pack{ model = t.model, vessel = t.vessel, cf = t.cf, pressure = t.pressure, emod = t.emod,
+                                   kratio = t.kratio, log = t.log }
+  local fin = bentheimer.bond{ model = t.model, vessel = v, cf = t.cf, pressure = t.pressure, gap_ratio = t.gap_ratio,
+                               slit = t.slit, scatter = t.scatter, bond = t.bond, new_contacts = t.new_contacts,
+                               record = t.record, log = t.log }
   return pack, fin
 end
 

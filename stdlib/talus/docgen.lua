@@ -36,7 +36,7 @@ local stdlib = {
       .. "g:ball(i), g:displacement(i) (since placing), g:axial_strain(i, j) ((L - L0)/L0, tension positive), "
       .. "and for grids g:grid_strain(axis) (first to last row along axis 1, 2 or 3, averaged) and "
       .. "g:volumetric_strain()." },
-  { name = "genesis", signature = "talus.genesis.vessel{model, shape, ...} / talus.genesis.pack{model, vessel, psd, pressure, ...} / talus.genesis.pressure(m, vessel)",
+  { name = "genesis", signature = "talus.genesis.vessel{model, shape, ...} / talus.genesis.pack{model, vessel, psd, pressure, ...} / talus.genesis.pressure(m, vessel) / talus.genesis.vessel_in(m, vessel)",
     doc = "Material genesis by grain scaling: a vessel of frictionless walls (shape \"cylinder\": radius, height, base; "
       .. "\"box\": lo, hi; \"hollow_cylinder\": inner_radius, outer_radius, height; modulus gives the wall contact "
       .. "stiffness), then pack: a cloud at cloud_porosity (0.35) drawn by volume from psd:sample_volume, frictionless "
@@ -53,7 +53,9 @@ local stdlib = {
       .. "generator, scatters strengths, gives grain-grain contacts that form later new_contacts' model (default: the "
       .. "bond model, unbonded), releases the vessel, re-equilibrates (until the mean force ratio is below "
       .. "ratio, 1e-4, or the stress in the vessel's region has settled below settled (1e-3) times the packing "
-      .. "pressure; at most steps, 50000) and records the recipe with m:meta; returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}." },
+      .. "pressure; at most steps, 50000) and records the recipe with m:meta; returns {contacts, bonded, slit, gapped, installation_gap, equilibrium}. "
+      .. "vessel_in(m, vessel) is the vessel as it is in m, a copy of its model restored from a checkpoint (same "
+      .. "geometry and region, m's walls of group \"vessel\"), so a packing saved once can be finalised again." },
   { name = "lab", signature = "talus.lab.brazilian_strength(P, D, t) / fit_mohr_coulomb({{s3, s1}, ...}) / "
       .. "fit_hoek_brown({{s3, s1}, ...}) / modulus(strain, stress [, {at, width}]) / poisson(axial, lateral, stress) / line_fit(xs, ys)",
     doc = "Lab-test analysis, compression positive: the Brazilian strength 2P/(pi D t); the Mohr-Coulomb envelope "
@@ -83,12 +85,14 @@ local stdlib = {
       .. "prefix.png (gnuplot) and prefix.txt. quasi_static reruns run(model, rate) at half the rate from a "
       .. "checkpoint of the sample and returns {peak, peak_half, change, passed} (change < tolerance, 0.02)." },
   { name = "bentheimer", signature = "talus.bentheimer.sample{model, cf, vessel = {...} [, pressure, emod, kratio, gap_ratio, "
-      .. "slit, scatter, bond, new_contacts, record, log]} -> pack, finalise / .lab / .fnl3d_a / .fnl3d_a_new_contacts / "
-      .. ".fnl3d_a_results[cf]",
+      .. "slit, scatter, bond, new_contacts, record, log]} -> pack, finalise / .pack{model, cf, vessel [, pressure, emod, "
+      .. "kratio, log]} -> pack, vessel / .bond{model, vessel, cf [, pressure, gap_ratio, slit, scatter, bond, "
+      .. "new_contacts, record, log]} -> finalise / .lab / .fnl3d_a / .fnl3d_a_new_contacts / .fnl3d_a_results[cf]",
     doc = "The thesis's rock: lab values (Table 4-2), the thesis's FNL3D-A results per coarsening factor (Table 4-6) "
       .. "and flat-joint micro-properties (Table A-2); sample builds a flat-jointed sample from the built-in "
       .. "Bentheimer curve by grain scaling and finalise (bond replaces FNL3D-A properties; contacts that form "
-      .. "later get new_contacts, by default the table's linear group)." },
+      .. "later get new_contacts, by default the table's linear group); pack and bond are its two halves, so a "
+      .. "calibration packs once and bonds a restored copy per trial (genesis.vessel_in)." },
   { name = "calibrate", signature = "talus.calibrate.run{params = {{name, lo, hi, start}, ...}, targets = {macro = value}, "
       .. "evaluate = function(params) -> macros [, weights, stages, cache, max_evals, xtol, ftol, log]} / "
       .. "talus.calibrate.sweep(values, run) / talus.calibrate.extrapolate(rows [, at = 1])",

@@ -72,6 +72,19 @@ function genesis.vessel(t)
   return v
 end
 
+-- The vessel v as it is in model m, a copy of v's model restored from a checkpoint (so a
+-- packed sample saved once can be finalised again, as a calibration does per trial): the
+-- same geometry and region, with m's walls of group "vessel".
+function genesis.vessel_in(m, v)
+  local out = {}
+  for k, x in pairs(v) do out[k] = x end
+  out.model, out.walls = m, {}
+  for _, w in ipairs(m:walls()) do
+    for _, g in ipairs(w.groups) do if g == "vessel" then out.walls[#out.walls + 1] = w end end
+  end
+  return out
+end
+
 -- Isotropic pressure (compression positive) in the vessel's measurement region.
 local function isotropic(s) return -(s[1][1] + s[2][2] + s[3][3]) / 3 end
 function genesis.pressure(m, v) return isotropic(m:measure(v.region).stress) end

@@ -69,6 +69,31 @@ test.case("finalising bonds the grains within the installation gap, with the sli
   os.remove(path)
 end)
 
+test.case("a packing saved and restored finalises exactly as the original (genesis.vessel_in)", function()
+  local m, v = pack(6)
+  local path = test.out_dir("genesis") .. "/genesis_packed.h5"
+  m:save(path)
+  local copy = talus.restore(path)
+  os.remove(path)
+  local function finalise(model, vessel)
+    return talus.genesis.finalise{ model = model, vessel = vessel, gap_ratio = 0.05, slit = 0.25,
+      bond = { model = "flatjoint", fj_emod = 1e8, fj_kratio = 2, fj_nal = 3, fj_ten = 1e6, fj_coh = 1e7, fj_fric = 0.5 },
+      scatter = { { property = "fj_ten", uniform = 0.2 } } }
+  end
+  local cv = talus.genesis.vessel_in(copy, v)
+  test.equal(#cv.walls, #v.walls, "the restored vessel's walls")
+  local a, b = finalise(m, v), finalise(copy, cv)
+  test.is_true(a.bonded > 300, a.bonded .. " joints")
+  test.equal(b.bonded, a.bonded)
+  test.equal(b.slit, a.slit, "the same slit joints drawn")
+  test.equal(b.equilibrium.steps, a.equilibrium.steps)
+  test.equal(copy.wall_count, 0, "the restored vessel released")
+  local pa, pb = m:get("pos"), copy:get("pos")
+  local same = #pa == #pb
+  for i = 1, #pa do same = same and pa[i] == pb[i] end
+  test.is_true(same, "bit-identical grains after the release")
+end)
+
 test.case("contacts that form after finalising get new_contacts' model; the joints keep theirs", function()
   local m, v = pack(3)
   local f = talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.05,
