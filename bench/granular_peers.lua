@@ -365,7 +365,8 @@ for _, r in ipairs(rows) do
   lines[#lines + 1] = string.format("%s,%s,%s,%s,granular,%d,%d,%d,%.6g,%.0f,%.10g,%.10g", date, commit, machine, r.code,
     r.threads, n, p.steps, r.rate, r.bytes, r.z, r.ke)
 end
-local path = string.format("bench/results/%s-granular-peers-%d.csv", date, n)
+-- the hour and minute in the name: a second run on the same day keeps the first's table
+local path = string.format("bench/results/%s-granular-peers-%d.csv", os.date("!%Y-%m-%dT%H%M"), n)
 require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 print("results: " .. path)
 if not ok then error("bench: the codes do not compute the same physics", 0) end
