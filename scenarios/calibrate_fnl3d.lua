@@ -1,13 +1,14 @@
 -- Calibration of a flat-jointed Bentheimer sample towards the lab values (thesis Table
 -- 4-2), from the thesis's FNL3D-A micro-properties (Table A-2), in the thesis's order
 -- (figure 4-17): the joint modulus against E first, then tensile strength and cohesion
--- against T and UCS. The grains are packed once (saved as packed_cf<CF>_seed<S>.h5 in
+-- against T and UCS, then the modulus again. The grains are packed once (saved as packed_cf<CF>_seed<S>.h5 in
 -- the output directory, and reused by a later run with the same seed); every trial
 -- restores that packing, bonds it with its micro-properties and runs a UCS and a direct
 -- tension test on it; trials are cached in calibration_cf<CF>.txt, so the run can be
 -- stopped and started again at any time. The coarse pre-calibration is cf=6; the
 -- refinement on the real resolution is cf=3 started from the coarse result
--- (start=emod,ten,coh as printed by the coarse run).
+-- (start=emod,ten,coh as printed by the coarse run). At the end the packing bonded with
+-- the best micro-properties is saved as calibrated_cf<CF>.h5 for the other scenarios.
 --   talus run scenarios/calibrate_fnl3d.lua cf=6 --out out/calibration
 --   talus run scenarios/calibrate_fnl3d.lua cf=3 start=1.5e10,2.1e6,2.4e7 --out out/calibration
 local talus = require "talus"
@@ -59,8 +60,12 @@ local r = talus.calibrate.run{
              { name = "fj_ten", lo = 0.5e6, hi = 10e6, start = start[2] },
              { name = "fj_coh", lo = 5e6, hi = 80e6, start = start[3] } },
   targets = { E = lab.E, ucs = lab.ucs, T = lab.T },
+  -- E at 50 % of the peak falls as the strengths rise (more of the loading curve lies
+  -- past the first cracks), so the modulus is tuned again once the strengths are set
+  -- (CF 14: E 15.0 GPa after the first stage, 11.4 GPa after the second).
   stages = { { params = { "fj_emod" }, targets = { "E" } },
-             { params = { "fj_ten", "fj_coh" }, targets = { "T", "ucs" } } },
+             { params = { "fj_ten", "fj_coh" }, targets = { "T", "ucs" } },
+             { params = { "fj_emod" }, targets = { "E" } } },
   evaluate = evaluate, cache = talus.out(string.format("calibration_cf%g.txt", p.cf)), max_evals = p.max_evals,
   xtol = 1e-3, log = true }
 print(string.format("CF %g: fj_emod %.4g, fj_ten %.4g, fj_coh %.4g (start=%.4g,%.4g,%.4g for the next run)", p.cf,
@@ -69,3 +74,13 @@ for _, k in ipairs{ "ucs", "E", "T" } do
   print(string.format("  %-4s %.4g against lab %.4g (%+.1f %%)", k, r.macros[k], lab[k], 100 * (r.macros[k] - lab[k]) / lab[k]))
 end
 print(string.format("%d trials run now, %d from the cache; misfit %.3g", r.runs, r.cached, r.misfit))
+
+-- the calibrated sample: the packing bonded with the best micro-properties, for the other
+-- scenarios (envelope.lua sample=..., ucs.lua sample=...)
+local m = talus.restore(packed)
+talus.bentheimer.bond{ model = m, vessel = talus.genesis.vessel_in(m, vessel), cf = p.cf,
+                       bond = { fj_emod = r.params.fj_emod, fj_ten = r.params.fj_ten, fj_coh = r.params.fj_coh },
+                       record = { sample = "Bentheimer core, calibrated" } }
+local calibrated = talus.out(string.format("calibrated_cf%g.h5", p.cf))
+m:save(calibrated)
+print("calibrated sample: " .. calibrated)
