@@ -149,17 +149,10 @@ local function liggghts_deck(path, data, side, steps, dt)
   require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 end
 
--- YADE (Python-driven): the same problem with its ViscElMat/ViscElPhys contacts, whose
--- material kn, ks are springs in series (each body 2 kn, so every pair, walls included, has
--- exactly kn; FrictMat's harmonic mean of E r cannot give walls and grains one kn), no
--- viscosity, Coulomb friction, walls as planes, no numerical damping. The deck reads the
--- shared data file itself and prints a RESULT line like Talus's.
-local function yade_deck(path, data, side, steps, dt)
-  local deck = table.concat({
-    "# Benchmark case 1 for YADE, written by bench/granular_peers.lua",
-    "import math, time",
-    string.format("K, KT, MU, RHO, SIDE, STEPS = %.17g, %.17g, %.17g, %.17g, %.17g, %d", KN, KT, MU, RHO, side, steps),
-    "mat = O.materials.append(ViscElMat(kn=2*K, ks=2*KT, cn=0, cs=0, frictionAngle=math.atan(MU), density=RHO))",
+-- Python lines for the decks of the Python-driven peers: the data file read into
+-- atoms[id] = [radius, [x, y, z], [vx, vy, vz, wx, wy, wz]].
+local function python_read_data(data)
+  return {
     "atoms, section = {}, None",
     "for line in open(" .. string.format("%q", data) .. "):",
     "    w = line.split()",
@@ -169,6 +162,28 @@ local function yade_deck(path, data, side, steps, dt)
     "        i = int(w[0]); x = [float(t) for t in w[1:]]",
     "        if section == 'a': atoms[i] = [x[1] / 2, x[3:6], None]",
     "        else: atoms[i][2] = x",
+  }
+end
+
+-- The lines of a deck: the lists given, one after the other, as one text.
+local function deck_text(...)
+  local out = {}
+  for _, part in ipairs{ ... } do table.move(part, 1, #part, #out + 1, out) end
+  return table.concat(out, "\n") .. "\n"
+end
+
+-- YADE (Python-driven): the same problem with its ViscElMat/ViscElPhys contacts, whose
+-- material kn, ks are springs in series (each body 2 kn, so every pair, walls included, has
+-- exactly kn; FrictMat's harmonic mean of E r cannot give walls and grains one kn), no
+-- viscosity, Coulomb friction, walls as planes, no numerical damping. The deck reads the
+-- shared data file itself and prints a RESULT line like Talus's.
+local function yade_deck(path, data, side, steps, dt)
+  local deck = deck_text({
+    "# Benchmark case 1 for YADE, written by bench/granular_peers.lua",
+    "import math, time",
+    string.format("K, KT, MU, RHO, SIDE, STEPS = %.17g, %.17g, %.17g, %.17g, %.17g, %d", KN, KT, MU, RHO, side, steps),
+    "mat = O.materials.append(ViscElMat(kn=2*K, ks=2*KT, cn=0, cs=0, frictionAngle=math.atan(MU), density=RHO))",
+  }, python_read_data(data), {
     "for i in sorted(atoms):",
     "    r, p, v = atoms[i]",
     "    b = O.bodies[O.bodies.append(utils.sphere(p, r, material=mat))]",
@@ -189,7 +204,7 @@ local function yade_deck(path, data, side, steps, dt)
     "    M += m; zc += m * b.state.pos[2]",
     "    ke += 0.5 * m * b.state.vel.squaredNorm() + 0.5 * 0.4 * m * r * r * b.state.angVel.squaredNorm()",
     "print('RESULT yade %d %.6g %.10g %.10g' % (len(atoms), len(atoms) * STEPS / seconds, zc / M, ke))",
-  }, "\n") .. "\n"
+  })
   require("talus.files").write_atomic(path, deck, "bench")
 end
 
@@ -210,22 +225,14 @@ end
 -- mean radius and +-20 % over the radii. A master process and `workers` MPI workers, the
 -- domain cut along x between them.
 local function esys_deck(path, data, side, steps, dt, workers)
-  local deck = table.concat({
+  local deck = deck_text({
     "# Benchmark case 1 for ESyS-Particle, written by bench/granular_peers.lua",
     "import math, time",
     "from esys.lsm import *",
     "from esys.lsm.util import Vec3, BoundingBox",
     string.format("K, KT, MU, RHO, SIDE, STEPS, DT, WORKERS = %.17g, %.17g, %.17g, %.17g, %.17g, %d, %.17g, %d",
       KN, KT, MU, RHO, side, steps, dt, workers),
-    "atoms, section = {}, None",
-    "for line in open(" .. string.format("%q", data) .. "):",
-    "    w = line.split()",
-    "    if line.startswith('Atoms'): section = 'a'",
-    "    elif line.startswith('Velocities'): section = 'v'",
-    "    elif section and w:",
-    "        i = int(w[0]); x = [float(t) for t in w[1:]]",
-    "        if section == 'a': atoms[i] = [x[1] / 2, x[3:6], None]",
-    "        else: atoms[i][2] = x",
+  }, python_read_data(data), {
     "rmax = max(a[0] for a in atoms.values()); rmean = sum(a[0] for a in atoms.values()) / len(atoms)",
     "sim = LsmMpi(numWorkerProcesses=WORKERS, mpiDimList=[WORKERS, 1, 1])",
     "sim.initNeighbourSearch(particleType='RotSphere', gridSpacing=2.5 * rmax, verletDist=2e-4)",
@@ -258,7 +265,7 @@ local function esys_deck(path, data, side, steps, dt, workers)
     "    ke += 0.5 * m * (v[0] ** 2 + v[1] ** 2 + v[2] ** 2) + 0.5 * 0.4 * m * r * r * (w[0] ** 2 + w[1] ** 2 + w[2] ** 2)",
     "print('RESULT esys %d %.6g %.10g %.10g' % (len(atoms), len(atoms) * STEPS / seconds, zc / M, ke))",
     "sim.exit()",
-  }, "\n") .. "\n"
+  })
   require("talus.files").write_atomic(path, deck, "bench")
 end
 
