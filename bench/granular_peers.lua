@@ -208,16 +208,6 @@ local function yade_deck(path, data, side, steps, dt)
   require("talus.files").write_atomic(path, deck, "bench")
 end
 
--- Runs YADE on `threads` OpenMP threads; returns rate, bytes per particle, COM z, KE.
-local function run_yade(deck, threads, n)
-  local cmd = string.format("/usr/bin/time -f 'MAXRSS %%M' yade -n -j %d -x %s 2>&1", threads, deck)
-  local out = io.popen(cmd):read("a")
-  local rate, z, ke = out:match("RESULT yade %d+ (%S+) (%S+) (%S+)")
-  if not rate then error("bench: yade failed:\n" .. out) end
-  local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
-  return tonumber(rate), 1024 * rss / n, tonumber(z), tonumber(ke)
-end
-
 -- ESyS-Particle: rotational spheres with RotFrictionPrms (unscaled spring constants kn,
 -- ks, static = dynamic friction 0.5), the nearest it has to Hooke with history. Its walls
 -- (NRotElasticWallPrms) differ: frictionless, and their stiffness grows with the ball
@@ -269,16 +259,15 @@ local function esys_deck(path, data, side, steps, dt, workers)
   require("talus.files").write_atomic(path, deck, "bench")
 end
 
--- Runs ESyS-Particle with `threads` workers (and its master); returns rate, bytes per
--- particle (the largest process's resident set times the process count), COM z, KE.
-local function run_esys(deck, threads, n)
-  local cmd = string.format("/usr/bin/time -f 'MAXRSS %%M' mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s 2>&1",
-    threads + 1, deck)
-  local out = io.popen(cmd):read("a")
-  local rate, z, ke = out:match("RESULT esys %d+ (%S+) (%S+) (%S+)")
-  if not rate then error("bench: esysparticle failed:\n" .. out) end
+-- Runs a Python-driven peer's deck (`command`, `processes` of them) under GNU time and
+-- reads its RESULT line; returns rate, bytes per particle (the largest process's resident
+-- set times the process count), COM z, KE.
+local function run_deck(code, command, processes, n)
+  local out = io.popen("/usr/bin/time -f 'MAXRSS %M' " .. command .. " 2>&1"):read("a")
+  local rate, z, ke = out:match("RESULT " .. code .. " %d+ (%S+) (%S+) (%S+)")
+  if not rate then error("bench: " .. code .. " failed:\n" .. out) end
   local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
-  return tonumber(rate), 1024 * rss * (threads + 1) / n, tonumber(z), tonumber(ke)
+  return tonumber(rate), 1024 * rss * processes / n, tonumber(z), tonumber(ke)
 end
 
 -- Runs a LAMMPS-family code (`exe`: lmp or liggghts) on `threads` MPI ranks; both print
@@ -332,12 +321,16 @@ for code in p.codes:gmatch("[^,]+") do
       if not has("yade") then error("bench: yade not found (make bench installs it)") end
       local deck = "bench/results/granular_yade.py"
       yade_deck(deck, data, side, p.steps, p.dt)
-      rate, bytes, z, ke = run_yade(deck, threads, n)
+      -- YADE: OpenMP threads in one process
+      rate, bytes, z, ke = run_deck("yade", string.format("yade -n -j %d -x %s", threads, deck), 1, n)
     elseif code == "esys" then
       if not has("esysparticle") then error("bench: esysparticle not found (make bench installs esys-particle)") end
       local deck = "bench/results/granular_esys.py"
       esys_deck(deck, data, side, p.steps, p.dt, threads)
-      rate, bytes, z, ke = run_esys(deck, threads, n)
+      -- ESyS-Particle: a master and `threads` MPI workers
+      rate, bytes, z, ke = run_deck("esys", string.format(
+        "mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s", threads + 1, deck),
+        threads + 1, n)
     else
       error("bench: unknown code '" .. code .. "' (talus, lammps, liggghts, yade, esys)")
     end
