@@ -92,9 +92,12 @@ end
 -- options of both. Returns the pack and finalise results.
 function bentheimer.sample(t)
   local fn = "bentheimer.sample"
-  local all = {}
-  for _, k in ipairs(PACK_OPTIONS) do all[#all + 1] = k end
-  for _, k in ipairs(BOND_OPTIONS) do if k ~= "model" and k ~= "vessel" and k ~= "cf" and k ~= "pressure" and k ~= "log" then all[#all + 1] = k end end
+  local all, seen = {}, {}
+  for _, list in ipairs{ PACK_OPTIONS, BOND_OPTIONS } do
+    for _, k in ipairs(list) do
+      if not seen[k] then seen[k], all[#all + 1] = true, k end
+    end
+  end
   options.check(t, fn, all)
   local pack, v = bentheimer.pack{ model = t.model, vessel = t.vessel, cf = t.cf, pressure = t.pressure, emod = t.emod,
                                    kratio = t.kratio, log = t.log }

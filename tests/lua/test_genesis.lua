@@ -37,6 +37,17 @@ test.case("genesis options are checked", function()
   test.raises(function() talus.genesis.pack{ model = m, vessel = v, psd = uniform_psd, presure = 1 } end, "unknown option 'presure'")
 end)
 
+test.case("the Bentheimer builders check their options (sample takes those of pack and bond)", function()
+  local core = { shape = "cylinder", radius = 0.01905, height = 0.0762 }
+  test.raises(function() talus.bentheimer.sample{ model = talus.model{}, cf = 40, vessel = core, gap_ratoi = 0.3 } end,
+              "unknown option 'gap_ratoi'; did you mean gap_ratio?")
+  test.raises(function() talus.bentheimer.pack{ model = talus.model{}, cf = 40, vessel = core, slit = 0.1 } end,
+              "bentheimer.pack: unknown option 'slit'")
+  test.raises(function() talus.bentheimer.bond{ model = talus.model{}, cf = 40, vessel = {}, emod = 1 } end,
+              "bentheimer.bond: unknown option 'emod'")
+  test.raises(function() talus.bentheimer.bond{ model = talus.model{}, cf = 40 } end, "missing option 'vessel'")
+end)
+
 test.case("finalising bonds the grains within the installation gap, with the slit fraction, and records it", function()
   local m, v = pack(5)
   local f = talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.05, slit = 0.25,
