@@ -1,12 +1,12 @@
 -- Calibration of a flat-jointed Bentheimer sample towards the lab values (thesis Table
 -- 4-2), from the thesis's FNL3D-A micro-properties (Table A-2), in the thesis's order
 -- (figure 4-17): the joint modulus against E first, then tensile strength and cohesion
--- against T and UCS, then the modulus again. The grains are packed once (saved as packed_cf<CF>_seed<S>.h5 in
--- the output directory, and reused by a later run with the same seed); every trial
--- restores that packing, bonds it with its micro-properties and runs a UCS and a direct
--- tension test on it; trials are cached in calibration_cf<CF>.txt, so the run can be
--- stopped and started again at any time. The coarse pre-calibration is cf=6; the
--- refinement on the real resolution is cf=3 started from the coarse result
+-- against T and UCS, then the modulus again. The grains are packed once (saved as
+-- packed_cf<CF>_seed<S>.h5 in the output directory, and reused by a later run with the
+-- same seed); every trial restores that packing, bonds it with its micro-properties and
+-- runs a UCS and a direct tension test on it; trials are cached in calibration_cf<CF>.txt,
+-- so the run can be stopped and started again at any time. The coarse pre-calibration is
+-- cf=6; the refinement on the real resolution is cf=3 started from the coarse result
 -- (start=emod,ten,coh as printed by the coarse run). At the end the packing bonded with
 -- the best micro-properties is saved as calibrated_cf<CF>.h5 for the other scenarios.
 --   talus run scenarios/calibrate_fnl3d.lua cf=6 --out out/calibration
@@ -30,7 +30,7 @@ local saved = io.open(packed)
 if saved then
   saved:close()
   print("packing: " .. packed .. " (reused)")
-  local opts = { model = talus.model{ seed = p.seed }, modulus = 15e9 }
+  local opts = { model = talus.model{} }
   for k, v in pairs(VESSEL) do opts[k] = v end
   vessel = talus.genesis.vessel(opts)
 else
@@ -40,11 +40,17 @@ else
   m:save(packed)
 end
 
-local function evaluate(x)
-  local t0 = talus.clock()
+-- the packing, restored and bonded with micro-properties x
+local function bonded(x, record)
   local m = talus.restore(packed)
   talus.bentheimer.bond{ model = m, vessel = talus.genesis.vessel_in(m, vessel), cf = p.cf,
-                         bond = { fj_emod = x.fj_emod, fj_ten = x.fj_ten, fj_coh = x.fj_coh } }
+                         bond = { fj_emod = x.fj_emod, fj_ten = x.fj_ten, fj_coh = x.fj_coh }, record = record }
+  return m
+end
+
+local function evaluate(x)
+  local t0 = talus.clock()
+  local m = bonded(x)
   local path = talus.out(string.format("calibration_trial_cf%g.h5", p.cf))
   m:save(path)
   local u = talus.lab.ucs{ model = m, rate = p.rate, every = 50, platen = { emod = x.fj_emod } }
@@ -77,10 +83,7 @@ print(string.format("%d trials run now, %d from the cache; misfit %.3g", r.runs,
 
 -- the calibrated sample: the packing bonded with the best micro-properties, for the other
 -- scenarios (envelope.lua sample=..., ucs.lua sample=...)
-local m = talus.restore(packed)
-talus.bentheimer.bond{ model = m, vessel = talus.genesis.vessel_in(m, vessel), cf = p.cf,
-                       bond = { fj_emod = r.params.fj_emod, fj_ten = r.params.fj_ten, fj_coh = r.params.fj_coh },
-                       record = { sample = "Bentheimer core, calibrated" } }
+local m = bonded(r.params, { sample = "Bentheimer core, calibrated" })
 local calibrated = talus.out(string.format("calibrated_cf%g.h5", p.cf))
 m:save(calibrated)
 print("calibrated sample: " .. calibrated)

@@ -5,6 +5,7 @@
 local psd = require "talus.psd"
 local genesis = require "talus.genesis"
 local options = require "talus.options"
+local clock = require("talus.core").clock
 
 local bentheimer = {}
 
@@ -48,7 +49,6 @@ function bentheimer.pack(t)
   local say = t.log and print or function() end
   say(string.format("CF %g: expecting about %d grains", cf,
     math.floor(curve:expected_count(v.volume, psd.bentheimer_porosity) + 0.5)))
-  local clock = require("talus.core").clock
   local t0 = clock()
   local pack = genesis.pack{ model = m, vessel = v, psd = curve, pressure = t.pressure or 1e5, emod = emod,
                              kratio = t.kratio or 2.5, min_contacts = 3 }
@@ -78,7 +78,6 @@ function bentheimer.bond(t)
   local s = t.scatter == nil and 0.2 or t.scatter
   local record = { sample = "Bentheimer", ["sample.cf"] = cf, ["sample.pressure"] = t.pressure or 1e5 }
   for k, x in pairs(t.record or {}) do record[k] = x end
-  local clock = require("talus.core").clock
   local t0 = clock()
   local fin = genesis.finalise{ model = m, vessel = v, gap_ratio = t.gap_ratio or 0.35, slit = t.slit or 0, bond = bond,
     scatter = s > 0 and { { property = "fj_ten", uniform = s }, { property = "fj_coh", uniform = s } } or nil,
