@@ -18,57 +18,6 @@ local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
 
 local peak_rss_kb = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/memory.lua")
 
--- The data file: LAMMPS's atom_style sphere (id type diameter density x y z), with
--- velocities and spins, all in SI units.
-local function write_data(path, m, side)
-  local pos, rad, vel, spin = m:get("pos"), m:get("radius"), m:get("vel"), m:get("spin")
-  local lines = { "Talus benchmark case 1: settled frictional balls", "", string.format("%d atoms", #rad), "1 atom types",
-    string.format("%.17g %.17g xlo xhi", -1e-3, side + 1e-3), string.format("%.17g %.17g ylo yhi", -1e-3, side + 1e-3),
-    string.format("%.17g %.17g zlo zhi", -1e-3, 3 * side + 1e-3), "", "Atoms # sphere", "" }
-  for i = 1, #rad do
-    lines[#lines + 1] = string.format("%d 1 %.17g %.17g %.17g %.17g %.17g", i, 2 * rad[i], RHO, pos[3 * i - 2],
-      pos[3 * i - 1], pos[3 * i])
-  end
-  lines[#lines + 1] = ""
-  lines[#lines + 1] = "Velocities"
-  lines[#lines + 1] = ""
-  for i = 1, #rad do
-    lines[#lines + 1] = string.format("%d %.17g %.17g %.17g %.17g %.17g %.17g", i, vel[3 * i - 2], vel[3 * i - 1],
-      vel[3 * i], spin[3 * i - 2], spin[3 * i - 1], spin[3 * i])
-  end
-  require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
-end
-
-local function read_data(path)
-  local f = assert(io.open(path))
-  local section, pos, rad, vel, spin = nil, {}, {}, {}, {}
-  for line in f:lines() do
-    if line:match("^Atoms") then section = "atoms"
-    elseif line:match("^Velocities") then section = "vel"
-    elseif section and line:match("%S") then
-      local v = {}
-      for x in line:gmatch("%S+") do v[#v + 1] = tonumber(x) end
-      local i = math.tointeger(v[1])
-      if section == "atoms" then
-        rad[i] = v[3] / 2
-        pos[3 * i - 2], pos[3 * i - 1], pos[3 * i] = v[5], v[6], v[7]
-      else
-        vel[3 * i - 2], vel[3 * i - 1], vel[3 * i] = v[2], v[3], v[4]
-        spin[3 * i - 2], spin[3 * i - 1], spin[3 * i] = v[5], v[6], v[7]
-      end
-    end
-  end
-  f:close()
-  return pos, rad, vel, spin
-end
-
--- The shared starting state: the pile of bench/pile.lua, settled with damping in Talus,
--- then written out.
-local function make_data(path, n)
-  local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 } }
-  write_data(path, m, pile.settle(m, n))
-end
-
 -- Centre-of-mass height and kinetic energy (translation and rotation) of state arrays.
 local function summary(pos, rad, vel, spin)
   local M, zc, ke = 0, 0, 0
@@ -84,7 +33,7 @@ end
 
 -- One Talus run in this process: prints a RESULT line.
 if p.only == "talus" then
-  local pos, rad, vel, spin = read_data(p.data)
+  local pos, rad, vel, spin = pile.read_data(p.data)
   local side = pile.side(#rad)
   local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 }, threads = p.threads, timestep = p.dt }
   m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { side, side, 3 * side } }
@@ -295,9 +244,9 @@ os.execute("mkdir -p bench/results")
 local data = string.format("bench/results/granular_%d.data", p.balls)
 if not io.open(data) then
   print("building the shared starting state: " .. data)
-  make_data(data, p.balls)
+  pile.make_data(data, p.balls)
 end
-local n = #select(2, read_data(data))
+local n = #select(2, pile.read_data(data))
 local side = pile.side(n)
 local rows = {}
 for code in p.codes:gmatch("[^,]+") do
@@ -340,7 +289,7 @@ for code in p.codes:gmatch("[^,]+") do
   end
 end
 -- ratios and the physics check against Talus at the same thread count
-local z0, ke0 = summary(read_data(data))
+local z0, ke0 = summary(pile.read_data(data))
 print(string.format("start: COM z %.6g m, KE %.4g J", z0, ke0))
 local ok = true
 for _, r in ipairs(rows) do

@@ -223,7 +223,7 @@ class ContactGroup final : public ContactGroupBase {
 };
 
 template <class M>
-void ContactGroup<M>::compute(ForceContext& x) {
+[[gnu::flatten]] void ContactGroup<M>::compute(ForceContext& x) {
   const std::size_t n = common.size();
   e_strain.resize(n);
   de_slip.resize(n);

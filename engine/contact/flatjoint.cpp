@@ -1,4 +1,5 @@
 #include "contact/flatjoint.hpp"
+#include "contact/contact_group.hpp"
 
 #include <algorithm>
 #include <array>
@@ -361,5 +362,8 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_tran = std::max(kn, ks) * kPi * R2;
   out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
 }
+
+// The contact loop is compiled here, beside the force law, so that the law inlines into it.
+template class ContactGroup<FlatJointModel>;
 
 }  // namespace talus

@@ -1,4 +1,5 @@
 #include "contact/hertz.hpp"
+#include "contact/contact_group.hpp"
 
 #include <cmath>
 
@@ -63,5 +64,8 @@ void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
   // Normal strain energy: integral of Fn d delta = (2/5) Fn delta.
   out.e_strain = 0.4 * s.fn * delta + (ks_t > 0 ? 0.5 * s.fs.squaredNorm() / ks_t : 0);
 }
+
+// The contact loop is compiled here, beside the force law, so that the law inlines into it.
+template class ContactGroup<HertzModel>;
 
 }  // namespace talus

@@ -2,6 +2,8 @@
 // `linear`: linear springs in normal and shear with Coulomb friction, a reference gap,
 // absolute or incremental normal force, optional normal and shear dashpots, stiffness
 // from deformability (emod, kratio) or inherited from the pieces. physics.md, "Linear model".
+#include <algorithm>
+#include <cmath>
 #include <string_view>
 #include <vector>
 
@@ -38,7 +40,6 @@ struct LinearModel {
 // The linear part, shared by the models built on it (rolling resistance, bonds).
 const std::vector<Field<LinearState>>& linear_fields();
 void linear_init(LinearState& s, const InitContext& c);
-void linear_force(LinearState& s, const Kinematics& k, ForceResult& out);
 
 // Converts a base model's field table to a derived State (models that extend another).
 template <class D, class B>
@@ -57,19 +58,83 @@ std::vector<Field<D>> derived_fields(const std::vector<Field<B>>& base) {
   return out;
 }
 
+// Critical-damping factor of the time step for damping ratio beta: (sqrt(1+b^2) - b)^2.
+inline double dashpot_timestep_factor(double beta) {
+  if (beta <= 0) return 1;
+  const double f = std::sqrt(1 + beta * beta) - beta;
+  return f * f;
+}
+
 // Shear spring update with a Coulomb limit, shared by the frictional models: rotates the
 // spring force with the contact frame, adds -k dus, caps it at `limit` and books the slip
 // energy. Returns whether it slid.
-bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double stiffness,
-                         double limit, ForceResult& out);
+inline bool shear_with_friction(Vec3& fs, const Kinematics& k, const Vec3& dus, double stiffness,
+                                double limit, ForceResult& out) {
+  // Frictionless (or unloaded) with no spring force left: the force stays zero and no
+  // energy is stored or dissipated; the same result as the general path, much cheaper.
+  if (limit <= 0 && fs.squaredNorm() == 0) return stiffness > 0 && dus.squaredNorm() > 0;
+  const Vec3 fs_rot = rotate_into_plane(fs, k);
+  fs = fs_rot - stiffness * dus;
+  const double mag2 = fs.squaredNorm();
+  if (limit >= 0 && mag2 <= limit * limit) return false;
+  const double mag = std::sqrt(mag2);
+  fs = mag > 0 ? Vec3(fs * (limit / mag)) : Vec3::Zero();
+  // Slip energy: the shear work not stored in the spring.
+  const Vec3 elastic = stiffness > 0 ? Vec3((fs_rot - fs) / stiffness) : Vec3::Zero();
+  out.de_slip += -0.5 * (fs_rot + fs).dot(dus - elastic);
+  return true;
+}
 
 // Normal and shear dashpots c = 2 beta sqrt(mc k) with PFC's modes (0 full, 1 no-tension
 // normal, 2 no shear dashpot while sliding, 3 both): returns the dashpot force on piece 2
 // and books its energy. `fn` is the spring's normal force (compression positive).
-Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double beta_s,
-                   std::int64_t mode, bool sliding, const Kinematics& k, ForceResult& out);
+inline Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double beta_s,
+                          std::int64_t mode, bool sliding, const Kinematics& k, ForceResult& out) {
+  if (beta_n <= 0 && beta_s <= 0) return Vec3::Zero();
+  const double vn = k.vrel.dot(k.n);
+  const Vec3 vs = k.vrel - vn * k.n;
+  double fdn = 0;
+  Vec3 fds = Vec3::Zero();
+  if (beta_n > 0) {
+    fdn = -2 * beta_n * std::sqrt(k.mc() * kn) * vn;
+    if ((mode == 1 || mode == 3) && fn + fdn < 0) fdn = -fn;
+  }
+  if (beta_s > 0 && !((mode == 2 || mode == 3) && sliding))
+    fds = -2 * beta_s * std::sqrt(k.mc() * ks) * vs;
+  const Vec3 fd = fdn * k.n + fds;
+  out.de_dashpot += -fd.dot(k.vrel) * k.dt;
+  return fd;
+}
 
-// Critical-damping factor of the time step for damping ratio beta: (sqrt(1+b^2) - b)^2.
-double dashpot_timestep_factor(double beta);
+// The linear force law (PFC's linear model); inline so that every model built on it
+// compiles it into its own contact loop.
+[[gnu::always_inline]] inline void linear_force(LinearState& s, const Kinematics& k, ForceResult& out) {
+  const double vn = k.vrel.dot(k.n);  // > 0 while separating
+  const Vec3 vs = k.vrel - vn * k.n;
+  const double gs = k.gap - s.rgap;
+  out.k_tran = std::max(s.kn / dashpot_timestep_factor(s.dp_nratio),
+                        s.ks / dashpot_timestep_factor(s.dp_sratio));
+  if (gs >= 0) {
+    // Springs disengaged: no force, history reset.
+    out.slip_changed = s.slip != 0;
+    s.fn = 0;
+    s.fs.setZero();
+    s.fd.setZero();
+    s.slip = 0;
+    return;
+  }
+  if (s.lin_mode == 0)
+    s.fn = -s.kn * gs;
+  else
+    s.fn = std::max(0.0, s.fn - s.kn * vn * k.dt);
+
+  const std::int64_t was_slipping = s.slip;
+  s.slip = shear_with_friction(s.fs, k, vs * k.dt, s.ks, s.fric * s.fn, out);
+  out.slip_changed = s.slip != was_slipping;
+  s.fd = dashpot_force(s.fn, s.kn, s.ks, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
+  out.force = s.fn * k.n + s.fs + s.fd;
+  out.e_strain = 0.5 * (s.kn > 0 ? s.fn * s.fn / s.kn : 0) +
+                 0.5 * (s.ks > 0 ? s.fs.squaredNorm() / s.ks : 0);
+}
 
 }  // namespace talus

@@ -1,4 +1,5 @@
 #include "contact/linearpbond.hpp"
+#include "contact/contact_group.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -122,5 +123,8 @@ void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_tran += std::max(s.pb_kn, s.pb_ks) * d.A;
   out.k_rot += std::max(s.pb_kn * d.I, s.pb_ks * d.J);
 }
+
+// The contact loop is compiled here, beside the force law, so that the law inlines into it.
+template class ContactGroup<LinearPBondModel>;
 
 }  // namespace talus

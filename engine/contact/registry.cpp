@@ -10,6 +10,13 @@
 
 namespace talus {
 
+// Each model's contact loop is compiled in the model's own file (beside its force law).
+extern template class ContactGroup<LinearModel>;
+extern template class ContactGroup<HertzModel>;
+extern template class ContactGroup<RRLinearModel>;
+extern template class ContactGroup<LinearPBondModel>;
+extern template class ContactGroup<FlatJointModel>;
+
 namespace {
 template <class M>
 ModelEntry entry() {

@@ -1,4 +1,5 @@
 #include "contact/rrlinear.hpp"
+#include "contact/contact_group.hpp"
 
 namespace talus {
 
@@ -56,5 +57,8 @@ void RRLinearModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_rot = s.rr_kr;
   if (s.rr_kr > 0) out.e_strain += 0.5 * m.squaredNorm() / s.rr_kr;
 }
+
+// The contact loop is compiled here, beside the force law, so that the law inlines into it.
+template class ContactGroup<RRLinearModel>;
 
 }  // namespace talus

@@ -24,7 +24,7 @@ local stdlib = {
       .. "without a name, the directory itself." },
   { name = "param_table", signature = "talus.param_table{name = default, ...} -> table",
     doc = "The scenario's parameters: each default, replaced by name=value from the command line "
-      .. "(of the same type). A command-line name that is not in the table is an error listing the known ones." },
+      .. "(of the same type; a number given for a text parameter is taken as its text, so threads=2 where the default is \"1,2\"). A command-line name that is not in the table is an error listing the known ones." },
   { name = "help", signature = "talus.help([x])",
     doc = "Prints help: with no argument, everything there is; with an object, function, contact model name "
       .. "(\"linear\"), property (\"ball.radius\", \"linear.kn\") or method (\"model.cycle\"), its entry." },

@@ -67,6 +67,8 @@ function talus.param_table(defaults)
       table.sort(names)
       error(string.format("unknown parameter '%s' (this scenario takes: %s)", k, table.concat(names, ", ")), 2)
     end
+    -- a list parameter given one number (threads=2 where "1,2" is the default) is its text
+    if type(defaults[k]) == "string" and type(v) == "number" then v = tostring(math.tointeger(v) or v) end
     if type(defaults[k]) ~= type(v) then
       error(string.format("parameter '%s': expected a %s, got '%s'", k, type(defaults[k]), tostring(v)), 2)
     end

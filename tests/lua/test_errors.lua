@@ -138,3 +138,24 @@ test.case("an engine error while cycling names the cycle line", function()
   b:delete()
   fails_here(function() m:cycle(1) end, "history 'x'", "ball 1")
 end)
+
+test.case("scenario parameters from the command line", function()
+  local function with(params, fn)
+    for k, v in pairs(params) do talus.params[k] = v end
+    local ok, err = pcall(fn)
+    for k in pairs(params) do talus.params[k] = nil end
+    if not ok then error(err, 0) end
+  end
+  with({steps = 20, codes = 2}, function()
+    local p = talus.param_table{steps = 10, codes = "1,2", rate = 0.5}
+    test.equal(p.steps, 20, "a given number replaces its default")
+    test.equal(p.codes, "2", "a number given for a text parameter is its text")
+    test.equal(p.rate, 0.5, "an absent parameter keeps its default")
+  end)
+  with({steps = "many"}, function()
+    fails_here(function() talus.param_table{steps = 10} end, "parameter 'steps': expected a number, got 'many'")
+  end)
+  with({stpes = 3}, function()
+    fails_here(function() talus.param_table{steps = 10, codes = "1,2"} end, "unknown parameter 'stpes'", "codes, steps")
+  end)
+end)
