@@ -1,21 +1,21 @@
 -- Benchmark case 4 (issue 7): case 1 at growing ball counts, to show that the cost per
--- ball stays flat and memory grows linearly. Up to 50,000 balls a pile is settled as in
--- case 1 (bench/pile.lua, its data file cached in bench/results/); larger models are
--- tiles of the settled 50,000-ball pile side by side in one wider box, each tile shifted
--- by its box side plus twice the deepest ball-wall overlap so that no two tiles' balls
--- overlap at a seam. Every size runs in its own process at each thread count; the table
--- gives particle-steps per second, the peak resident memory per ball and the engine's
--- memory per ball (resident memory after the run, the Lua tables used to build the
--- model collected, minus the process's memory before building it).
---   talus run bench/scaling.lua [sizes=10000,100000,1000000,2500000] [threads=1,2] [work=2e8] [min_steps=200]
+-- ball stays flat and memory grows linearly. Every size is made of tiles of one settled
+-- pile of `tile` balls (bench/pile.lua, its data file cached in bench/results/) side by
+-- side in one wider box, each tile shifted by its box side plus twice the deepest
+-- ball-wall overlap so that no two tiles' balls overlap at a seam, and every size runs
+-- the same number of steps: each ball sees the same dynamics whatever the size (the
+-- pile is not at rest: its contact count changes over thousands of steps). Every size
+-- runs in its own process at each thread count; the table gives particle-steps per
+-- second, the peak resident memory per ball and the engine's memory per ball (resident
+-- memory after the run, the Lua tables used to build the model collected, minus the
+-- process's memory before building it).
+--   talus run bench/scaling.lua [sizes=10000,100000,1000000,2500000] [threads=1,2] [tile=10000] [steps=500]
 local talus = require "talus"
 local here = (debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
 local pile = dofile(here .. "/pile.lua")
 local rss_kb = dofile(here .. "/memory.lua")
-local p = talus.param_table{ sizes = "10000,100000,1000000,2500000", threads = "1,2", work = 2e8, min_steps = 200,
+local p = talus.param_table{ sizes = "10000,100000,1000000,2500000", threads = "1,2", tile = 10000, steps = 500,
                              only = 0, nthreads = 1, dt = 1e-6 }
-
-local TILE = 50000
 
 local function data_file(n)
   local path = string.format("bench/results/granular_%d.data", n)
@@ -23,19 +23,16 @@ local function data_file(n)
   return path
 end
 
--- Positions, radii, velocities and spins of n balls, and the box's x and y extents.
+-- Positions, radii, velocities and spins of n balls (a whole number of tiles), and the
+-- box's x and y extents.
 local function layout(n)
-  if n <= TILE then
-    local pos, rad, vel, spin = pile.read_data(data_file(n))
-    local side = pile.side(n)
-    return pos, rad, vel, spin, side, side
-  end
-  local tiles = math.floor(n / TILE + 0.5)
+  if n % p.tile ~= 0 then error(string.format("bench/scaling: size %d is not a multiple of the tile, %d balls", n, p.tile)) end
+  local tiles = n // p.tile
   local kx = 1
   for d = 1, math.floor(math.sqrt(tiles)) do if tiles % d == 0 then kx = d end end
   local ky = tiles // kx
-  local p0, r0, v0, w0 = pile.read_data(data_file(TILE))
-  local side = pile.side(TILE)
+  local p0, r0, v0, w0 = pile.read_data(data_file(p.tile))
+  local side = pile.side(p.tile)
   local deepest = 0
   for i = 1, #r0 do
     for c = 1, 2 do
@@ -62,15 +59,14 @@ if p.only > 0 then
   local rss0 = rss_kb("VmRSS")
   local pos, rad, vel, spin, lx, ly = layout(p.only)
   local m = talus.model{ seed = 1, gravity = { 0, 0, -9.81 }, threads = threads, timestep = p.dt }
-  m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { lx, ly, 3 * pile.side(math.min(p.only, TILE)) } }
+  m:wall_box{ name = "box", lo = { 0, 0, 0 }, hi = { lx, ly, 3 * pile.side(p.tile) } }
   m:contact_model{ model = "linear", kn = 1e4, ks = 1e4, fric = 0.5 }
   m:create_balls{ pos = pos, radius = rad, density = 2650, damp = 0 }
   m:set("vel", vel); m:set("spin", spin)
   pos, rad, vel, spin = nil, nil, nil, nil
   m:cycle(10)
   collectgarbage("collect")
-  local n = m.ball_count
-  local steps = math.max(p.min_steps, math.ceil(p.work / n))
+  local n, steps = m.ball_count, p.steps
   local t0 = talus.clock()
   m:cycle(steps)
   local seconds = talus.clock() - t0
@@ -83,8 +79,8 @@ end
 local rows = {}
 for size in p.sizes:gmatch("[^,]+") do
   for threads in p.threads:gmatch("[^,]+") do
-    local cmd = string.format("%s run bench/scaling.lua only=%d nthreads=%d work=%.17g min_steps=%d dt=%.17g --threads %d",
-      talus.executable, math.tointeger(tonumber(size)), threads, p.work, p.min_steps, p.dt, threads)
+    local cmd = string.format("%s run bench/scaling.lua only=%d nthreads=%d tile=%d steps=%d dt=%.17g --threads %d",
+      talus.executable, math.tointeger(tonumber(size)), threads, p.tile, p.steps, p.dt, threads)
     local out = io.popen(cmd):read("a")
     local t, n, k, steps, rate, peak, engine = out:match("RESULT (%d+) (%d+) (%d+) (%d+) (%S+) (%S+) (%S+)")
     if not t then error("bench/scaling: size " .. size .. " failed:\n" .. out) end

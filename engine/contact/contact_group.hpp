@@ -85,10 +85,14 @@ class ContactGroupBase {
   virtual void set_element(std::uint32_t i, std::size_t e, std::size_t field, const Vec3& v) = 0;
   virtual void resize_elements(std::uint32_t i, std::size_t n) = 0;
 
+  // Per contact: pieces, geometry and, after a compute, its force, moment and point.
   std::vector<ContactCommon> common;
   // Bond failures of the last compute, in contact order.
   std::vector<BondBreak> breaks;
-  // Per-contact results of the last compute, for energy bookkeeping and events.
+  // Per-contact results of the last compute: timestep stiffnesses (translational, and
+  // rotational of pure moment springs), for energy bookkeeping and for events. Indexed
+  // by contact, as `common`: each thread writes its own block of contacts.
+  std::vector<double> k_tran, k_rot;
   std::vector<double> e_strain, de_slip, de_dashpot;
   std::vector<std::uint8_t> slip_changed;
 };
@@ -199,6 +203,8 @@ class ContactGroup final : public ContactGroupBase {
   void resize(std::size_t n) override {
     common.resize(n);
     state.resize(n);
+    k_tran.resize(n);
+    k_rot.resize(n);
     e_strain.resize(n);
     de_slip.resize(n);
     de_dashpot.resize(n);
@@ -225,6 +231,8 @@ class ContactGroup final : public ContactGroupBase {
 template <class M>
 [[gnu::flatten]] void ContactGroup<M>::compute(ForceContext& x) {
   const std::size_t n = common.size();
+  k_tran.resize(n);
+  k_rot.resize(n);
   e_strain.resize(n);
   de_slip.resize(n);
   de_dashpot.resize(n);
@@ -244,7 +252,6 @@ template <class M>
       ContactCommon& cc = common[i];
       const std::uint32_t p = cc.pair;
       Kinematics k;
-      PairResults* res;
       Vec3 v1c, v2c;
       if (cc.type == ContactType::BallBall) {
         const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
@@ -261,7 +268,6 @@ template <class M>
         k.r2 = B.radius[b];
         k.m1 = B.mass[a];
         k.m2 = B.mass[b];
-        res = &x.bb.res;
       } else {
         const std::uint32_t s = x.bf.ball[p];
         const Wall& w = x.walls[x.bf.wall[p]];
@@ -278,7 +284,6 @@ template <class M>
         k.r2 = 0;
         k.m1 = B.mass[s];
         k.m2 = kInf;
-        res = &x.bf.res;
       }
       k.type = cc.type;
       k.vrel = v2c - v1c;
@@ -296,11 +301,8 @@ template <class M>
       cc.gap = k.gap;
       cc.force = out.force;
       cc.moment = out.moment;
-      res->f[p] = out.force;
-      res->m[p] = out.moment;
-      res->point[p] = k.point;
-      res->k_tran[p] = out.k_tran;
-      res->k_rot[p] = out.k_rot;
+      k_tran[i] = out.k_tran;
+      k_rot[i] = out.k_rot;
       e_strain[i] = out.e_strain;
       de_slip[i] = out.de_slip;
       de_dashpot[i] = out.de_dashpot;

@@ -1,5 +1,6 @@
 // Force computation: each model's force law over its contacts, then a gather per ball
 // over its own pair lists in a fixed order (no atomics: same bits for any thread count).
+// Results stay with the contacts, where each thread writes only its own block.
 #include "core/det_sum.hpp"
 #include "core/model.hpp"
 
@@ -24,29 +25,31 @@ void Model::gather(bool stiffness) {
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0, load = 0;
     const Vec3& x = balls.pos[s];
-    auto add = [&](const PairResults& r, std::uint32_t p, bool second) {
-      const Vec3& f = r.f[p];
-      const Vec3 arm = r.point[p] - x;
+    auto add = [&](std::uint8_t g, std::int32_t c, bool second) {
+      const ContactGroupBase& G = *groups_[g];
+      const ContactCommon& cc = G.common[std::uint32_t(c)];
+      const Vec3& f = cc.force;
+      const Vec3 arm = cc.point - x;
       if (second) {
         F += f;
-        M += arm.cross(f) + r.m[p];
+        M += arm.cross(f) + cc.moment;
       } else {
         F -= f;
-        M -= arm.cross(f) + r.m[p];
+        M -= arm.cross(f) + cc.moment;
       }
       if (stiffness) {
-        kt += r.k_tran[p];
-        kr += r.k_tran[p] * arm.squaredNorm() + r.k_rot[p];
+        kt += G.k_tran[std::uint32_t(c)];
+        kr += G.k_tran[std::uint32_t(c)] * arm.squaredNorm() + G.k_rot[std::uint32_t(c)];
       }
       load += f.norm();
     };
     for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
-      const std::uint32_t e = lists_.bb[k];
-      if (bb_.contact[e >> 1] != kNoContact) add(bb_.res, e >> 1, e & 1);
+      const std::uint32_t e = lists_.bb[k], p = e >> 1;
+      if (bb_.contact[p] != kNoContact) add(bb_.model[p], bb_.contact[p], e & 1);
     }
     for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
       const std::uint32_t p = lists_.bf[k];
-      if (bf_.contact[p] != kNoContact) add(bf_.res, p, false);
+      if (bf_.contact[p] != kNoContact) add(bf_.model[p], bf_.contact[p], false);
     }
     balls.force[s] = F;
     balls.moment[s] = M;
@@ -60,10 +63,11 @@ void Model::gather(bool stiffness) {
   for (std::size_t p = 0; p < bf_.size(); ++p) {
     if (bf_.contact[p] == kNoContact) continue;
     Wall& w = walls[bf_.wall[p]];
-    const Vec3& f = bf_.res.f[p];
-    w.force += f;
-    w.moment += (bf_.res.point[p] - w.pivot).cross(f) + bf_.res.m[p];
-    w.stiffness += bf_.res.k_tran[p];
+    const ContactGroupBase& G = *groups_[bf_.model[p]];
+    const ContactCommon& cc = G.common[std::uint32_t(bf_.contact[p])];
+    w.force += cc.force;
+    w.moment += (cc.point - w.pivot).cross(cc.force) + cc.moment;
+    w.stiffness += G.k_tran[std::uint32_t(bf_.contact[p])];
   }
 }
 

@@ -201,9 +201,6 @@ void Model::map_contacts_to_pairs() {
             const std::uint32_t sb = balls.slot(c.piece2);
             bb_.a.push_back(*sa), bb_.b.push_back(sb);
             bb_.contact.push_back(kNoContact), bb_.model.push_back(0), bb_.rule.push_back(0);
-            bb_.res.f.emplace_back(Vec3::Zero()), bb_.res.m.emplace_back(Vec3::Zero());
-            bb_.res.point.emplace_back(Vec3::Zero());
-            bb_.res.k_tran.push_back(0), bb_.res.k_rot.push_back(0);
           } else {
             // Keep bf pairs sorted by ball slot: insert at the right place.
             const std::uint32_t w = std::uint32_t(wall_index(key_wall(c.piece2)));
@@ -212,9 +209,6 @@ void Model::map_contacts_to_pairs() {
             ins(bf_.ball, *sa), ins(bf_.wall, w), ins(bf_.facet, key_facet(c.piece2));
             ins(bf_.contact, kNoContact), ins(bf_.model, std::uint8_t(0)), ins(bf_.rule, std::uint16_t(0));
             ins(bf_.closest, Vec3(Vec3::Zero()));
-            ins(bf_.res.f, Vec3(Vec3::Zero())), ins(bf_.res.m, Vec3(Vec3::Zero()));
-            ins(bf_.res.point, Vec3(Vec3::Zero()));
-            ins(bf_.res.k_tran, 0.0), ins(bf_.res.k_rot, 0.0);
           }
           added = true;
         } else if (pass == 1 || !G.persistent(std::uint32_t(i)) || !pieces_exist) {
@@ -365,7 +359,6 @@ void Model::narrow_phase() {
       bf_.contact[p] = c;
       bf_.model[p] = g;
       bf_.contact[q] = kNoContact;
-      bf_.res.clear(q);
       moved[k] = done = true;
     }
     if (!done) create_contact(ContactType::BallFacet, p);
@@ -423,11 +416,8 @@ void Model::delete_contact(std::uint8_t g, std::uint32_t i) {
   auto& G = *groups_[g];
   const ContactCommon c = G.common[i];
   auto& pairs_contact = c.type == ContactType::BallBall ? bb_.contact : bf_.contact;
-  auto& res = c.type == ContactType::BallBall ? bb_.res : bf_.res;
-  if (c.pair < pairs_contact.size() && pairs_contact[c.pair] == std::int32_t(i)) {
+  if (c.pair < pairs_contact.size() && pairs_contact[c.pair] == std::int32_t(i))
     pairs_contact[c.pair] = kNoContact;
-    res.clear(c.pair);
-  }
   G.remove(i);
   if (i < G.size()) {
     const ContactCommon& m = G.common[i];

@@ -1,7 +1,7 @@
 #pragma once
-// Candidate pairs found by the broad phase (pieces within reach, skin included) and
-// the per-pair results of the force computation. Gathering forces per ball over these
-// lists in a fixed order keeps results bit-identical for any thread count.
+// Candidate pairs found by the broad phase (pieces within reach, skin included) and the
+// contact each holds. Gathering forces per ball over these lists in a fixed order keeps
+// results bit-identical for any thread count.
 #include <cstdint>
 #include <vector>
 
@@ -11,33 +11,12 @@ namespace talus {
 
 inline constexpr std::int32_t kNoContact = -1;
 
-// Per-pair results of one force computation: force on piece 2 (minus on piece 1), pure
-// moment on piece 2, contact point, and timestep stiffnesses.
-struct PairResults {
-  std::vector<Vec3> f, m, point;
-  std::vector<double> k_tran, k_rot;
-  void resize(std::size_t n) {
-    f.assign(n, Vec3::Zero());
-    m.assign(n, Vec3::Zero());
-    point.assign(n, Vec3::Zero());
-    k_tran.assign(n, 0.0);
-    k_rot.assign(n, 0.0);
-  }
-  void clear(std::size_t i) {
-    f[i].setZero();
-    m[i].setZero();
-    k_tran[i] = 0;
-    k_rot[i] = 0;
-  }
-};
-
 // Ball-ball candidates: slots a, b with id[a] < id[b] (piece 1 is the lower id).
 struct BallBallPairs {
   std::vector<std::uint32_t> a, b;
   std::vector<std::int32_t> contact;  // index in its model's group, or kNoContact
   std::vector<std::uint8_t> model;    // the group, when contact >= 0
   std::vector<std::uint16_t> rule;    // assignment rule matching the pair
-  PairResults res;
   std::size_t size() const { return a.size(); }
   void resize(std::size_t n) {
     a.resize(n);
@@ -45,7 +24,6 @@ struct BallBallPairs {
     contact.assign(n, kNoContact);
     model.assign(n, 0);
     rule.assign(n, 0);
-    res.resize(n);
   }
 };
 
@@ -58,7 +36,6 @@ struct BallFacetPairs {
   std::vector<std::uint8_t> model;
   std::vector<std::uint16_t> rule;
   std::vector<Vec3> closest;    // closest point on the facet
-  PairResults res;
   std::size_t size() const { return ball.size(); }
   void resize(std::size_t n) {
     ball.resize(n);
@@ -68,7 +45,6 @@ struct BallFacetPairs {
     model.assign(n, 0);
     rule.assign(n, 0);
     closest.assign(n, Vec3::Zero());
-    res.resize(n);
   }
 };
 
