@@ -1,7 +1,7 @@
 -- The Talus side of the benchmark harness (`make bench`): each case at 1 and 2 threads,
 -- particle-steps per second and peak memory per particle, printed as a table and written
--- to bench/results/<date>.csv with the commit and machine. Peer codes (LAMMPS, LIGGGHTS,
--- YADE, ESyS-Particle) are not driven yet: see bench/README.md.
+-- to bench/results/<date>.csv with the commit and machine. Case 1 against the peer codes
+-- is bench/granular_peers.lua, case 4 (scaling) bench/scaling.lua: see bench/README.md.
 --   talus run bench/run.lua [balls=50000] [steps=2000] [cases=granular,bonded,flatjoint]
 local talus = require "talus"
 local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/pile.lua")
