@@ -66,6 +66,9 @@ class ContactGroupBase {
                                const PieceLookup& p2) = 0;
   // Removes contact i; the last one moves into its place.
   virtual void remove(std::uint32_t i) = 0;
+  // Reorders the contacts: new index k holds the contact that was at order[k]. The
+  // results of the last compute are not carried (the next compute rewrites them).
+  virtual void permute(const std::vector<std::uint32_t>& order) = 0;
   virtual bool persistent(std::uint32_t i) const = 0;
   virtual void compute(ForceContext& ctx) = 0;
   // Field access by declaration index (component 0 for scalars).
@@ -149,6 +152,17 @@ class ContactGroup final : public ContactGroupBase {
     common.pop_back();
     state[i] = std::move(state.back());
     state.pop_back();
+  }
+
+  void permute(const std::vector<std::uint32_t>& order) override {
+    std::vector<ContactCommon> c(order.size());
+    std::vector<State> s(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      c[k] = common[order[k]];
+      s[k] = std::move(state[order[k]]);
+    }
+    common.swap(c);
+    state.swap(s);
   }
 
   bool persistent(std::uint32_t i) const override { return M::persistent(state[i]); }

@@ -265,7 +265,7 @@ class Model {
   bool rebuild_needed() const;
   // restoring: rebuild from the saved reference positions without resetting them.
   void rebuild(bool restoring = false);
-  void map_contacts_to_pairs();
+  void map_contacts_to_pairs(bool sort);
   void match_rules();
   void narrow_phase();
   void create_contact(ContactType t, std::uint32_t pair);

@@ -110,7 +110,7 @@ void Model::rebuild(bool restoring) {
     bf_.wall[p] = fraw[p][1];
     bf_.facet[p] = fraw[p][2];
   }
-  map_contacts_to_pairs();
+  map_contacts_to_pairs(!restoring);
   match_rules();
   if (!restoring) {
     ref_pos_ = balls.pos;
@@ -157,7 +157,7 @@ static void build_lists(const Balls& balls, const std::vector<Wall>& walls,
   }
 }
 
-void Model::map_contacts_to_pairs() {
+void Model::map_contacts_to_pairs(bool sort) {
   auto find_pair = [&](const ContactCommon& c) -> std::int64_t {
     const auto sa = balls.find(c.id1);
     if (!sa) return -1;
@@ -221,10 +221,22 @@ void Model::map_contacts_to_pairs() {
   }
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {
     auto& G = *groups_[g];
+    for (auto& c : G.common) c.pair = std::uint32_t(find_pair(c));
+    // Contacts in pair order (pairs follow the balls' storage order): the force loop then
+    // walks the balls, and the gather the contacts, nearly in storage order. Contacts
+    // made since the last rebuild were appended, and deletions moved the last into the
+    // gap. A restore keeps the saved order, so that it continues as the saved run did.
+    if (sort) {
+      auto key = [&](const ContactCommon& c) { return std::pair(c.type, c.pair); };
+      std::vector<std::uint32_t> order(G.size());
+      std::iota(order.begin(), order.end(), 0u);
+      std::sort(order.begin(), order.end(),
+                [&](std::uint32_t x, std::uint32_t y) { return key(G.common[x]) < key(G.common[y]); });
+      G.permute(order);
+    }
     for (std::uint32_t i = 0; i < G.size(); ++i) {
-      ContactCommon& c = G.common[i];
-      const std::uint32_t p = std::uint32_t(find_pair(c));
-      c.pair = p;
+      const ContactCommon& c = G.common[i];
+      const std::uint32_t p = c.pair;
       auto& contact = c.type == ContactType::BallBall ? bb_.contact : bf_.contact;
       auto& model = c.type == ContactType::BallBall ? bb_.model : bf_.model;
       contact[p] = std::int32_t(i);
@@ -258,11 +270,10 @@ void Model::match_rules() {
 }
 
 void Model::narrow_phase() {
-  // Actions found in parallel, applied serially in pair order.
+  // Actions found in parallel, applied serially in pair order. A pair's rule is its
+  // contact's rule (match_rules keeps them equal), so the creation gap that ends a
+  // contact is read from the pair, not from the contact's storage.
   enum : std::uint32_t { kCreate = 0, kDelete = 1 };
-  auto contact_gap = [&](std::uint8_t model, std::int32_t c) {
-    return assignment.rule(groups_[model]->common[c].rule).gap;
-  };
   std::vector<std::vector<std::uint32_t>> bb_act(omp_get_max_threads()), bf_act(bb_act.size());
   run_chunks(bb_.size(), [&](std::size_t lo, std::size_t hi, int t) {
     for (std::size_t p = lo; p < hi; ++p) {
@@ -272,11 +283,12 @@ void Model::narrow_phase() {
       const double rsum = balls.radius[a] + balls.radius[b];
       auto within = [&](double g) { return rsum + g >= 0 && d2 <= (rsum + g) * (rsum + g); };
       const std::int32_t c = bb_.contact[p];
+      const double gap = assignment.rule(bb_.rule[p]).gap;
       if (c < 0) {
         // pebbles of one clump do not touch each other
         if (balls.clump[a] >= 0 && balls.clump[a] == balls.clump[b]) continue;
-        if (within(assignment.rule(bb_.rule[p]).gap)) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
-      } else if (!within(contact_gap(bb_.model[p], c)) && !groups_[bb_.model[p]]->persistent(c)) {
+        if (within(gap)) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
+      } else if (!within(gap) && !groups_[bb_.model[p]]->persistent(c)) {
         bb_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
       }
     }
@@ -322,7 +334,7 @@ void Model::narrow_phase() {
       const std::int32_t c = bf_.contact[p];
       if (c < 0) {
         if (gap <= assignment.rule(bf_.rule[p]).gap) bf_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
-      } else if (gap > contact_gap(bf_.model[p], c) && !groups_[bf_.model[p]]->persistent(c)) {
+      } else if (gap > assignment.rule(bf_.rule[p]).gap && !groups_[bf_.model[p]]->persistent(c)) {
         bf_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
       }
     }
