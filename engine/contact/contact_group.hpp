@@ -155,14 +155,22 @@ class ContactGroup final : public ContactGroupBase {
   }
 
   void permute(const std::vector<std::uint32_t>& order) override {
-    std::vector<ContactCommon> c(order.size());
-    std::vector<State> s(order.size());
+    // In place, cycle by cycle: no second copy of the contacts at the memory peak.
+    std::vector<bool> placed(order.size(), false);
     for (std::size_t k = 0; k < order.size(); ++k) {
-      c[k] = common[order[k]];
-      s[k] = std::move(state[order[k]]);
+      if (placed[k] || order[k] == k) continue;
+      ContactCommon c = common[k];
+      State s = std::move(state[k]);
+      std::size_t j = k;
+      for (std::size_t from = order[j]; from != k; j = from, from = order[j]) {
+        common[j] = common[from];
+        state[j] = std::move(state[from]);
+        placed[j] = true;
+      }
+      common[j] = c;
+      state[j] = std::move(s);
+      placed[j] = true;
     }
-    common.swap(c);
-    state.swap(s);
   }
 
   bool persistent(std::uint32_t i) const override { return M::persistent(state[i]); }

@@ -37,3 +37,43 @@ TEST_CASE("rrlinear extends linear: the linear properties mean the same") {
   const auto& rr = contact_models()[model_index("rrlinear")];
   for (std::size_t k = 0; k < lin.fields.size(); ++k) CHECK(rr.fields[k].name == lin.fields[k].name);
 }
+
+TEST_CASE("reordering a model's contacts moves each contact's state and elements with it") {
+  // Rebuilds sort contacts into pair order; a contact must keep its history (and a flat
+  // joint its elements) wherever it lands. order: a 4-cycle, a fixed point, a 2-cycle.
+  const std::vector<std::uint32_t> order = {3, 0, 1, 2, 4, 6, 5};
+  for (const char* name : {"linear", "flatjoint"}) {
+    CAPTURE(name);
+    const std::uint8_t model = model_index(name);
+    auto G = contact_models()[model].make();
+    ContactRule rule;
+    rule.model = model;
+    const InitContext ic{1e-3, 1e-3, 1e-5, 1e-5, ContactType::BallBall};
+    const PieceLookup none = [](std::string_view) { return std::optional<double>(); };
+    const bool joint = std::string(name) == "flatjoint";
+    const std::size_t marker = field_index(model, joint ? "fj_gap" : "fn");
+    for (std::uint32_t i = 0; i < order.size(); ++i) {
+      ContactCommon c;
+      c.id1 = 10 + i;
+      c.piece2 = 100 + i;
+      REQUIRE(G->create(c, rule, ic, none, none) == i);
+      G->set(i, marker, Vec3(0.5 + i, 0, 0));
+      if (joint) {
+        G->resize_elements(i, i + 1);
+        G->set_element(i, i, 1, Vec3(7.0 + i, 0, 0));  // element field 1 (fn) of the last element
+      }
+    }
+    G->permute(order);
+    REQUIRE(G->size() == order.size());
+    for (std::uint32_t k = 0; k < order.size(); ++k) {
+      CAPTURE(k);
+      CHECK(G->common[k].id1 == 10 + order[k]);
+      CHECK(G->common[k].piece2 == 100 + order[k]);
+      CHECK(G->get(k, marker)[0] == 0.5 + order[k]);
+      if (joint) {
+        REQUIRE(G->element_count(k) == order[k] + 1);
+        CHECK(G->get_element(k, order[k], 1)[0] == 7.0 + order[k]);
+      }
+    }
+  }
+}
