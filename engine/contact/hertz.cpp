@@ -39,14 +39,7 @@ void HertzModel::init(State& s, const InitContext& c) {
 
 void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const double delta = -k.gap;
-  if (delta <= 0) {
-    out.slip_changed = s.slip != 0;
-    s.fn = 0;
-    s.fs.setZero();
-    s.fd.setZero();
-    s.slip = 0;
-    return;
-  }
+  if (delta <= 0) return disengage(s, out);
   const double vn = k.vrel.dot(k.n);
   const Vec3 vs = k.vrel - vn * k.n;
   const double a = std::sqrt(s.r_star * delta);      // contact radius

@@ -106,6 +106,17 @@ inline Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double
   return fd;
 }
 
+// Springs disengaged (the pieces apart): no force, shear history and sliding reset. For
+// the frictional laws' states (fn, fs, fd, slip).
+template <class S>
+void disengage(S& s, ForceResult& out) {
+  out.slip_changed = s.slip != 0;
+  s.fn = 0;
+  s.fs.setZero();
+  s.fd.setZero();
+  s.slip = 0;
+}
+
 // The linear force law (PFC's linear model); inline so that every model built on it
 // compiles it into its own contact loop.
 [[gnu::always_inline]] inline void linear_force(LinearState& s, const Kinematics& k, ForceResult& out) {
@@ -114,15 +125,7 @@ inline Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double
   const double gs = k.gap - s.rgap;
   out.k_tran = std::max(s.kn / dashpot_timestep_factor(s.dp_nratio),
                         s.ks / dashpot_timestep_factor(s.dp_sratio));
-  if (gs >= 0) {
-    // Springs disengaged: no force, history reset.
-    out.slip_changed = s.slip != 0;
-    s.fn = 0;
-    s.fs.setZero();
-    s.fd.setZero();
-    s.slip = 0;
-    return;
-  }
+  if (gs >= 0) return disengage(s, out);
   if (s.lin_mode == 0)
     s.fn = -s.kn * gs;
   else
