@@ -279,7 +279,7 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const Vec3 b = n.cross(s.fj_thetab);
   const double b1 = b.dot(t1), b2 = b.dot(t2);
   const double kn = s.fj_kn, ks = s.fj_ks;
-  const double tanfa = std::tan(s.fj_fa * kPi / 180);
+  const double tanfa = s.fj_fa != 0 ? std::tan(s.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
   Vec3 F = Vec3::Zero(), M = Vec3::Zero();
   std::int64_t nbond = 0;
   bool slip_changed = false;
