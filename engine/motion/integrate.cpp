@@ -50,8 +50,15 @@ void Model::integrate(double dt) {
     const Vec3 M = balls.moment[s] + balls.applied_moment[s];
     Vec3& v = balls.vel[s];
     Vec3& w = balls.spin[s];
-    const Vec3 fd = advance(v, F, 1.0 / m, alpha, dt, fix & 7u);
-    const Vec3 md = advance(w, M, 1.0 / balls.inertia[s], alpha, dt, fix >> 3);
+    Vec3 fd = Vec3::Zero(), md = Vec3::Zero();  // damping force and moment
+    if (alpha == 0 && fix == 0) {
+      // The common case, a free undamped ball: the same arithmetic, fewer branches.
+      v += F * ((1.0 / m) * dt);
+      w += M * ((1.0 / balls.inertia[s]) * dt);
+    } else {
+      fd = advance(v, F, 1.0 / m, alpha, dt, fix & 7u);
+      md = advance(w, M, 1.0 / balls.inertia[s], alpha, dt, fix >> 3);
+    }
     const Vec3 dx = v * dt;
     balls.pos[s] += dx;
     balls.disp[s] += dx;
