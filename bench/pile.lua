@@ -73,8 +73,7 @@ function pile.read_data(path)
   return pos, rad, vel, spin
 end
 
--- The shared starting state: the pile of bench/pile.lua, settled with damping in Talus,
--- then written out.
+-- The shared starting state: pile.settle's pile of n balls, written to `path`.
 function pile.make_data(path, n)
   local m = require("talus").model{ seed = 1, gravity = { 0, 0, -9.81 } }
   pile.write_data(path, m, pile.settle(m, n))

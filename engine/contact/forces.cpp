@@ -25,9 +25,10 @@ void Model::gather(bool stiffness) {
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0, load = 0;
     const Vec3& x = balls.pos[s];
-    auto add = [&](std::uint8_t g, std::int32_t c, bool second) {
+    auto add = [&](std::uint8_t g, std::int32_t contact, bool second) {
       const ContactGroupBase& G = *groups_[g];
-      const ContactCommon& cc = G.common[std::uint32_t(c)];
+      const std::uint32_t c = std::uint32_t(contact);
+      const ContactCommon& cc = G.common[c];
       const Vec3& f = cc.force;
       const Vec3 arm = cc.point - x;
       if (second) {
@@ -38,8 +39,8 @@ void Model::gather(bool stiffness) {
         M -= arm.cross(f) + cc.moment;
       }
       if (stiffness) {
-        kt += G.k_tran[std::uint32_t(c)];
-        kr += G.k_tran[std::uint32_t(c)] * arm.squaredNorm() + G.k_rot[std::uint32_t(c)];
+        kt += G.k_tran[c];
+        kr += G.k_tran[c] * arm.squaredNorm() + G.k_rot[c];
       }
       load += f.norm();
     };
@@ -64,10 +65,11 @@ void Model::gather(bool stiffness) {
     if (bf_.contact[p] == kNoContact) continue;
     Wall& w = walls[bf_.wall[p]];
     const ContactGroupBase& G = *groups_[bf_.model[p]];
-    const ContactCommon& cc = G.common[std::uint32_t(bf_.contact[p])];
+    const std::uint32_t c = std::uint32_t(bf_.contact[p]);
+    const ContactCommon& cc = G.common[c];
     w.force += cc.force;
     w.moment += (cc.point - w.pivot).cross(cc.force) + cc.moment;
-    w.stiffness += G.k_tran[std::uint32_t(bf_.contact[p])];
+    w.stiffness += G.k_tran[c];
   }
 }
 

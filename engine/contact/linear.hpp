@@ -118,7 +118,8 @@ void disengage(S& s, ForceResult& out) {
 }
 
 // The linear force law (PFC's linear model); inline so that every model built on it
-// compiles it into its own contact loop.
+// compiles it into its own contact loop (always: the flattened loop alone comes out 0.6 %
+// longer in instructions).
 [[gnu::always_inline]] inline void linear_force(LinearState& s, const Kinematics& k, ForceResult& out) {
   const double vn = k.vrel.dot(k.n);  // > 0 while separating
   const Vec3 vs = k.vrel - vn * k.n;

@@ -226,12 +226,15 @@ void Model::map_contacts_to_pairs(bool sort) {
     // walks the balls, and the gather the contacts, nearly in storage order. Contacts
     // made since the last rebuild were appended, and deletions moved the last into the
     // gap. A restore keeps the saved order, so that it continues as the saved run did.
-    if (sort) {
-      auto key = [&](const ContactCommon& c) { return std::pair(c.type, c.pair); };
+    auto before = [](const ContactCommon& x, const ContactCommon& y) {
+      return std::pair(x.type, x.pair) < std::pair(y.type, y.pair);
+    };
+    // (bonded samples, whose contacts rarely change, mostly skip the sort)
+    if (sort && !std::is_sorted(G.common.begin(), G.common.end(), before)) {
       std::vector<std::uint32_t> order(G.size());
       std::iota(order.begin(), order.end(), 0u);
       std::sort(order.begin(), order.end(),
-                [&](std::uint32_t x, std::uint32_t y) { return key(G.common[x]) < key(G.common[y]); });
+                [&](std::uint32_t x, std::uint32_t y) { return before(G.common[x], G.common[y]); });
       G.permute(order);
     }
     for (std::uint32_t i = 0; i < G.size(); ++i) {
