@@ -28,6 +28,7 @@ bench: build
 	@bash scripts/install-deps.sh lammps liggghts yade esys-particle openmpi-bin time
 	$(BUILD)/talus run bench/run.lua
 	$(BUILD)/talus run bench/granular_peers.lua
+	$(BUILD)/talus run bench/bonded_peers.lua
 	$(BUILD)/talus run bench/scaling.lua
 
 clean:

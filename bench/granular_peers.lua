@@ -10,13 +10,16 @@
 -- the stated tolerances so that a faster number is never a different problem.
 --   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts,yade,esys]
 local talus = require "talus"
-local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/pile.lua")
+local here = (debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
+local pile = dofile(here .. "/pile.lua")
+local peers = dofile(here .. "/peers.lua")
+local deck_text = peers.deck_text
 local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps,liggghts,yade,esys", only = "", threads = 1, data = "",
                              dt = 1e-6 }
 
 local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
 
-local peak_rss_kb = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/memory.lua")
+local peak_rss_kb = dofile(here .. "/memory.lua")
 
 -- Centre-of-mass height and kinetic energy (translation and rotation) of state arrays.
 local function summary(pos, rad, vel, spin)
@@ -114,13 +117,6 @@ local function python_read_data(data)
   }
 end
 
--- The lines of a deck: the lists given, one after the other, as one text.
-local function deck_text(...)
-  local out = {}
-  for _, part in ipairs{ ... } do table.move(part, 1, #part, #out + 1, out) end
-  return table.concat(out, "\n") .. "\n"
-end
-
 -- YADE (Python-driven): the same problem with its ViscElMat/ViscElPhys contacts, whose
 -- material kn, ks are springs in series (each body 2 kn, so every pair, walls included, has
 -- exactly kn; FrictMat's harmonic mean of E r cannot give walls and grains one kn), no
@@ -208,15 +204,10 @@ local function esys_deck(path, data, side, steps, dt, workers)
   require("talus.files").write_atomic(path, deck, "bench")
 end
 
--- Runs a Python-driven peer's deck (`command`, `processes` of them) under GNU time and
--- reads its RESULT line; returns rate, bytes per particle (the largest process's resident
--- set times the process count), COM z, KE.
+-- Runs a Python-driven peer's deck: rate, bytes per particle, COM z, KE.
 local function run_deck(code, command, processes, n)
-  local out = io.popen("/usr/bin/time -f 'MAXRSS %M' " .. command .. " 2>&1"):read("a")
-  local rate, z, ke = out:match("RESULT " .. code .. " %d+ (%S+) (%S+) (%S+)")
-  if not rate then error("bench: " .. code .. " failed:\n" .. out) end
-  local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
-  return tonumber(rate), 1024 * rss * processes / n, tonumber(z), tonumber(ke)
+  local rate, bytes, v = peers.run_deck(code, command, processes, n)
+  return rate, bytes, v[1], v[2]
 end
 
 -- Runs a LAMMPS-family code (`exe`: lmp or liggghts) on `threads` MPI ranks; both print
@@ -237,7 +228,7 @@ local function run_mpi(exe, deck, threads, n, steps)
   return n * steps / loop, 1024 * rss * threads / n, last[1], last[2]
 end
 
-local function has(cmd) local ok = os.execute("command -v " .. cmd .. " >/dev/null 2>&1"); return ok == true or ok == 0 end
+local has = peers.has
 
 -- The comparison
 os.execute("mkdir -p bench/results")
@@ -306,16 +297,13 @@ for _, r in ipairs(rows) do
     end
   end
 end
-local date = os.date("!%Y-%m-%d")
-local commit = (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown"
-local machine = (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
+local date, commit, machine = peers.stamp()
 local lines = { "date,commit,machine,code,case,threads,balls,steps,particle_steps_per_s,peak_bytes_per_particle,com_z,ke" }
 for _, r in ipairs(rows) do
   lines[#lines + 1] = string.format("%s,%s,%s,%s,granular,%d,%d,%d,%.6g,%.0f,%.10g,%.10g", date, commit, machine, r.code,
     r.threads, n, p.steps, r.rate, r.bytes, r.z, r.ke)
 end
--- the hour and minute in the name: a second run on the same day keeps the first's table
-local path = string.format("bench/results/%s-granular-peers-%d.csv", os.date("!%Y-%m-%dT%H%M"), n)
+local path = peers.results_path("granular-peers-" .. n)
 require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 print("results: " .. path)
 if not ok then error("bench: the codes do not compute the same physics", 0) end
