@@ -42,8 +42,14 @@ std::size_t Model::unbond(const BondSelection& sel) {
   std::size_t n = 0;
   for (auto& g : groups_) {
     if (!g->can_bond()) continue;
-    for (std::uint32_t i = 0; i < g->size(); ++i)
-      if (selected(*this, g->common[i], sel)) g->unbond(i), ++n;
+    for (std::uint32_t i = 0; i < g->size(); ++i) {
+      const ContactCommon& c = g->common[i];
+      if (!selected(*this, c, sel)) continue;
+      g->unbond(i), ++n;
+      // the narrow phase must ask the group again (see BallBallPairs::persistent)
+      auto& cached = c.type == ContactType::BallBall ? bb_.persistent : bf_.persistent;
+      if (c.pair < cached.size()) cached[c.pair] = 0;
+    }
   }
   forces_valid_ = false;
   return n;

@@ -317,6 +317,7 @@ template <class M>
       out.breaks = &mine;
       M::force(state[i], k, out);
       for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
+      (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
       cc.fresh = false;
       cc.normal = k.n;
       cc.point = k.point;

@@ -107,7 +107,8 @@ void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
   if (s.pb_sigma >= s.pb_ten) {
     broke = BrokenTension;
   } else {
-    const double strength = s.pb_coh - axial * std::tan(s.pb_fa * kPi / 180);
+    // (no tan per bond per step for the usual friction angle 0)
+    const double strength = s.pb_fa > 0 ? s.pb_coh - axial * std::tan(s.pb_fa * kPi / 180) : s.pb_coh;
     if (s.pb_tau >= strength) broke = BrokenShear;
   }
   if (broke != Bonded) {

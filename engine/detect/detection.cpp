@@ -201,6 +201,7 @@ void Model::map_contacts_to_pairs(bool sort) {
             const std::uint32_t sb = balls.slot(c.piece2);
             bb_.a.push_back(*sa), bb_.b.push_back(sb);
             bb_.contact.push_back(kNoContact), bb_.model.push_back(0), bb_.rule.push_back(0);
+            bb_.persistent.push_back(0);
           } else {
             // Keep bf pairs sorted by ball slot: insert at the right place.
             const std::uint32_t w = std::uint32_t(wall_index(key_wall(c.piece2)));
@@ -208,6 +209,7 @@ void Model::map_contacts_to_pairs(bool sort) {
             auto ins = [&](auto& v, auto x) { v.insert(v.begin() + std::ptrdiff_t(at), x); };
             ins(bf_.ball, *sa), ins(bf_.wall, w), ins(bf_.facet, key_facet(c.piece2));
             ins(bf_.contact, kNoContact), ins(bf_.model, std::uint8_t(0)), ins(bf_.rule, std::uint16_t(0));
+            ins(bf_.persistent, std::uint8_t(0));
             ins(bf_.closest, Vec3(Vec3::Zero()));
           }
           added = true;
@@ -291,7 +293,7 @@ void Model::narrow_phase() {
         // pebbles of one clump do not touch each other
         if (balls.clump[a] >= 0 && balls.clump[a] == balls.clump[b]) continue;
         if (within(gap)) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
-      } else if (!within(gap) && !groups_[bb_.model[p]]->persistent(c)) {
+      } else if (!within(gap) && !bb_.persistent[p] && !groups_[bb_.model[p]]->persistent(c)) {
         bb_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
       }
     }
@@ -337,7 +339,8 @@ void Model::narrow_phase() {
       const std::int32_t c = bf_.contact[p];
       if (c < 0) {
         if (gap <= assignment.rule(bf_.rule[p]).gap) bf_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
-      } else if (gap > assignment.rule(bf_.rule[p]).gap && !groups_[bf_.model[p]]->persistent(c)) {
+      } else if (gap > assignment.rule(bf_.rule[p]).gap && !bf_.persistent[p] &&
+                 !groups_[bf_.model[p]]->persistent(c)) {
         bf_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
       }
     }
@@ -424,6 +427,7 @@ void Model::create_contact(ContactType t, std::uint32_t p) {
   const std::uint32_t idx = groups_[rule.model]->create(c, rule, ic, ball_lookup(sa), l2);
   (bb ? bb_.contact : bf_.contact)[p] = std::int32_t(idx);
   (bb ? bb_.model : bf_.model)[p] = rule.model;
+  (bb ? bb_.persistent : bf_.persistent)[p] = 0;
   events_.push_back({ContactEvent::Created, t, c.id1, c.piece2, rule.model});
 }
 
@@ -431,8 +435,10 @@ void Model::delete_contact(std::uint8_t g, std::uint32_t i) {
   auto& G = *groups_[g];
   const ContactCommon c = G.common[i];
   auto& pairs_contact = c.type == ContactType::BallBall ? bb_.contact : bf_.contact;
-  if (c.pair < pairs_contact.size() && pairs_contact[c.pair] == std::int32_t(i))
+  if (c.pair < pairs_contact.size() && pairs_contact[c.pair] == std::int32_t(i)) {
     pairs_contact[c.pair] = kNoContact;
+    (c.type == ContactType::BallBall ? bb_.persistent : bf_.persistent)[c.pair] = 0;
+  }
   G.remove(i);
   if (i < G.size()) {
     const ContactCommon& m = G.common[i];

@@ -17,6 +17,9 @@ struct BallBallPairs {
   std::vector<std::int32_t> contact;  // index in its model's group, or kNoContact
   std::vector<std::uint8_t> model;    // the group, when contact >= 0
   std::vector<std::uint16_t> rule;    // assignment rule matching the pair
+  // 1: its contact was persistent (a bond) at the last force computation, so the narrow
+  // phase keeps it without reading the contact's state; 0: ask the contact's group.
+  std::vector<std::uint8_t> persistent;
   std::size_t size() const { return a.size(); }
   void resize(std::size_t n) {
     a.resize(n);
@@ -24,6 +27,7 @@ struct BallBallPairs {
     contact.assign(n, kNoContact);
     model.assign(n, 0);
     rule.assign(n, 0);
+    persistent.assign(n, 0);
   }
 };
 
@@ -35,6 +39,7 @@ struct BallFacetPairs {
   std::vector<std::int32_t> contact;
   std::vector<std::uint8_t> model;
   std::vector<std::uint16_t> rule;
+  std::vector<std::uint8_t> persistent;  // as for ball-ball pairs
   std::vector<Vec3> closest;    // closest point on the facet
   std::size_t size() const { return ball.size(); }
   void resize(std::size_t n) {
@@ -44,6 +49,7 @@ struct BallFacetPairs {
     contact.assign(n, kNoContact);
     model.assign(n, 0);
     rule.assign(n, 0);
+    persistent.assign(n, 0);
     closest.assign(n, Vec3::Zero());
   }
 };

@@ -182,6 +182,22 @@ std::size_t occurrences(const std::string& s, const std::string& part) {
 
 }  // namespace
 
+TEST_CASE("a bond holds its pair beyond the creation gap, and unbonding ends the contact at once") {
+  Model m;
+  build_pair(m);
+  // 20 steps: ball 2 is 2e-7 m beyond touching (the default rule's creation gap is 0)
+  // and the bond, at a fifth of its strength, keeps the contact
+  m.cycle(20);
+  REQUIRE(m.contact_count() == 1);
+  CHECK(m.group(model_index("linearpbond")).common[0].gap == doctest::Approx(20 * kV * kDt).epsilon(1e-6));
+  // the narrow phase knew the contact as a bond; after unbonding it must not keep it
+  BondSelection all;
+  all.gap_hi = kInf;
+  REQUIRE(m.unbond(all) == 1);
+  m.cycle(1);
+  CHECK(m.contact_count() == 0);
+}
+
 TEST_CASE("a bond pulled apart leaves one tension crack record") {
   Model m(3);
   build_pair(m);
