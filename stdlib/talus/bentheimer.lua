@@ -51,7 +51,7 @@ function bentheimer.pack(t)
     math.floor(curve:expected_count(v.volume, psd.bentheimer_porosity) + 0.5)))
   local t0 = clock()
   local pack = genesis.pack{ model = m, vessel = v, psd = curve, pressure = t.pressure or 1e5, emod = emod,
-                             kratio = t.kratio or 2.5, min_contacts = 3 }
+                             kratio = t.kratio or 2.5, min_contacts = 3, log = t.log }
   pack.time = clock() - t0
   say(string.format("packed %d grains to %.4g Pa (%s, %d scalings) in %.1f s; porosity %.3f, coordination %.2f",
     pack.balls, pack.pressure, pack.converged and "converged" or "NOT converged", pack.iterations, pack.time,

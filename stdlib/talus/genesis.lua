@@ -9,6 +9,7 @@ local genesis = {}
 
 local options = require "talus.options"
 local need, check_options = options.need, options.check
+local clock = require("talus.core").clock
 
 -- A vessel: frictionless walls in group "vessel", with a linear ball-facet contact whose
 -- stiffness follows from the vessel modulus. shape: "cylinder" (radius, height, base),
@@ -95,12 +96,13 @@ function genesis.pressure(m, v) return isotropic(m:measure(v.region).stress) end
 -- density_scaling (true: every grain gets the critical time step of the largest while packing),
 -- tolerance (0.05 relative), ratio (mean force ratio of each equilibrium, 1e-3), method
 -- ("fire" or "damping", with damp 0.7), max_steps (per equilibrium, 20000), min_contacts
--- (remove floaters with fewer; nil keeps all), max_iterations (30), group ("grains").
+-- (remove floaters with fewer; nil keeps all), max_iterations (30), group ("grains"), log
+-- (true: a line per equilibrium, so a long packing shows how far it is).
 function genesis.pack(t)
   local fn = "genesis.pack"
   check_options(t, fn, { "model", "vessel", "psd", "pressure", "cloud_porosity", "emod", "kratio", "density",
                          "tolerance", "min_contacts", "max_iterations", "group", "damp", "zone", "method", "ratio",
-                         "max_steps", "density_scaling" })
+                         "max_steps", "density_scaling", "log" })
   local m, v, psd = need(t, "model", fn), need(t, "vessel", fn), need(t, "psd", fn)
   local target = need(t, "pressure", fn)
   local nc = t.cloud_porosity or 0.35
@@ -173,8 +175,16 @@ function genesis.pack(t)
     for _, r in ipairs(m:get("radius", group)) do solid = solid + 4 / 3 * math.pi * r ^ 3 end
     return isotropic(x.stress), x.coordination, 1 - solid / v.volume
   end
+  local t0 = clock()
+  local function report(alpha, p, z, eq)
+    if t.log then
+      print(string.format("genesis.pack: radius factor %.6f, pressure %.4g Pa, coordination %.2f, %d steps%s (%.0f s)",
+        alpha, p, z, eq.steps, eq.converged and "" or " (not converged)", clock() - t0))
+    end
+  end
   local eq = settle()
   local p, z, n = state()
+  report(1, p, z, eq)
   local history = { { 1, p, eq.steps } }
   -- Scaling every radius by f adds (f - 1)(r1 + r2) to each overlap; with linear
   -- contacts (kn = E pi r^2 / (r1 + r2)) and no rearrangement the pressure then rises by
@@ -187,12 +197,35 @@ function genesis.pack(t)
   local alpha, iterations = 1, 0
   local max_iterations = t.max_iterations or 30
   local function done() return math.abs(p - target) <= tol * target and eq.converged end
+  -- The bracket: the largest scale known to give less than the target (lo) and the
+  -- smallest known to give more (hi). A Newton step that would leave it, and any step
+  -- from an unjammed state (whose pressure says little about how far jamming is), takes
+  -- the bracket's middle instead: an overshoot below jamming then costs one relaxation,
+  -- not a creep back by small growth steps that each relax to their step limit (CF 20
+  -- core, seed 1: two such relaxations of 20,000 steps were 60 % of the packing).
+  -- (Only an equilibrium counts as above the target: an unfinished relaxation's pressure
+  -- is still falling. Below the target it counts either way.)
+  local lo, hi
+  local function bracket(a)
+    if p > target then
+      if not eq.converged then return end
+      hi = a
+      if lo and lo >= a then lo = nil end
+    else
+      lo = a
+      if hi and hi <= a then hi = nil end
+    end
+  end
+  bracket(1)
   while not done() and iterations < max_iterations do
     iterations = iterations + 1
     local f
     local jammed = p > 0 and z >= 4
     if jammed then f = 1 + (target - p) / stiffness() else f = 1.005 end  -- unjammed: grow
     f = math.max(0.97, math.min(1.03, f))
+    -- (far below the target a packing is as good as unjammed: the affine stiffness is no guide)
+    local lost = not jammed or p < 0.1 * target
+    if lo and hi and (lost or alpha * f <= lo or alpha * f >= hi) then f = 0.5 * (lo + hi) / alpha end
     local predicted = stiffness() * (f - 1)
     local r = m:get("radius", group)
     for i = 1, #r do r[i] = r[i] * f end
@@ -204,7 +237,9 @@ function genesis.pack(t)
     if jammed and p > 0 and p_before > 3 * target then
       kappa = math.max(0.3, math.min(1, kappa * (p - p_before) / predicted))
     end
+    bracket(alpha)
     history[#history + 1] = { alpha, p, eq.steps }
+    report(alpha, p, z, eq)
   end
   if scaled then m:set("density", density, group) end
   -- 4. floaters, deleted together (one pass over the contacts)
