@@ -43,7 +43,7 @@ local stdlib = {
       .. "rearrangement, and uniform radius scaling (Newton steps with the affine pressure stiffness, at most 3 %) "
       .. "until the isotropic pressure in the vessel's measurement region is within tolerance (0.05) of pressure and the "
       .. "mean force ratio below ratio (1e-3); each equilibrium is an m:solve with method (\"fire\"; or \"damping\" with "
-      .. "damp 0.7) capped at max_steps (20000), with density_scaling (true: while packing, each grain's density is "
+      .. "damp 0.7) capped at max_steps (1000 per mean grain diameter across the vessel, at least 20000), with density_scaling (true: while packing, each grain's density is "
       .. "rho (r_max / r)^2, so all share the largest grain's time step; restored afterwards); optional removal of floaters (min_contacts). Returns {balls, pressure, "
       .. "converged, iterations, scale, porosity, coordination, steps, history}. "
       .. "talus.genesis.finalise{model, vessel, bond = {model = ..., properties}, gap | gap_ratio, slit, gapped, "

@@ -95,7 +95,8 @@ function genesis.pressure(m, v) return isotropic(m:measure(v.region).stress) end
 -- kratio of the grain contacts (linear, frictionless during packing), density (2650),
 -- density_scaling (true: every grain gets the critical time step of the largest while packing),
 -- tolerance (0.05 relative), ratio (mean force ratio of each equilibrium, 1e-3), method
--- ("fire" or "damping", with damp 0.7), max_steps (per equilibrium, 20000), min_contacts
+-- ("fire" or "damping", with damp 0.7), max_steps (per equilibrium; 1,000 per mean grain
+-- diameter across the vessel, at least 20,000), min_contacts
 -- (remove floaters with fewer; nil keeps all), max_iterations (30), group ("grains"), log
 -- (true: a line per equilibrium, so a long packing shows how far it is).
 function genesis.pack(t)
@@ -161,9 +162,17 @@ function genesis.pack(t)
   -- 2. frictionless rearrangement, then 3. radius scaling to the target pressure. Each
   -- relaxation is a FIRE solve (engine: motion/relax.cpp), which reaches the jammed
   -- equilibrium in about 0.65 of the steps of local damping.
+  -- The slowest modes of a packing take a number of steps that grows with its size in
+  -- grains, so the cap per equilibrium does too: a fixed cap sized for a few thousand
+  -- grains leaves every equilibrium of a large sample unfinished, and an unfinished one
+  -- never ends the packing (CF 3 core: its first relaxation was still at 9e6 Pa, ratio
+  -- above 1e-3, after 20,000 steps; CF 10's converged in about 7,600).
+  local mean_r = 0
+  for _, r in ipairs(radii) do mean_r = mean_r + r / #radii end
+  local cap = t.max_steps or math.max(20000, math.ceil(1000 * v.volume ^ (1 / 3) / (2 * mean_r)))
   local steps = 0
   local function settle()
-    local s = m:solve{ ratio = t.ratio or 1e-3, max_ratio = 1, steps = t.max_steps or 20000,
+    local s = m:solve{ ratio = t.ratio or 1e-3, max_ratio = 1, steps = cap,
                        method = t.method or "fire" }
     steps = steps + s.steps
     return s
