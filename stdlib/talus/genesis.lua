@@ -213,16 +213,18 @@ function genesis.pack(t)
   -- not a creep back by small growth steps that each relax to their step limit (CF 20
   -- core, seed 1: two such relaxations of 20,000 steps were 60 % of the packing).
   -- (Only an equilibrium counts as above the target: an unfinished relaxation's pressure
-  -- is still falling. Below the target it counts either way.)
+  -- is still falling. Below the target it counts either way. The packing's history
+  -- moves the jamming point, so a bracket narrower than 1e-4 has gone stale: its older
+  -- end is dropped.)
   local lo, hi
   local function bracket(a)
     if p > target then
       if not eq.converged then return end
       hi = a
-      if lo and lo >= a then lo = nil end
+      if lo and lo >= a * (1 - 1e-4) then lo = nil end
     else
       lo = a
-      if hi and hi <= a then hi = nil end
+      if hi and hi <= a * (1 + 1e-4) then hi = nil end
     end
   end
   bracket(1)
