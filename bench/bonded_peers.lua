@@ -17,6 +17,7 @@ local peers = dofile(here .. "/peers.lua")
 local peak_rss_kb = dofile(here .. "/memory.lua")
 local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,yade,esys", only = "", threads = 1,
                              data = "" }
+if math.type(p.steps) ~= "integer" or p.steps < 1 then error("bench: steps must be a whole number >= 1", 0) end
 
 local R, RHO, DT, V = 0.5e-3, 2650, 1e-7, 0.01
 local PB_KN, PB_KS = 1e12, 4e11                      -- per area (Pa/m)
@@ -228,7 +229,10 @@ end
 -- The comparison
 os.execute("mkdir -p bench/results")
 local data = p.data ~= "" and p.data or string.format("bench/results/bonded_%d.data", p.balls)
-if not io.open(data) then
+local existing = io.open(data)
+if existing then
+  existing:close()
+else
   print("building the shared sample: " .. data)
   make_data(data, p.balls)
 end
@@ -245,8 +249,7 @@ for code in p.codes:gmatch("[^,]+") do
       local out = io.popen(cmd):read("a")
       local rest = out:match("RESULT talus %d+ %d+ ([^\n]+)")
       if not rest then error("bench: Talus failed:\n" .. out) end
-      v = {}
-      for x in rest:gmatch("%S+") do v[#v + 1] = tonumber(x) end
+      v = peers.numbers(rest, "talus")
       rate, bytes = table.remove(v, 1), table.remove(v, 1)
     elseif code == "yade" then
       if not peers.has("yade") then error("bench: yade not found (make bench installs it)") end

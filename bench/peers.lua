@@ -15,6 +15,16 @@ function peers.deck_text(...)
   return table.concat(out, "\n") .. "\n"
 end
 
+-- The numbers of a RESULT line's fields (an unreadable one, e.g. "nan", is an error that
+-- names the code, rather than a silent shift of the later fields).
+function peers.numbers(fields, code)
+  local values = {}
+  for x in fields:gmatch("%S+") do
+    values[#values + 1] = tonumber(x) or error("bench: " .. code .. " reported '" .. x .. "' for a number", 2)
+  end
+  return values
+end
+
 -- Runs a deck (`command`, `processes` processes) under GNU time and reads the line
 -- "RESULT <code> <n> <rate> <value>...". Returns the rate (particle-steps/s), the bytes
 -- per particle (the largest process's resident set times the process count: each holds
@@ -23,8 +33,7 @@ function peers.run_deck(code, command, processes, n)
   local out = io.popen("/usr/bin/time -f 'MAXRSS %M' " .. command .. " 2>&1"):read("a")
   local rest = out:match("RESULT " .. code .. " %d+ ([^\n]+)")
   if not rest then error("bench: " .. code .. " failed:\n" .. out) end
-  local values = {}
-  for x in rest:gmatch("%S+") do values[#values + 1] = tonumber(x) end
+  local values = peers.numbers(rest, code)
   local rss = tonumber(out:match("MAXRSS (%d+)")) or 0
   return table.remove(values, 1), 1024 * rss * processes / n, values
 end

@@ -167,6 +167,7 @@ function genesis.pack(t)
   -- grains leaves every equilibrium of a large sample unfinished, and an unfinished one
   -- never ends the packing (CF 3 core: its first relaxation was still at 9e6 Pa, ratio
   -- above 1e-3, after 20,000 steps; CF 10's converged in about 7,600).
+  if #radii == 0 then error(fn .. ": the cloud has no grains (cloud_porosity " .. nc .. ")", 2) end
   local mean_r = 0
   for _, r in ipairs(radii) do mean_r = mean_r + r / #radii end
   local cap = t.max_steps or math.max(20000, math.ceil(1000 * v.volume ^ (1 / 3) / (2 * mean_r)))
@@ -206,25 +207,26 @@ function genesis.pack(t)
   local alpha, iterations = 1, 0
   local max_iterations = t.max_iterations or 30
   local function done() return math.abs(p - target) <= tol * target and eq.converged end
-  -- The bracket: the largest scale known to give less than the target (lo) and the
-  -- smallest known to give more (hi). A Newton step that would leave it, and any step
+  -- The bracket: the latest scale found to give less than the target (lo) and the latest
+  -- found to give more (hi), lo < hi. A Newton step that would leave it, and any step
   -- from an unjammed state (whose pressure says little about how far jamming is), takes
   -- the bracket's middle instead: an overshoot below jamming then costs one relaxation,
   -- not a creep back by small growth steps that each relax to their step limit (CF 20
   -- core, seed 1: two such relaxations of 20,000 steps were 60 % of the packing).
   -- (Only an equilibrium counts as above the target: an unfinished relaxation's pressure
   -- is still falling. Below the target it counts either way. The packing's history
-  -- moves the jamming point, so a bracket narrower than 1e-4 has gone stale: its older
-  -- end is dropped.)
-  local lo, hi
+  -- moves the jamming point, so an end found three or more scalings before the other
+  -- has gone stale and is dropped: a packing that keeps relaxing towards zero pressure
+  -- must not halve an old bracket for ever.)
+  local lo, hi, lo_at, hi_at
   local function bracket(a)
     if p > target then
       if not eq.converged then return end
-      hi = a
-      if lo and lo >= a * (1 - 1e-4) then lo = nil end
+      hi, hi_at = a, iterations
+      if lo and (lo >= a or hi_at - lo_at >= 3) then lo = nil end
     else
-      lo = a
-      if hi and hi <= a * (1 + 1e-4) then hi = nil end
+      lo, lo_at = a, iterations
+      if hi and (hi <= a or lo_at - hi_at >= 3) then hi = nil end
     end
   end
   bracket(1)
@@ -236,7 +238,9 @@ function genesis.pack(t)
     f = math.max(0.97, math.min(1.03, f))
     -- (far below the target a packing is as good as unjammed: the affine stiffness is no guide)
     local lost = not jammed or p < 0.1 * target
-    if lo and hi and (lost or alpha * f <= lo or alpha * f >= hi) then f = 0.5 * (lo + hi) / alpha end
+    if lo and hi and (lost or alpha * f <= lo or alpha * f >= hi) then
+      f = math.max(0.97, math.min(1.03, 0.5 * (lo + hi) / alpha))
+    end
     local predicted = stiffness() * (f - 1)
     local r = m:get("radius", group)
     for i = 1, #r do r[i] = r[i] * f end
