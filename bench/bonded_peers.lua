@@ -14,6 +14,7 @@
 local talus = require "talus"
 local here = (debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
 local peers = dofile(here .. "/peers.lua")
+local pile = dofile(here .. "/pile.lua")
 local peak_rss_kb = dofile(here .. "/memory.lua")
 local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,yade,esys", only = "", threads = 1,
                              data = "" }
@@ -67,22 +68,9 @@ local function make_data(path, n)
   require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 end
 
+-- the data file's positions, radii and bond count (case 1's reader)
 local function read_data(path)
-  local f = assert(io.open(path))
-  local section, pos, rad, bonds = nil, {}, {}, 0
-  for line in f:lines() do
-    if line:match("^Atoms") then section = "atoms"
-    elseif line:match("^Bonds") then section = "bonds"
-    elseif section == "atoms" and line:match("%S") then
-      local v = {}
-      for x in line:gmatch("%S+") do v[#v + 1] = tonumber(x) end
-      rad[#rad + 1] = v[3] / 2
-      table.move(v, 5, 7, #pos + 1, pos)
-    elseif section == "bonds" and line:match("%S") then
-      bonds = bonds + 1
-    end
-  end
-  f:close()
+  local pos, rad, _, _, bonds = pile.read_data(path)
   return pos, rad, bonds
 end
 
@@ -244,13 +232,8 @@ for code in p.codes:gmatch("[^,]+") do
   for _, threads in ipairs{ 1, 2 } do
     local rate, bytes, v
     if code == "talus" then
-      local cmd = string.format("%s run bench/bonded_peers.lua only=talus threads=%d data=%s steps=%d --threads %d",
-        talus.executable, threads, data, p.steps, threads)
-      local out = io.popen(cmd):read("a")
-      local rest = out:match("RESULT talus %d+ %d+ ([^\n]+)")
-      if not rest then error("bench: Talus failed:\n" .. out) end
-      v = peers.numbers(rest, "talus")
-      rate, bytes = table.remove(v, 1), table.remove(v, 1)
+      rate, bytes, v = peers.run_talus(talus.executable, "bench/bonded_peers.lua",
+        string.format("data=%s steps=%d", data, p.steps), threads)
     elseif code == "yade" then
       if not peers.has("yade") then error("bench: yade not found (make bench installs it)") end
       local deck = "bench/results/bonded_yade.py"

@@ -244,12 +244,10 @@ for code in p.codes:gmatch("[^,]+") do
   for _, threads in ipairs{ 1, 2 } do
     local rate, bytes, z, ke
     if code == "talus" then
-      local cmd = string.format("%s run bench/granular_peers.lua only=talus threads=%d data=%s steps=%d dt=%.17g --threads %d",
-        talus.executable, threads, data, p.steps, p.dt, threads)
-      local out = io.popen(cmd):read("a")
-      local r, b, zz, kk = out:match("RESULT talus %d+ %d+ (%S+) (%S+) (%S+) (%S+)")
-      if not r then error("bench: Talus failed:\n" .. out) end
-      rate, bytes, z, ke = tonumber(r), tonumber(b), tonumber(zz), tonumber(kk)
+      local v
+      rate, bytes, v = peers.run_talus(talus.executable, "bench/granular_peers.lua",
+        string.format("data=%s steps=%d dt=%.17g", data, p.steps, p.dt), threads)
+      z, ke = v[1], v[2]
     elseif code == "lammps" or code == "liggghts" then
       local exe = code == "lammps" and "lmp" or "liggghts"
       if not has(exe) then error("bench: " .. exe .. " not found (make bench installs it)") end

@@ -38,6 +38,20 @@ function peers.run_deck(code, command, processes, n)
   return table.remove(values, 1), 1024 * rss * processes / n, values
 end
 
+-- Runs `script` in a child Talus (a process of its own, so that its peak memory is its
+-- own) with `args`, `only=talus` and `threads`, and reads its line
+-- "RESULT talus <threads> <n> <rate> <bytes per particle> <value>...". Returns the rate,
+-- the bytes and the values.
+function peers.run_talus(executable, script, args, threads)
+  local out = io.popen(string.format("%s run %s only=talus threads=%d %s --threads %d", executable, script, threads,
+    args, threads)):read("a")
+  local rest = out:match("RESULT talus %d+ %d+ ([^\n]+)")
+  if not rest then error("bench: Talus failed:\n" .. out) end
+  local values = peers.numbers(rest, "talus")
+  local rate, bytes = table.remove(values, 1), table.remove(values, 1)
+  return rate, bytes, values
+end
+
 -- Date, commit and machine for the results table; the path of a new table
 -- bench/results/<date>T<hour><minute>-<name>.csv (a second run on one day keeps the first's).
 function peers.stamp()

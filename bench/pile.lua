@@ -1,8 +1,9 @@
 -- The pile of benchmark case 1, shared by bench/run.lua, bench/granular_peers.lua and
--- bench/scaling.lua: n frictional balls (radii uniform in 0.4-0.6 mm, density 2650)
--- dropped from a grid into a box (solid fraction 0.45 of its lower third), settled with
--- damping (pile.settle returns the box side: the box is side x side x 3 side); and the
--- data file that carries it to every code.
+-- bench/scaling.lua (bench/bonded_peers.lua reads its data files with pile.read_data):
+-- n frictional balls (radii uniform in 0.4-0.6 mm, density 2650) dropped from a grid
+-- into a box (solid fraction 0.45 of its lower third), settled with damping (pile.settle
+-- returns the box side: the box is side x side x 3 side); and the data file that carries
+-- it to every code.
 local pile = {}
 
 function pile.side(n) return (n * (4 / 3 * math.pi * 0.5e-3 ^ 3) / 0.45) ^ (1 / 3) end
@@ -50,12 +51,17 @@ function pile.write_data(path, m, side)
   require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 end
 
+-- Reads a data file (this one, or case 2's, whose Bonds section is counted): positions,
+-- radii, velocities, spins (empty without a Velocities section) and the bond count.
 function pile.read_data(path)
   local f = assert(io.open(path))
-  local section, pos, rad, vel, spin = nil, {}, {}, {}, {}
+  local section, pos, rad, vel, spin, bonds = nil, {}, {}, {}, {}, 0
   for line in f:lines() do
     if line:match("^Atoms") then section = "atoms"
     elseif line:match("^Velocities") then section = "vel"
+    elseif line:match("^Bonds") then section = "bonds"
+    elseif section == "bonds" then
+      if line:match("%S") then bonds = bonds + 1 end
     elseif section and line:match("%S") then
       local v = {}
       for x in line:gmatch("%S+") do v[#v + 1] = tonumber(x) end
@@ -70,7 +76,7 @@ function pile.read_data(path)
     end
   end
   f:close()
-  return pos, rad, vel, spin
+  return pos, rad, vel, spin, bonds
 end
 
 -- The shared starting state: pile.settle's pile of n balls, written to `path`.

@@ -105,6 +105,8 @@ class ContactGroup final : public ContactGroupBase {
  public:
   using State = typename M::State;
   static constexpr bool kHasElements = requires { M::element_fields(); };
+  // Only bonded models have contacts that outlive their creation gap.
+  static constexpr bool kBondable = requires(State& s) { M::bond(s); };
 
   std::string_view name() const override { return M::name; }
   const std::vector<FieldInfo>& fields() const override {
@@ -191,9 +193,9 @@ class ContactGroup final : public ContactGroupBase {
     return out;
   }
   void set(std::uint32_t i, std::size_t k, const Vec3& v) override { write(state[i], k, v); }
-  bool can_bond() const override { return requires(State& s) { M::bond(s); }; }
+  bool can_bond() const override { return kBondable; }
   void bond(std::uint32_t i) override {
-    if constexpr (requires(State& s) { M::bond(s); }) M::bond(state[i]);
+    if constexpr (kBondable) M::bond(state[i]);
   }
   void unbond(std::uint32_t i) override {
     if constexpr (requires(State& s) { M::unbond(s); }) M::unbond(state[i]);
@@ -317,7 +319,9 @@ template <class M>
       out.breaks = &mine;
       M::force(state[i], k, out);
       for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
-      (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
+      // (other models' pairs keep the 0 their contact was created with: no store per step)
+      if constexpr (kBondable)
+        (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
       cc.fresh = false;
       cc.normal = k.n;
       cc.point = k.point;
