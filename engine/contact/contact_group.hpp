@@ -14,6 +14,7 @@
 #include "contact/contact.hpp"
 #include "contact/field.hpp"
 #include "core/balls.hpp"
+#include "core/det_sum.hpp"
 #include "core/wall.hpp"
 #include "detect/pairs.hpp"
 
@@ -25,6 +26,7 @@ struct ForceContext {
   BallBallPairs& bb;
   BallFacetPairs& bf;
   double dt;
+  bool energy;  // keep the dissipation increments (energy tracking)
 };
 
 // Reads or writes a declared member (a number or a vector) of a struct as a Vec3.
@@ -71,6 +73,9 @@ class ContactGroupBase {
   virtual void permute(const std::vector<std::uint32_t>& order) = 0;
   virtual bool persistent(std::uint32_t i) const = 0;
   virtual void compute(ForceContext& ctx) = 0;
+  // Strain energy stored in the contacts, from their state and the geometry of the last
+  // force computation (computed when asked, not by the loop every step).
+  virtual double strain_energy(const Balls& balls) const = 0;
   // Field access by declaration index (component 0 for scalars).
   virtual Vec3 get(std::uint32_t i, std::size_t field) const = 0;
   virtual void set(std::uint32_t i, std::size_t field, const Vec3& v) = 0;
@@ -93,10 +98,11 @@ class ContactGroupBase {
   // Bond failures of the last compute, in contact order.
   std::vector<BondBreak> breaks;
   // Per-contact results of the last compute: timestep stiffnesses (translational, and
-  // rotational of pure moment springs), for energy bookkeeping and for events. Indexed
-  // by contact, as `common`: each thread writes its own block of contacts.
+  // rotational of pure moment springs), energy dissipated (only while energy is
+  // tracked; empty otherwise) and slip changes for events. Indexed by contact, as
+  // `common`: each thread writes its own block of contacts.
   std::vector<double> k_tran, k_rot;
-  std::vector<double> e_strain, de_slip, de_dashpot;
+  std::vector<double> de_slip, de_dashpot;
   std::vector<std::uint8_t> slip_changed;
 };
 
@@ -177,7 +183,20 @@ class ContactGroup final : public ContactGroupBase {
 
   bool persistent(std::uint32_t i) const override { return M::persistent(state[i]); }
 
-  void compute(ForceContext& x) override;
+  void compute(ForceContext& x) override {
+    if (x.energy) loop<true>(x);
+    else loop<false>(x);
+  }
+
+  double strain_energy(const Balls& B) const override {
+    return det_sum<double>(size(), [&](std::size_t i) {
+      const ContactCommon& c = common[i];
+      // by id: after a deletion the pair lists wait for the next rebuild
+      const double r1 = B.radius[B.slot(c.id1)];
+      const double r2 = c.type == ContactType::BallBall ? B.radius[B.slot(c.piece2)] : 0;
+      return M::strain_energy(state[i], ContactGeometry{c.type, c.gap, r1, r2});
+    });
+  }
 
   Vec3 get(std::uint32_t i, std::size_t k) const override {
     Vec3 out = Vec3::Zero();
@@ -229,15 +248,16 @@ class ContactGroup final : public ContactGroupBase {
     state.resize(n);
     k_tran.resize(n);
     k_rot.resize(n);
-    e_strain.resize(n);
-    de_slip.resize(n);
-    de_dashpot.resize(n);
     slip_changed.resize(n);
   }
 
   std::vector<State> state;
 
  private:
+  // The contact loop, with or without keeping the energy increments (without, the
+  // inlined laws' energy arithmetic is dead code and drops out).
+  template <bool kEnergy>
+  void loop(ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
   static void write(State& s, std::size_t k, const Vec3& v) {
     std::visit(
@@ -253,13 +273,13 @@ class ContactGroup final : public ContactGroupBase {
 };
 
 template <class M>
-[[gnu::flatten]] void ContactGroup<M>::compute(ForceContext& x) {
+template <bool kEnergy>
+[[gnu::flatten]] void ContactGroup<M>::loop(ForceContext& x) {
   const std::size_t n = common.size();
   k_tran.resize(n);
   k_rot.resize(n);
-  e_strain.resize(n);
-  de_slip.resize(n);
-  de_dashpot.resize(n);
+  de_slip.resize(kEnergy ? n : 0);
+  de_dashpot.resize(kEnergy ? n : 0);
   slip_changed.resize(n);
   const Balls& B = x.balls;
   // Failures go to per-thread lists, concatenated in thread order afterwards: with the
@@ -330,9 +350,10 @@ template <class M>
       cc.moment = out.moment;
       k_tran[i] = out.k_tran;
       k_rot[i] = out.k_rot;
-      e_strain[i] = out.e_strain;
-      de_slip[i] = out.de_slip;
-      de_dashpot[i] = out.de_dashpot;
+      if constexpr (kEnergy) {
+        de_slip[i] = out.de_slip;
+        de_dashpot[i] = out.de_dashpot;
+      }
       slip_changed[i] = out.slip_changed;
     }
   }

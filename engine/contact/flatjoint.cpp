@@ -162,6 +162,11 @@ const std::vector<ElementGeometry>& layout(std::int64_t nr, std::int64_t nal) {
   return g;
 }
 
+// Energy in an element's normal and shear springs (stiffnesses per area, element area Ae).
+double element_energy(const FlatJointElement& E, double kn, double ks, double Ae) {
+  return (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
+}
+
 }  // namespace
 
 SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
@@ -323,11 +328,9 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
         if (sigma >= s.fj_ten) mode = BrokenTension;
         else if (tau >= s.fj_coh - sigma * tanfa) mode = BrokenShear;
         if (mode != Bonded) {
-          const double energy = (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) +
-                                (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
           if (out.breaks)
             out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xe,
-                                   std::sqrt(Ae / kPi), energy});
+                                   std::sqrt(Ae / kPi), element_energy(E, kn, ks, Ae)});
           E.state = mode;
           normal_part(false);  // it keeps only its compressed part
         }
@@ -350,7 +353,6 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
       const Vec3 fe = -E.fn * n + E.fs;
       F += fe;
       M += xe.cross(fe) - E.mb;
-      out.e_strain += (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
     }
   }
   s.fj_nbond = nbond;
@@ -361,6 +363,15 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.slip_changed = slip_changed;
   out.k_tran = std::max(kn, ks) * kPi * R2;
   out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
+}
+
+double FlatJointModel::strain_energy(const State& s, const ContactGeometry&) {
+  const auto& geom = layout(s.fj_nr, s.fj_nal);
+  if (s.el.size() != geom.size()) return 0;  // a changed layout: the next step starts it unloaded
+  const double R2 = s.fj_radius * s.fj_radius;
+  double e = 0;
+  for (std::size_t ie = 0; ie < geom.size(); ++ie) e += element_energy(s.el[ie], s.fj_kn, s.fj_ks, geom[ie].area * R2);
+  return e;
 }
 
 // The contact loop is compiled here, beside the force law, so that the law inlines into it.

@@ -47,6 +47,7 @@ struct FlatJointModel {
   static const std::vector<Field<Element>>& element_fields();
   static void init(State& s, const InitContext& c);
   static void force(State& s, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.fj_nbond > 0; }
   // Bonded type: every element bonded, gap and rotation zero, no stress. Unbonding makes
   // every element unbonded with the interface gap fj_gap0: slit when 0, gapped when > 0.

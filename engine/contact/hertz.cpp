@@ -46,16 +46,22 @@ void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const double kn_t = 2 * s.e_star * a;               // dFn/d delta
   const double ks_t = 8 * s.g_star * a;               // Mindlin
   s.fn = 4.0 / 3.0 * s.e_star * a * delta;
-  out.k_tran = std::max(kn_t / dashpot_timestep_factor(s.dp_nratio),
-                        ks_t / dashpot_timestep_factor(s.dp_sratio));
+  out.k_tran = std::max(dashpot_timestep_stiffness(kn_t, s.dp_nratio),
+                        dashpot_timestep_stiffness(ks_t, s.dp_sratio));
 
   const std::int64_t was = s.slip;
   s.slip = shear_with_friction(s.fs, k, vs * k.dt, ks_t, s.fric * s.fn, out);
   out.slip_changed = s.slip != was;
   s.fd = dashpot_force(s.fn, kn_t, ks_t, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
   out.force = s.fn * k.n + s.fs + s.fd;
-  // Normal strain energy: integral of Fn d delta = (2/5) Fn delta.
-  out.e_strain = 0.4 * s.fn * delta + (ks_t > 0 ? 0.5 * s.fs.squaredNorm() / ks_t : 0);
+}
+
+double HertzModel::strain_energy(const State& s, const ContactGeometry& g) {
+  const double delta = -g.gap;
+  if (delta <= 0) return 0;
+  const double ks_t = 8 * s.g_star * std::sqrt(s.r_star * delta);
+  // Normal: the integral of Fn d delta, (2/5) Fn delta; shear: the spring at its tangent stiffness.
+  return 0.4 * s.fn * delta + (ks_t > 0 ? 0.5 * s.fs.squaredNorm() / ks_t : 0);
 }
 
 // The contact loop is compiled here, beside the force law, so that the law inlines into it.

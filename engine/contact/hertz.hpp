@@ -26,6 +26,7 @@ struct HertzModel {
   static const std::vector<Field<State>>& fields();
   static void init(State& s, const InitContext& c);
   static void force(State& s, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const ContactGeometry& g);
   static bool persistent(const State&) { return false; }
 };
 

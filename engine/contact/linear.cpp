@@ -45,6 +45,7 @@ void LinearModel::init(State& s, const InitContext& c) { linear_init(s, c); }
 void LinearModel::force(State& s, const Kinematics& k, ForceResult& out) {
   linear_force(s, k, out);
 }
+double LinearModel::strain_energy(const State& s, const ContactGeometry&) { return linear_energy(s); }
 
 // The contact loop is compiled here, beside the force law, so that the law inlines into it.
 template class ContactGroup<LinearModel>;

@@ -34,6 +34,7 @@ struct LinearModel {
   static const std::vector<Field<State>>& fields();
   static void init(State& s, const InitContext& c);
   static void force(State& s, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const ContactGeometry&);
   static bool persistent(const State&) { return false; }
 };
 
@@ -58,11 +59,12 @@ std::vector<Field<D>> derived_fields(const std::vector<Field<B>>& base) {
   return out;
 }
 
-// Critical-damping factor of the time step for damping ratio beta: (sqrt(1+b^2) - b)^2.
-inline double dashpot_timestep_factor(double beta) {
-  if (beta <= 0) return 1;
+// Timestep stiffness of a spring k with a dashpot of damping ratio beta: k over the
+// critical-damping factor (sqrt(1+b^2) - b)^2; k itself, with no division, undamped.
+inline double dashpot_timestep_stiffness(double k, double beta) {
+  if (beta <= 0) return k;
   const double f = std::sqrt(1 + beta * beta) - beta;
-  return f * f;
+  return k / (f * f);
 }
 
 // Shear spring update with a Coulomb limit, shared by the frictional models: rotates the
@@ -124,8 +126,8 @@ void disengage(S& s, ForceResult& out) {
   const double vn = k.vrel.dot(k.n);  // > 0 while separating
   const Vec3 vs = k.vrel - vn * k.n;
   const double gs = k.gap - s.rgap;
-  out.k_tran = std::max(s.kn / dashpot_timestep_factor(s.dp_nratio),
-                        s.ks / dashpot_timestep_factor(s.dp_sratio));
+  out.k_tran = std::max(dashpot_timestep_stiffness(s.kn, s.dp_nratio),
+                        dashpot_timestep_stiffness(s.ks, s.dp_sratio));
   if (gs >= 0) return disengage(s, out);
   if (s.lin_mode == 0)
     s.fn = -s.kn * gs;
@@ -137,8 +139,11 @@ void disengage(S& s, ForceResult& out) {
   out.slip_changed = s.slip != was_slipping;
   s.fd = dashpot_force(s.fn, s.kn, s.ks, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
   out.force = s.fn * k.n + s.fs + s.fd;
-  out.e_strain = 0.5 * (s.kn > 0 ? s.fn * s.fn / s.kn : 0) +
-                 0.5 * (s.ks > 0 ? s.fs.squaredNorm() / s.ks : 0);
+}
+
+// Energy stored in the linear springs.
+inline double linear_energy(const LinearState& s) {
+  return 0.5 * (s.kn > 0 ? s.fn * s.fn / s.kn : 0) + 0.5 * (s.ks > 0 ? s.fs.squaredNorm() / s.ks : 0);
 }
 
 }  // namespace talus

@@ -120,9 +120,13 @@ void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
   }
   out.force += s.pb_fn * k.n + s.pb_fs;
   out.moment += s.pb_mt * k.n + s.pb_mb;
-  out.e_strain += bond_energy(s, d);
   out.k_tran += std::max(s.pb_kn, s.pb_ks) * d.A;
   out.k_rot += std::max(s.pb_kn * d.I, s.pb_ks * d.J);
+}
+
+double LinearPBondModel::strain_energy(const State& s, const ContactGeometry& g) {
+  const double e = linear_energy(s);
+  return s.pb_state == Bonded ? e + bond_energy(s, disc(s, g.r1, g.r2, g.type)) : e;
 }
 
 // The contact loop is compiled here, beside the force law, so that the law inlines into it.

@@ -29,6 +29,7 @@ struct LinearPBondModel {
   static const std::vector<Field<State>>& fields();
   static void init(State& s, const InitContext& c);
   static void force(State& s, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.pb_state == Bonded; }
   // At bonding the bond starts unloaded and the linear part switches to incremental mode
   // at zero force, so overlaps present at bonding time create no force.

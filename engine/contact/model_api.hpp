@@ -41,16 +41,24 @@ struct BondBreak {
 };
 
 // What a force law returns: force and pure moment on piece 2 (minus on piece 1), the
-// stiffnesses the automatic time step needs, and energy increments of this step.
+// stiffnesses the automatic time step needs, and energy increments of this step (the
+// contact loop keeps them only while energy is tracked; otherwise the compiler drops
+// their arithmetic).
 struct ForceResult {
   Vec3 force = Vec3::Zero();
   Vec3 moment = Vec3::Zero();
   double k_tran = 0;   // translational timestep stiffness
   double k_rot = 0;    // rotational timestep stiffness (pure moment springs)
-  double e_strain = 0; // stored strain energy now
   double de_slip = 0, de_dashpot = 0;  // dissipated this step
   bool slip_changed = false;
   std::vector<BondBreak>* breaks = nullptr;  // bonded models append their failures here
+};
+
+// What a model's strain_energy() sees: the geometry of the last force computation.
+struct ContactGeometry {
+  ContactType type;
+  double gap;
+  double r1, r2;   // r2 = 0 for a facet
 };
 
 // What init() sees when a contact is created: the pieces' sizes and masses.

@@ -55,7 +55,10 @@ void RRLinearModel::force(State& s, const Kinematics& k, ForceResult& out) {
   s.rr_moment = m;
   out.moment = m;
   out.k_rot = s.rr_kr;
-  if (s.rr_kr > 0) out.e_strain += 0.5 * m.squaredNorm() / s.rr_kr;
+}
+
+double RRLinearModel::strain_energy(const State& s, const ContactGeometry&) {
+  return linear_energy(s) + (s.rr_kr > 0 ? 0.5 * s.rr_moment.squaredNorm() / s.rr_kr : 0);
 }
 
 // The contact loop is compiled here, beside the force law, so that the law inlines into it.

@@ -20,6 +20,7 @@ struct RRLinearModel {
   static const std::vector<Field<State>>& fields();
   static void init(State& s, const InitContext& c);
   static void force(State& s, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const ContactGeometry& g);
   static bool persistent(const State&) { return false; }
 };
 

@@ -251,7 +251,9 @@ SolveResult Model::solve(const SolveLimits& lim) {
   require_positive("solve", "max_ratio", lim.max_ratio);
   SolveResult r;
   const double t_end = time_ + lim.max_time;
+  require_range("solve", "fire_dt", lim.fire_dt_max, 1, 10);
   if (lim.fire && !lim.keep_fire_state) fire_ = FireState{};
+  fire_.dt_max = lim.fire_dt_max;
   use_threads();
   relaxing_ = lim.fire;
   // local damping comes back even when a step throws
@@ -308,8 +310,7 @@ double Model::kinetic_energy() const {
 
 double Model::strain_energy() const {
   double e = 0;
-  for (const auto& g : groups_)
-    e += det_sum<double>(g->size(), [&](std::size_t i) { return g->e_strain[i]; });
+  for (const auto& g : groups_) e += g->strain_energy(balls);
   return e;
 }
 

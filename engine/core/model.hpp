@@ -59,13 +59,18 @@ struct SolveLimits {
   // (packing), not for dynamics. keep_fire_state continues an earlier solve's FIRE state.
   bool fire = false;
   bool keep_fire_state = false;
+  // FIRE's time step grows while the power stays positive, up to this multiple of the
+  // automatic one, and halves (not below it) when the power turns negative.
+  double fire_dt_max = 1;
 };
 
-// State of the FIRE relaxation between steps: the mixing coefficient and the number of
-// steps since the power F.v last turned negative.
+// State of the FIRE relaxation between steps: the mixing coefficient, the number of
+// steps since the power F.v last turned negative, and the time-step factor.
 struct FireState {
   double mix = 0.1;
   std::uint32_t downhill = 0;
+  double dt_factor = 1;
+  double dt_max = 1;
 };
 
 struct SolveResult {

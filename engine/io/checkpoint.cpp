@@ -18,7 +18,8 @@
 //                     type, g1, g2, model (name), gap; datasets value_fields (field names),
 //                     value_data (K x 3)
 //   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
-//                     the common data, e_strain, de_slip, de_dashpot, slip_changed,
+//                     the common data, slip_changed (older files also hold e_strain,
+//                     de_slip, de_dashpot: not read),
 //                     field_names, fields/<field> (C, or C x 3 for vectors); models with
 //                     elements (flat joints) add element_count (C), element_names and
 //                     elements/<field>, flattened in contact order
@@ -511,10 +512,8 @@ void save_all(hid_t file, const Model& m) {
     w.column(C + "/gap", gap);
     w.column(C + "/force", force);
     w.column(C + "/moment", moment);
-    // Results of the last force computation (strain energy is read from them).
-    w.column(C + "/e_strain", G.e_strain);
-    w.column(C + "/de_slip", G.de_slip);
-    w.column(C + "/de_dashpot", G.de_dashpot);
+    // What the last force computation reported for events (its energy increments are
+    // already in the model's totals).
     w.column(C + "/slip_changed", G.slip_changed);
     const auto& fields = G.fields();
     std::vector<std::string> fnames;
@@ -701,7 +700,6 @@ struct Saved {
   struct ContactData {
     std::uint8_t model = 0;
     std::vector<ContactCommon> common;
-    std::vector<double> e_strain, de_slip, de_dashpot;
     std::vector<std::uint8_t> slip_changed;
     std::vector<std::pair<std::size_t, std::vector<Vec3>>> fields;  // field index, values
     std::vector<std::uint64_t> element_count;                         // models with elements
@@ -924,9 +922,6 @@ Saved read_all(const Reader& r) {
       c.normal = normal[i], c.point = point[i], c.gap = gap[i];
       c.force = force[i], c.moment = moment[i];
     }
-    cd.e_strain = r.column<double>(C + "/e_strain");
-    cd.de_slip = r.column<double>(C + "/de_slip");
-    cd.de_dashpot = r.column<double>(C + "/de_dashpot");
     cd.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
@@ -1178,9 +1173,6 @@ void apply(Model& m, Saved& s) {
           for (std::size_t e = 0; e < cd.element_count[i]; ++e) G.set_element(std::uint32_t(i), e, k, v[j++]);
       }
     }
-    G.e_strain = std::move(cd.e_strain);
-    G.de_slip = std::move(cd.de_slip);
-    G.de_dashpot = std::move(cd.de_dashpot);
     G.slip_changed = std::move(cd.slip_changed);
   }
 

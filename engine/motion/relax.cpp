@@ -3,7 +3,9 @@
 // state: after each step the velocities are turned towards the forces while the power
 // P = sum F.v stays positive, and stopped when it turns negative. Near jamming (grain
 // scaling to a small material pressure) it reaches equilibrium in far fewer steps than
-// local damping. The time step stays the automatic one; only the mixing adapts.
+// local damping. The time step may grow past the automatic one while the power stays
+// positive (fire_dt_max; FIRE's dt_max): the automatic step bounds every ball by the sum
+// of its contact stiffnesses, well inside the stability limit of a frictionless packing.
 #include "core/det_sum.hpp"
 #include "core/model.hpp"
 
@@ -11,6 +13,7 @@ namespace talus {
 
 namespace {
 constexpr double kMixStart = 0.1, kMixShrink = 0.99;
+constexpr double kDtGrow = 1.1, kDtShrink = 0.5;
 constexpr std::uint32_t kDownhillSteps = 5;  // steps of positive power before mixing less
 
 // The free components of a ball's velocity or spin (fixity bits first_bit << 0..2 set
@@ -51,9 +54,12 @@ void Model::fire_adjust() {
   }
   if (uphill) {
     for (auto& c : clumps) c.vel.setZero(), c.L.setZero();
-    fire_ = FireState{kMixStart, 0};
+    fire_.mix = kMixStart;
+    fire_.downhill = 0;
+    fire_.dt_factor = std::max(1.0, fire_.dt_factor * kDtShrink);
   } else if (++fire_.downhill > kDownhillSteps) {
     fire_.mix *= kMixShrink;
+    fire_.dt_factor = std::min(fire_.dt_max, fire_.dt_factor * kDtGrow);
   }
 }
 

@@ -49,7 +49,9 @@ double Model::compute_dt() {
     const double speed = w.velocity.norm();
     if (speed > 0 && tol > 0) kin = std::min(kin, tol / speed);
   }
-  double dt = std::min(timestep.safety * crit, kin);
+  // (a FIRE solve may stretch the stiffness limit, never the kinematic one)
+  const double stretch = relaxing_ && timestep.kind == TimestepMode::Auto ? fire_.dt_factor : 1.0;
+  double dt = std::min(timestep.safety * crit * stretch, kin);
   if (!std::isfinite(dt)) dt = timestep.max;
   dt = std::min(dt, timestep.max);
   if (timestep.kind == TimestepMode::Measure) measured_dt_ = std::min(measured_dt_, dt);

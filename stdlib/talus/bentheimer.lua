@@ -36,7 +36,7 @@ bentheimer.fnl3d_a_new_contacts = { model = "linear", emod = 15e9, kratio = 2.5,
 -- Packs a Bentheimer sample in model `model` (the first half of bentheimer.sample): vessel
 -- (the options of genesis.vessel without model and modulus), cf, pressure (1e5), emod and
 -- kratio of the packing (15e9, 2.5), log. Returns the pack result (with .time) and the vessel.
-local PACK_OPTIONS = { "model", "vessel", "cf", "pressure", "emod", "kratio", "log" }
+local PACK_OPTIONS = { "model", "vessel", "cf", "pressure", "emod", "kratio", "log", "fire_dt" }
 function bentheimer.pack(t)
   local fn = "bentheimer.pack"
   options.check(t, fn, PACK_OPTIONS)
@@ -51,7 +51,7 @@ function bentheimer.pack(t)
     math.floor(curve:expected_count(v.volume, psd.bentheimer_porosity) + 0.5)))
   local t0 = clock()
   local pack = genesis.pack{ model = m, vessel = v, psd = curve, pressure = t.pressure or 1e5, emod = emod,
-                             kratio = t.kratio or 2.5, min_contacts = 3, log = t.log }
+                             kratio = t.kratio or 2.5, min_contacts = 3, log = t.log, fire_dt = t.fire_dt }
   pack.time = clock() - t0
   say(string.format("packed %d grains to %.4g Pa (%s, %d scalings) in %.1f s; porosity %.3f, coordination %.2f",
     pack.balls, pack.pressure, pack.converged and "converged" or "NOT converged", pack.iterations, pack.time,

@@ -103,7 +103,7 @@ function genesis.pack(t)
   local fn = "genesis.pack"
   check_options(t, fn, { "model", "vessel", "psd", "pressure", "cloud_porosity", "emod", "kratio", "density",
                          "tolerance", "min_contacts", "max_iterations", "group", "damp", "zone", "method", "ratio",
-                         "max_steps", "density_scaling", "log" })
+                         "max_steps", "density_scaling", "log", "fire_dt" })
   local m, v, psd = need(t, "model", fn), need(t, "vessel", fn), need(t, "psd", fn)
   local target = need(t, "pressure", fn)
   local nc = t.cloud_porosity or 0.35
@@ -174,7 +174,7 @@ function genesis.pack(t)
   local steps = 0
   local function settle()
     local s = m:solve{ ratio = t.ratio or 1e-3, max_ratio = 1, steps = cap,
-                       method = t.method or "fire" }
+                       method = t.method or "fire", fire_dt = t.fire_dt }
     steps = steps + s.steps
     return s
   end

@@ -19,9 +19,10 @@ struct Snapshot {
   std::size_t most_contacts;  // during the run
 };
 
-Snapshot settle(int threads, bool fire = false) {
+Snapshot settle(int threads, bool fire = false, bool energy = false, double fire_dt = 1) {
   Model m(3);
   m.set_threads(threads);
+  m.energy_tracking = energy;
   m.gravity = Vec3(0, 0, -9.81);
   m.reorder_every = 2;  // reorder storage often, to show it changes nothing
   const double L = 0.01;
@@ -46,6 +47,7 @@ Snapshot settle(int threads, bool fire = false) {
   if (fire) {
     SolveLimits lim;
     lim.fire = true;
+    lim.fire_dt_max = fire_dt;
     lim.max_steps = 3000;
     lim.mean_ratio = lim.max_ratio = 1e-12;  // run all the steps
     m.solve(lim);
@@ -66,12 +68,20 @@ Snapshot settle(int threads, bool fire = false) {
   return s;
 }
 
+bool same_state(const Snapshot& a, const Snapshot& b) {
+  bool same = a.id == b.id && a.time == b.time && a.wall_force == b.wall_force;
+  for (std::size_t s = 0; same && s < a.id.size(); ++s)
+    same = a.pos[s] == b.pos[s] && a.vel[s] == b.vel[s] && a.spin[s] == b.spin[s] && a.force[s] == b.force[s];
+  return same;
+}
+
 }  // namespace
 
 TEST_CASE("1 and 2 threads give bit-identical results") {
-  for (const bool fire : {false, true}) {
-  CAPTURE(fire);
-  const Snapshot a = settle(1, fire), b = settle(2, fire);
+  for (const double fire_dt : {0.0, 1.0, 2.0}) {
+  const bool fire = fire_dt > 0;
+  CAPTURE(fire_dt);
+  const Snapshot a = settle(1, fire, false, std::max(1.0, fire_dt)), b = settle(2, fire, false, std::max(1.0, fire_dt));
   REQUIRE(a.id == b.id);
   CHECK(a.time == b.time);
   bool same = true;
@@ -85,4 +95,10 @@ TEST_CASE("1 and 2 threads give bit-identical results") {
   CHECK(a.most_contacts == b.most_contacts);
   CHECK(a.most_contacts > 0);
 }
+}
+
+TEST_CASE("energy tracking changes no result") {
+  // The contact loop is compiled twice, with and without keeping the energy increments:
+  // both must move the balls identically.
+  CHECK(same_state(settle(2, false, true), settle(2, false, false)));
 }

@@ -26,9 +26,11 @@ TEST_CASE("free fall matches g t^2 / 2 and g t") {
 
 TEST_CASE("floor force equals the weight of balls settled in a facet box") {
   // with local damping, and with FIRE relaxation (which must give the same statics; FIRE
-  // is for conservative, here frictionless, systems: it stalls where friction slips)
-  for (const bool fire : {false, true}) {
-  CAPTURE(fire);
+  // is for conservative, here frictionless, systems: it stalls where friction slips),
+  // also with FIRE's time step allowed to grow to twice the automatic one
+  for (const double fire_dt : {0.0, 1.0, 2.0}) {
+  const bool fire = fire_dt > 0;
+  CAPTURE(fire_dt);
   Model m(7);
   m.gravity = Vec3(0, 0, -9.81);
   const double L = 0.01;
@@ -57,6 +59,7 @@ TEST_CASE("floor force equals the weight of balls settled in a facet box") {
   lim.max_ratio = 1e-5;
   lim.max_steps = 200000;
   lim.fire = fire;
+  lim.fire_dt_max = std::max(1.0, fire_dt);
   const SolveResult r = m.solve(lim);
   MESSAGE("settled in " << r.steps << " steps, mean ratio " << r.mean_ratio << " max " << r.max_ratio);
   REQUIRE(r.converged);
