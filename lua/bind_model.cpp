@@ -479,10 +479,10 @@ const std::vector<Method> kModelOwnMethods = {
      "\"fire\" relaxes with FIRE (Bitzek et al. 2006) instead of local damping, for static states of frictionless "
      "assemblies (grain-scaling packing reaches its jammed equilibrium in about 0.65 of the steps); it stalls where "
      "friction slips, and local damping is back when the solve returns. fire_dt (1 to 10) lets FIRE's time step "
-     "grow, by 1.1 per step while the power F.v stays positive, up to that multiple of the automatic one (it halves, "
-     "not below the automatic step, when the power turns negative; the kinematic limit still holds): the automatic "
-     "step is a bound for the stiffest ball, and a frictionless packing stays stable well beyond it (a settling "
-     "pile: 34,830 steps at 1, 19,110 at 2)."},
+     "grow, by 1.1 a step after five steps of positive power F.v, up to that multiple of the automatic one (it "
+     "halves, not below the automatic step, when the power turns negative; only in the automatic time-step mode, "
+     "and never past the kinematic limit). Beyond about 1.77 (1.4 / safety) a step can be unstable, which the "
+     "halving catches: genesis.pack uses 2 (a settling pile: 34,830 steps at 1, 19,110 at 2)."},
     {"random", guarded<m_random>, "m:random([a, b]) -> number",
      "A uniform random number in [0, 1) (or [a, b)) from the model's seeded generator."},
     {"update_forces", guarded<m_update_forces>, "m:update_forces()", "Computes contact forces at the current positions without moving."},

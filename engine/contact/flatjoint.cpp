@@ -367,7 +367,8 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
 
 double FlatJointModel::strain_energy(const State& s, const ContactGeometry&) {
   const auto& geom = layout(s.fj_nr, s.fj_nal);
-  if (s.el.size() != geom.size()) return 0;  // a changed layout: the next step starts it unloaded
+  // a changed layout (the next step starts it unloaded), or no force computed yet
+  if (s.el.size() != geom.size() || s.fj_radius <= 0) return 0;
   const double R2 = s.fj_radius * s.fj_radius;
   double e = 0;
   for (std::size_t ie = 0; ie < geom.size(); ++ie) e += element_energy(s.el[ie], s.fj_kn, s.fj_ks, geom[ie].area * R2);

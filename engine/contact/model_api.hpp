@@ -54,7 +54,8 @@ struct ForceResult {
   std::vector<BondBreak>* breaks = nullptr;  // bonded models append their failures here
 };
 
-// What a model's strain_energy() sees: the geometry of the last force computation.
+// What a model's strain_energy() sees: the gap of the last force computation and the
+// pieces' current radii.
 struct ContactGeometry {
   ContactType type;
   double gap;

@@ -254,10 +254,12 @@ SolveResult Model::solve(const SolveLimits& lim) {
   require_range("solve", "fire_dt", lim.fire_dt_max, 1, 10);
   if (lim.fire && !lim.keep_fire_state) fire_ = FireState{};
   fire_.dt_max = lim.fire_dt_max;
+  fire_.dt_factor = std::min(fire_.dt_factor, fire_.dt_max);  // a continued solve may lower it
   use_threads();
+  // local damping comes back (or stays off, for a solve inside a hook of a FIRE solve)
+  // even when a step throws
+  struct Restore { bool& flag; bool was; ~Restore() { flag = was; } } restore{relaxing_, relaxing_};
   relaxing_ = lim.fire;
-  // local damping comes back even when a step throws
-  struct Restore { bool& flag; ~Restore() { flag = false; } } restore{relaxing_};
   while (r.steps < lim.max_steps && time_ < t_end) {
     const std::uint64_t n = std::min(lim.check_every, lim.max_steps - r.steps);
     for (std::uint64_t i = 0; i < n; ++i) {

@@ -4,8 +4,9 @@
 // P = sum F.v stays positive, and stopped when it turns negative. Near jamming (grain
 // scaling to a small material pressure) it reaches equilibrium in far fewer steps than
 // local damping. The time step may grow past the automatic one while the power stays
-// positive (fire_dt_max; FIRE's dt_max): the automatic step bounds every ball by the sum
-// of its contact stiffnesses, well inside the stability limit of a frictionless packing.
+// positive (fire_dt_max; FIRE's dt_max). Beyond about sqrt(2) / safety times it a step
+// can be unstable (a neighbour moving the other way doubles a contact's stiffness); an
+// unstable step turns the power negative within a few steps, which halves the factor.
 #include "core/det_sum.hpp"
 #include "core/model.hpp"
 

@@ -35,7 +35,8 @@ bentheimer.fnl3d_a_new_contacts = { model = "linear", emod = 15e9, kratio = 2.5,
 
 -- Packs a Bentheimer sample in model `model` (the first half of bentheimer.sample): vessel
 -- (the options of genesis.vessel without model and modulus), cf, pressure (1e5), emod and
--- kratio of the packing (15e9, 2.5), log. Returns the pack result (with .time) and the vessel.
+-- kratio of the packing (15e9, 2.5), log, fire_dt (genesis.pack's). Returns the pack result
+-- (with .time) and the vessel.
 local PACK_OPTIONS = { "model", "vessel", "cf", "pressure", "emod", "kratio", "log", "fire_dt" }
 function bentheimer.pack(t)
   local fn = "bentheimer.pack"
@@ -99,7 +100,7 @@ function bentheimer.sample(t)
   end
   options.check(t, fn, all)
   local pack, v = bentheimer.pack{ model = t.model, vessel = t.vessel, cf = t.cf, pressure = t.pressure, emod = t.emod,
-                                   kratio = t.kratio, log = t.log }
+                                   kratio = t.kratio, log = t.log, fire_dt = t.fire_dt }
   local fin = bentheimer.bond{ model = t.model, vessel = v, cf = t.cf, pressure = t.pressure, gap_ratio = t.gap_ratio,
                                slit = t.slit, scatter = t.scatter, bond = t.bond, new_contacts = t.new_contacts,
                                record = t.record, log = t.log }

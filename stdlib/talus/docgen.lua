@@ -86,8 +86,8 @@ local stdlib = {
       .. "prefix.png (gnuplot) and prefix.txt. quasi_static reruns run(model, rate) at half the rate from a "
       .. "checkpoint of the sample and returns {peak, peak_half, change, passed} (change < tolerance, 0.02)." },
   { name = "bentheimer", signature = "talus.bentheimer.sample{model, cf, vessel = {...} [, pressure, emod, kratio, gap_ratio, "
-      .. "slit, scatter, bond, new_contacts, record, log]} -> pack, finalise / .pack{model, cf, vessel [, pressure, emod, "
-      .. "kratio, log]} -> pack, vessel / .bond{model, vessel, cf [, pressure, gap_ratio, slit, scatter, bond, "
+      .. "slit, scatter, bond, new_contacts, record, log, fire_dt]} -> pack, finalise / .pack{model, cf, vessel [, pressure, emod, "
+      .. "kratio, log, fire_dt]} -> pack, vessel / .bond{model, vessel, cf [, pressure, gap_ratio, slit, scatter, bond, "
       .. "new_contacts, record, log]} -> finalise / .lab / .fnl3d_a / .fnl3d_a_new_contacts / .fnl3d_a_results[cf]",
     doc = "The thesis's rock: lab values (Table 4-2), the thesis's FNL3D-A results per coarsening factor (Table 4-6) "
       .. "and flat-joint micro-properties (Table A-2); sample builds a flat-jointed sample from the built-in "
