@@ -141,6 +141,27 @@ std::size_t Model::contact_count() const {
 
 std::vector<ContactRef> Model::contacts_of_ball(BallId id) const {
   std::vector<ContactRef> out;
+  // The ball's own pair lists hold every pair (so every contact) since the last rebuild:
+  // no scan over all contacts (a loop over the balls of a CF 3 core asking each for its
+  // contacts took six minutes). While a rebuild is pending (balls added or deleted) the
+  // lists may be stale, and the scan below answers.
+  const auto slot = balls.find(id);
+  if (slot && !need_rebuild_ && *slot + 1 < lists_.bb_start.size() && *slot + 1 < lists_.bf_start.size()) {
+    const std::uint32_t s = *slot;
+    for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
+      const std::uint32_t p = lists_.bb[k] >> 1;
+      if (bb_.contact[p] != kNoContact) out.push_back({bb_.model[p], std::uint32_t(bb_.contact[p])});
+    }
+    for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
+      const std::uint32_t p = lists_.bf[k];
+      if (bf_.contact[p] != kNoContact) out.push_back({bf_.model[p], std::uint32_t(bf_.contact[p])});
+    }
+    // in storage order, as the scan gives them
+    std::sort(out.begin(), out.end(), [](const ContactRef& a, const ContactRef& b) {
+      return a.model != b.model ? a.model < b.model : a.index < b.index;
+    });
+    return out;
+  }
   for (std::uint8_t g = 0; g < groups_.size(); ++g)
     for (std::uint32_t i = 0; i < groups_[g]->size(); ++i) {
       const ContactCommon& c = groups_[g]->common[i];

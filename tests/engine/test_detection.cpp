@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 
+#include "core/wall_generators.hpp"
 #include "support.hpp"
 
 using namespace talus;
@@ -105,3 +106,55 @@ TEST_CASE("removing rules re-matches existing contacts") {
   m.cycle(1);
   CHECK(m.contact_count() == 0);  // the default rule (gap 0) now decides: gap 0.05 ends it
 }
+
+TEST_CASE("a ball's contacts from its pair lists are exactly those a scan of every contact finds") {
+  Model m(5);
+  m.gravity = Vec3(0, 0, -9.81);
+  const double L = 0.01;
+  for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(L, L, 2 * L))) m.add_wall(std::move(w));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}});
+  m.assignment.set_default(ContactType::BallFacet, "rrlinear", {{"kn", 2e4}, {"ks", 2e4}, {"rr_fric", 0.1}});
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 8; ++k) {
+        BallSpec b = ball_at(Vec3((i + 0.5) * L / 5, (j + 0.5) * L / 5, (k + 0.5) * L / 5), 0.7e-3 + 0.3e-3 * u(m.rng));
+        b.damp = 0.7;
+        m.add_ball(b);
+      }
+  SolveLimits settle;
+  settle.mean_ratio = settle.max_ratio = 1e-3;
+  settle.max_steps = 200000;
+  REQUIRE(m.solve(settle).converged);
+  auto scan = [&](BallId id) {
+    std::vector<std::pair<int, std::uint32_t>> out;
+    for (std::uint8_t g = 0; g < m.model_count(); ++g)
+      for (std::uint32_t i = 0; i < m.group(g).size(); ++i) {
+        const ContactCommon& c = m.group(g).common[i];
+        if (c.id1 == id || (c.type == ContactType::BallBall && c.piece2 == id)) out.push_back({g, i});
+      }
+    return out;
+  };
+  auto listed = [&](BallId id) {
+    std::vector<std::pair<int, std::uint32_t>> out;
+    for (const ContactRef& r : m.contacts_of_ball(id)) out.push_back({r.model, r.index});
+    return out;
+  };
+  auto all_agree = [&] {
+    bool same = true;
+    for (BallId id : m.balls.id) same = same && listed(id) == scan(id);
+    return same;
+  };
+  std::size_t wall_contacts = 0;
+  for (BallId id : m.balls.id)
+    for (const ContactRef& r : m.contacts_of_ball(id))
+      wall_contacts += m.group(r.model).common[r.index].type == ContactType::BallFacet;
+  CHECK(wall_contacts > 20);
+  CHECK(m.contact_count() > 150);
+  CHECK(all_agree());
+  // with a rebuild pending (a ball deleted), the lists are stale: the answer must not be
+  m.delete_ball(m.balls.id[17]);
+  CHECK(m.rebuild_pending());
+  CHECK(all_agree());
+}
+
