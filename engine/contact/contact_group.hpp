@@ -4,6 +4,7 @@
 // model per step, none per contact.
 #include <omp.h>
 
+#include <bitset>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -56,6 +57,7 @@ using PieceLookup = std::function<std::optional<double>(std::string_view)>;
 
 class ContactGroupBase {
  public:
+  static constexpr std::size_t kMaxFields = 64;  // fields per model (Model checks)
   virtual ~ContactGroupBase() = default;
   virtual std::string_view name() const = 0;
   virtual const std::vector<FieldInfo>& fields() const = 0;
@@ -127,10 +129,15 @@ class ContactGroup final : public ContactGroupBase {
   std::uint32_t create(const ContactCommon& c, const ContactRule& rule, const InitContext& ic,
                        const PieceLookup& p1, const PieceLookup& p2) override {
     const auto& fs = M::fields();
-    State s{};
-    std::vector<bool> given(fs.size(), false);
-    for (std::size_t k = 0; k < fs.size(); ++k)
-      if (fs[k].info.property) write(s, k, Vec3(fs[k].info.def, 0, 0));
+    // the declared defaults, written once per model rather than field by field per contact
+    static const State defaults = [&] {
+      State d{};
+      for (std::size_t k = 0; k < fs.size(); ++k)
+        if (fs[k].info.property) write(d, k, Vec3(fs[k].info.def, 0, 0));
+      return d;
+    }();
+    State s = defaults;
+    std::bitset<kMaxFields> given;  // (no allocation per contact)
     for (const auto& pv : rule.values) {
       write(s, pv.field, pv.v);
       given[pv.field] = true;

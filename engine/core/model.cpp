@@ -19,6 +19,9 @@ Model::Model(std::uint64_t seed) : rng(seed), seed_(seed) {
     if (m.state_bytes != m.declared_bytes)
       throw Error("contact model " + std::string(m.name) +
                   ": its State has members without a field declaration");
+    if (m.fields.size() > ContactGroupBase::kMaxFields)
+      throw Error("contact model " + std::string(m.name) + ": more than " +
+                  std::to_string(ContactGroupBase::kMaxFields) + " fields");
     groups_.push_back(m.make());
   }
 }
