@@ -276,9 +276,10 @@ SolveResult Model::solve(const SolveLimits& lim) {
   SolveResult r;
   const double t_end = time_ + lim.max_time;
   require_range("solve", "fire_dt", lim.fire_dt_max, 1, 10);
-  if (lim.fire && !lim.keep_fire_state) fire_ = FireState{};
-  fire_.dt_max = lim.fire_dt_max;
-  fire_.dt_factor = std::min(fire_.dt_factor, fire_.dt_max);  // a continued solve may lower it
+  if (lim.fire) {
+    if (!lim.keep_fire_state) fire_ = FireState{};
+    fire_.dt_factor = std::min(fire_.dt_factor, lim.fire_dt_max);  // a continued solve may lower it
+  }
   use_threads();
   // local damping comes back (or stays off, for a solve inside a hook of a FIRE solve)
   // even when a step throws
@@ -288,7 +289,7 @@ SolveResult Model::solve(const SolveLimits& lim) {
     const std::uint64_t n = std::min(lim.check_every, lim.max_steps - r.steps);
     for (std::uint64_t i = 0; i < n; ++i) {
       one_step();
-      if (lim.fire) fire_adjust();
+      if (lim.fire) fire_adjust(lim.fire_dt_max);
     }
     r.steps += n;
     std::tie(r.mean_ratio, r.max_ratio) = unbalanced_ratios();

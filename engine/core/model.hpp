@@ -70,7 +70,6 @@ struct FireState {
   double mix = 0.1;
   std::uint32_t downhill = 0;
   double dt_factor = 1;
-  double dt_max = 1;
 };
 
 struct SolveResult {
@@ -262,7 +261,7 @@ class Model {
   void one_step();
   double compute_dt();
   void integrate(double dt);
-  void fire_adjust();
+  void fire_adjust(double dt_max);
   void integrate_clumps(double dt);
   void move_walls(double dt);
   void apply_domain();

@@ -26,7 +26,7 @@ Vec3 free_part(Vec3 v, std::uint8_t fix, unsigned first_bit) {
 }
 }  // namespace
 
-void Model::fire_adjust() {
+void Model::fire_adjust(double dt_max) {
   const std::size_t n = balls.size();
   auto moving = [&](std::size_t s) { return !(balls.flags[s] & kGhost) && balls.clump[s] < 0; };
   auto net_force = [&](std::size_t s) {
@@ -60,7 +60,7 @@ void Model::fire_adjust() {
     fire_.dt_factor = std::max(1.0, fire_.dt_factor * kDtShrink);
   } else if (++fire_.downhill > kDownhillSteps) {
     fire_.mix *= kMixShrink;
-    fire_.dt_factor = std::min(fire_.dt_max, fire_.dt_factor * kDtGrow);
+    fire_.dt_factor = std::min(dt_max, fire_.dt_factor * kDtGrow);
   }
 }
 
