@@ -25,9 +25,8 @@ void Model::gather(bool stiffness) {
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0, load = 0;
     const Vec3& x = balls.pos[s];
-    auto add = [&](std::uint8_t g, std::int32_t contact, bool second) {
+    for_each_listed_contact(std::uint32_t(s), [&](std::uint8_t g, std::uint32_t c, bool second) {
       const ContactGroupBase& G = *groups_[g];
-      const std::uint32_t c = std::uint32_t(contact);
       const ContactCommon& cc = G.common[c];
       const Vec3& f = cc.force;
       const Vec3 arm = cc.point - x;
@@ -43,15 +42,7 @@ void Model::gather(bool stiffness) {
         kr += G.k_tran[c] * arm.squaredNorm() + G.k_rot[c];
       }
       load += f.norm();
-    };
-    for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
-      const std::uint32_t e = lists_.bb[k], p = e >> 1;
-      if (bb_.contact[p] != kNoContact) add(bb_.model[p], bb_.contact[p], e & 1);
-    }
-    for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
-      const std::uint32_t p = lists_.bf[k];
-      if (bf_.contact[p] != kNoContact) add(bf_.model[p], bf_.contact[p], false);
-    }
+    });
     balls.force[s] = F;
     balls.moment[s] = M;
     if (stiffness) {

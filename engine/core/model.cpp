@@ -150,15 +150,7 @@ std::vector<ContactRef> Model::contacts_of_ball(BallId id) const {
   // lists may be stale, and the scan below answers.
   const auto slot = balls.find(id);
   if (slot && !need_rebuild_ && *slot + 1 < lists_.bb_start.size() && *slot + 1 < lists_.bf_start.size()) {
-    const std::uint32_t s = *slot;
-    for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
-      const std::uint32_t p = lists_.bb[k] >> 1;
-      if (bb_.contact[p] != kNoContact) out.push_back({bb_.model[p], std::uint32_t(bb_.contact[p])});
-    }
-    for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
-      const std::uint32_t p = lists_.bf[k];
-      if (bf_.contact[p] != kNoContact) out.push_back({bf_.model[p], std::uint32_t(bf_.contact[p])});
-    }
+    for_each_listed_contact(*slot, [&](std::uint8_t g, std::uint32_t c, bool) { out.push_back({g, c}); });
     // in storage order, as the scan gives them
     std::sort(out.begin(), out.end(), [](const ContactRef& a, const ContactRef& b) {
       return a.model != b.model ? a.model < b.model : a.index < b.index;

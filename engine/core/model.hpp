@@ -281,6 +281,20 @@ class Model {
   void compute_forces(double dt);
   void collect_breaks();
   void gather(bool stiffness);
+  // Calls f(model, contact, second) for each contact of the ball in slot s, from its pair
+  // lists (valid while no rebuild is pending): ball-ball pairs first, then facets;
+  // `second` when the ball is piece 2.
+  template <class F>
+  void for_each_listed_contact(std::uint32_t s, F&& f) const {
+    for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
+      const std::uint32_t e = lists_.bb[k], p = e >> 1;
+      if (bb_.contact[p] != kNoContact) f(bb_.model[p], std::uint32_t(bb_.contact[p]), (e & 1) != 0);
+    }
+    for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
+      const std::uint32_t p = lists_.bf[k];
+      if (bf_.contact[p] != kNoContact) f(bf_.model[p], std::uint32_t(bf_.contact[p]), false);
+    }
+  }
   void run_hooks(HookPoint at);
   void deliver_events();
   void reorder_balls();
