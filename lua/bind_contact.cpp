@@ -490,9 +490,10 @@ int t_contact_models(lua_State* L) {
 
 const std::vector<Method> kContactMethods = {
     {"exists", guarded<c_exists>, "contact:exists() -> boolean", "False once the contact was deleted."},
-    {"element", guarded<c_element>, "contact:element(k) -> {state, fn, fs, mb, gap, slip}",
+    {"element", guarded<c_element>, "contact:element(k) -> {state, fn, fs, gap, slip}",
      "Element k (1-based, annulus-major) of a flat joint: state 0 unbonded, 1 broken in tension, 2 broken "
-     "in shear, 3 bonded; normal force (tension positive), shear force, bending moment, gap at the centroid, slip."},
+     "in shear, 3 bonded; normal force (tension positive), shear force in the interface frame (x along fj_t1, y "
+     "along n x fj_t1), gap at the centroid, slip."},
     {"bond", guarded<c_bond>, "contact:bond()", "Installs the bond of this contact (unloaded), as m:bond does."},
     {"unbond", guarded<c_unbond>, "contact:unbond()",
      "Removes the bond of this contact (a flat joint becomes slit, or gapped with fj_gap0 > 0)."},

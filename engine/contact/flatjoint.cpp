@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 
-#include "contact/linear.hpp"
 
 namespace talus {
 
@@ -167,6 +166,25 @@ double element_energy(const FlatJointElement& E, double kn, double ks, double Ae
   return (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
 }
 
+// An element's shear spring in interface coordinates (components along t1, t2): the
+// increment, then the Coulomb limit (kInf: none). Returns whether it slides; books
+// the slip energy as the vector law does (linear.hpp, shear_with_friction).
+bool element_shear(double& f1, double& f2, double du1, double du2, double stiffness, double limit,
+                   ForceResult& out) {
+  if (limit <= 0 && f1 == 0 && f2 == 0) return stiffness > 0 && (du1 != 0 || du2 != 0);
+  const double o1 = f1, o2 = f2;
+  f1 -= stiffness * du1;
+  f2 -= stiffness * du2;
+  const double mag2 = f1 * f1 + f2 * f2;
+  if (mag2 <= limit * limit) return false;
+  const double mag = std::sqrt(mag2), scale = mag > 0 ? limit / mag : 0;
+  f1 *= scale;
+  f2 *= scale;
+  const double e1 = stiffness > 0 ? (o1 - f1) / stiffness : 0, e2 = stiffness > 0 ? (o2 - f2) / stiffness : 0;
+  out.de_slip += -0.5 * ((o1 + f1) * (du1 - e1) + (o2 + f2) * (du2 - e2));
+  return true;
+}
+
 }  // namespace
 
 SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
@@ -223,8 +241,8 @@ const std::vector<Field<FlatJointElement>>& FlatJointModel::element_fields() {
   static const std::vector<Field<E>> f = {
       state_int(&E::state, "state", "0 unbonded, 1 broken in tension, 2 broken in shear, 3 bonded"),
       state(&E::fn, "fn", "N", "normal force, tension positive"),
-      state_vec(&E::fs, "fs", "N", "shear force on piece 2"),
-      state_vec(&E::mb, "mb", "N m", "bending moment of the element's stresses about its centroid"),
+      state_vec(&E::fs, "fs", "N",
+                "shear force on piece 2 in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
       state(&E::gap, "gap", "m", "gap at the centroid"),
       state_int(&E::slip, "slip", "1 while the (unbonded) element slides"),
   };
@@ -254,13 +272,15 @@ void FlatJointModel::unbond(State& s) {
   s.fj_nbond = 0;
 }
 
+// The elements work in the interface's own frame (t1, t2 = n x t1), which turns with the
+// contact: their shear forces are stored as components along t1 and t2, so one rotation
+// of t1 per contact turns them all, and the per-element sums are scalars.
 void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const std::size_t ne = std::size_t(s.fj_nr * s.fj_nal);
   if (s.el.size() != ne) s.el.assign(ne, FlatJointElement{});  // layout changed: fresh, unbonded
   const Vec3& n = k.n;
   const double R = s.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
   s.fj_radius = R;
-  // The element layout turns with the contact plane (tilt and twist), like shear forces.
   if (s.fj_t1.squaredNorm() == 0) {
     const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
     s.fj_t1 = n.cross(axis).normalized();
@@ -270,96 +290,92 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
     s.fj_t1.normalize();
   }
   const Vec3 t1 = s.fj_t1, t2 = n.cross(t1);
-  const double vn = k.vrel.dot(n);
-  const Vec3 vs = k.vrel - vn * n;
+  const double vn = k.vrel.dot(n), vs1 = k.vrel.dot(t1), vs2 = k.vrel.dot(t2);
   const double wt = k.wrel.dot(n);
-  const Vec3 wb = k.wrel - wt * n;
   if (k.first) {
     if (s.fj_nbond == 0) s.fj_gap = k.gap + s.fj_gap0;  // a new unbonded interface meets at its gap
   } else {
     s.fj_gap += vn * k.dt;
-    s.fj_thetab = rotate_into_plane(s.fj_thetab, k) + wb * k.dt;
+    s.fj_thetab = rotate_into_plane(s.fj_thetab, k) + (k.wrel - wt * n) * k.dt;
   }
   // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with b = n x thetab.
   const Vec3 b = n.cross(s.fj_thetab);
-  const double b1 = b.dot(t1), b2 = b.dot(t2);
-  const double kn = s.fj_kn, ks = s.fj_ks;
+  const double b1 = b.dot(t1), b2 = b.dot(t2), beta = std::sqrt(b1 * b1 + b2 * b2);
+  const double kn = s.fj_kn, ks = s.fj_ks, g0 = s.fj_gap;
   const double tanfa = s.fj_fa != 0 ? std::tan(s.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
-  Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+  // sums over the elements: normal force (tension positive), shear force, twisting moment
+  // about n, first moment of the normal stress
+  double sum_fn = 0, sum_fs1 = 0, sum_fs2 = 0, sum_mt = 0, sum_p1 = 0, sum_p2 = 0;
   std::int64_t nbond = 0;
   bool slip_changed = false;
   const auto& geom = layout(s.fj_nr, s.fj_nal);
   const double R2 = R * R, R3 = R2 * R, R4 = R2 * R2;
   for (std::size_t ie = 0; ie < ne; ++ie) {
-    {
-      const ElementGeometry& G = geom[ie];
-      FlatJointElement& E = s.el[ie];
-      const double r1 = R * G.r1, r2 = R * G.r2, phi1 = G.phi1, phi2 = G.phi2;
-      const double Ae = G.area * R2;
-      const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
-      const Vec3 xe = xc1 * t1 + xc2 * t2;
-      auto normal_part = [&](bool bonded) {
-        SectorIntegral I;
-        const double beta = std::sqrt(b1 * b1 + b2 * b2);
-        if (!bonded && s.fj_gap - beta * r2 >= 0) {
-          I = {0, 0, 0};  // open everywhere
-        } else if (bonded || s.fj_gap + beta * r2 <= 0) {
-          // closed everywhere (or bonded): the linear field from the cached moments
-          I = {kn * (s.fj_gap * Ae + (b1 * G.q1 + b2 * G.q2) * R3),
-               kn * (s.fj_gap * G.q1 * R3 + (G.sxx * b1 + G.sxy * b2) * R4),
-               kn * (s.fj_gap * G.q2 * R3 + (G.sxy * b1 + G.syy * b2) * R4)};
-        } else {
-          I = integrate_sector(r1, r2, phi1, phi2, kn, s.fj_gap, b1, b2, true);
-        }
+    const ElementGeometry& G = geom[ie];
+    FlatJointElement& E = s.el[ie];
+    const double r2 = R * G.r2, Ae = G.area * R2;
+    const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
+    auto normal_part = [&](bool bonded) -> SectorIntegral {
+      if (!bonded && g0 - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
+      if (bonded || g0 + beta * r2 <= 0)  // closed everywhere (or bonded): from the cached moments
+        return {kn * (g0 * Ae + (b1 * G.q1 + b2 * G.q2) * R3), kn * (g0 * G.q1 * R3 + (G.sxx * b1 + G.sxy * b2) * R4),
+                kn * (g0 * G.q2 * R3 + (G.sxy * b1 + G.syy * b2) * R4)};
+      return integrate_sector(R * G.r1, r2, G.phi1, G.phi2, kn, g0, b1, b2, true);
+    };
+    const bool was_bonded = E.state == Bonded;
+    SectorIntegral I = normal_part(was_bonded);
+    E.fn = I.force;
+    E.gap = g0 + b1 * xc1 + b2 * xc2;
+    // shear displacement at the centroid: sliding plus the twist's n x xe
+    const double du1 = (vs1 - wt * xc2) * k.dt, du2 = (vs2 + wt * xc1) * k.dt;
+    double& f1 = E.fs.x();
+    double& f2 = E.fs.y();
+    const std::int64_t slip0 = E.slip;
+    E.slip = 0;
+    if (was_bonded) {
+      element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
+      // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
+      const double shear_strength = s.fj_coh * Ae - E.fn * tanfa;
+      std::int64_t mode = Bonded;
+      if (E.fn >= s.fj_ten * Ae) mode = BrokenTension;
+      else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
+      if (mode != Bonded) {
+        if (out.breaks)
+          out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xc1 * t1 + xc2 * t2,
+                                 std::sqrt(Ae / kPi), element_energy(E, kn, ks, Ae)});
+        E.state = mode;
+        I = normal_part(false);  // it keeps only its compressed part
         E.fn = I.force;
-        const Vec3 P = I.p1 * t1 + I.p2 * t2;
-        E.mb = (P - E.fn * xe).cross(n);
-      };
-      const bool was_bonded = E.state == Bonded;
-      normal_part(was_bonded);
-      E.gap = s.fj_gap + b1 * xc1 + b2 * xc2;
-      const Vec3 dus = (vs + wt * n.cross(xe)) * k.dt;
-      const std::int64_t slip0 = E.slip;
-      E.slip = 0;
-      if (was_bonded) {
-        shear_with_friction(E.fs, k, dus, ks * Ae, kInf, out);
-        const double sigma = E.fn / Ae, tau = E.fs.norm() / Ae;
-        std::int64_t mode = Bonded;
-        if (sigma >= s.fj_ten) mode = BrokenTension;
-        else if (tau >= s.fj_coh - sigma * tanfa) mode = BrokenShear;
-        if (mode != Bonded) {
-          if (out.breaks)
-            out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xe,
-                                   std::sqrt(Ae / kPi), element_energy(E, kn, ks, Ae)});
-          E.state = mode;
-          normal_part(false);  // it keeps only its compressed part
-        }
-      } else {
-        const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? s.fj_cohres * Ae : 0;
-        E.slip = shear_with_friction(E.fs, k, dus, ks * Ae, s.fj_fric * std::max(0.0, -E.fn) + cohres, out);
-      }
-      if (E.state == Bonded) {
-        ++nbond;
-      } else if (was_bonded) {
-        // broken this step: its shear force is limited by friction from now on
+        // and its shear force is limited by friction from now on
         const double limit = s.fj_fric * std::max(0.0, -E.fn) + s.fj_cohres * Ae;
-        const double mag = E.fs.norm();
+        const double mag = std::sqrt(f1 * f1 + f2 * f2);
         if (mag > limit) {
-          E.fs *= limit / mag;
+          f1 *= limit / mag;
+          f2 *= limit / mag;
           E.slip = 1;
         }
+      } else {
+        ++nbond;
       }
-      slip_changed = slip_changed || E.slip != slip0;
-      const Vec3 fe = -E.fn * n + E.fs;
-      F += fe;
-      M += xe.cross(fe) - E.mb;
+    } else {
+      const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? s.fj_cohres * Ae : 0;
+      E.slip = element_shear(f1, f2, du1, du2, ks * Ae, s.fj_fric * std::max(0.0, -E.fn) + cohres, out);
     }
+    slip_changed = slip_changed || E.slip != slip0;
+    sum_fn += E.fn;
+    sum_fs1 += f1;
+    sum_fs2 += f2;
+    sum_mt += xc1 * f2 - xc2 * f1;
+    sum_p1 += I.p1;
+    sum_p2 += I.p2;
   }
+  // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
+  // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
   s.fj_nbond = nbond;
-  s.fj_force = F;
-  s.fj_moment = M;
-  out.force = F;
-  out.moment = M;
+  s.fj_force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
+  s.fj_moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
+  out.force = s.fj_force;
+  out.moment = s.fj_moment;
   out.slip_changed = slip_changed;
   out.k_tran = std::max(kn, ks) * kPi * R2;
   out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);

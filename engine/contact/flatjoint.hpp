@@ -14,8 +14,7 @@ namespace talus {
 struct FlatJointElement {
   std::int64_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
   double fn = 0;              // normal force, tension positive
-  Vec3 fs = Vec3::Zero();     // shear force on piece 2
-  Vec3 mb = Vec3::Zero();     // bending moment of the element's stresses about its centroid
+  Vec3 fs = Vec3::Zero();     // shear force on piece 2, along (fj_t1, n x fj_t1, -)
   double gap = 0;             // gap at the centroid
   std::int64_t slip = 0;      // 1 while an unbonded element slides
 };

@@ -1,8 +1,9 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 1 (N balls, W walls, C contacts of a model):
-//   /                 attrs format, format_version, talus_version
+// Layout, format_version 2 (N balls, W walls, C contacts of a model):
+//   /                 attrs format, format_version, talus_version (format 1: flat-joint
+//                     elements held global shear forces and mb, converted when read)
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
@@ -749,6 +750,25 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
   return x;
 }
 
+// Format 1 stored a flat-joint element's shear force as a global vector, and its bending
+// moment mb (now not kept: it follows from the interface's gap and rotation). Format 2
+// stores the shear force in the interface frame: along fj_t1 and along n x fj_t1.
+void flatjoint_from_format_1(Saved::ContactData& cd) {
+  const auto& fields = contact_models()[cd.model].fields;
+  const auto& efields = contact_models()[cd.model].make()->element_fields();
+  const std::vector<Vec3>* t1 = nullptr;
+  for (const auto& [k, v] : cd.fields)
+    if (fields[k].name == "fj_t1") t1 = &v;
+  for (auto& [k, v] : cd.elements) {
+    if (efields[k].name != "fs" || !t1) continue;
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < cd.common.size(); ++i) {
+      const Vec3 a = (*t1)[i], b = cd.common[i].normal.cross(a);
+      for (std::size_t e = 0; e < cd.element_count[i]; ++e, ++j) v[j] = Vec3(v[j].dot(a), v[j].dot(b), 0);
+    }
+  }
+}
+
 Saved read_all(const Reader& r) {
   Saved s;
   const int version = r.attr<std::int32_t>("/", "format_version");
@@ -950,7 +970,8 @@ Saved read_all(const Reader& r) {
       for (const auto& ename : r.strings(C + "/element_names")) {
         bool known = false;
         for (const auto& f : efields) known = known || f.name == ename;
-        if (!known) throw Error("contacts '" + C + "': unknown element field '" + ename + "'");
+        if (!known && !(version < 2 && name == "flatjoint" && ename == "mb"))  // (see below)
+          throw Error("contacts '" + C + "': unknown element field '" + ename + "'");
       }
       for (std::size_t k = 0; k < efields.size(); ++k) {
         const std::string path = C + "/elements/" + std::string(efields[k].name);
@@ -964,6 +985,7 @@ Saved read_all(const Reader& r) {
         }
         cd.elements.emplace_back(k, std::move(v));
       }
+      if (version < 2 && name == "flatjoint") flatjoint_from_format_1(cd);
     }
     s.contacts.push_back(std::move(cd));
   }

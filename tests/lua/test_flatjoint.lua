@@ -253,3 +253,32 @@ test.case("bonded samples give bit-identical results on 1 and 2 threads (flat jo
   end
   talus.model{ threads = 1 }  -- threads are process-wide: back to one for the other tests
 end)
+
+-- tests/data/flatjoint_format1.h5: a 3x4 joint sheared, bent and twisted until partly
+-- broken, saved by Talus 67fea30 (checkpoint format 1, global element shear forces).
+test.case("a format-1 checkpoint's element shear forces are read into the interface frame", function()
+  local dir = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
+  local m = talus.restore(dir .. "/../data/flatjoint_format1.h5")
+  local c = m:contacts()[1]
+  test.is_true(c.fj_nbond > 0 and c.fj_nbond < 12, "partly broken")
+  local n, t1 = c.normal, c.fj_t1
+  local t2 = n:cross(t1)
+  -- the saved interface force (old code) against the sum of the converted elements
+  local f = { x = 0, y = 0, z = 0 }
+  local shear = 0
+  for k = 1, c:element_count() do
+    local e = c:element(k)
+    test.equal(e.fs.z, 0, "in the plane")
+    shear = shear + e.fs:norm()
+    for _, ax in ipairs{ "x", "y", "z" } do f[ax] = f[ax] - e.fn * n[ax] + e.fs.x * t1[ax] + e.fs.y * t2[ax] end
+  end
+  test.is_true(shear > 1, "the elements carry shear (" .. shear .. " N)")
+  local F = c.fj_force
+  test.near(f.x, F.x, 1e-12 * F:norm(), "force x")
+  test.near(f.y, F.y, 1e-12 * F:norm(), "force y")
+  test.near(f.z, F.z, 1e-12 * F:norm(), "force z")
+  -- and the next step's force is the old one plus a small increment
+  local before = F
+  m:cycle(1)
+  test.is_true((c.fj_force - before):norm() < 0.01 * before:norm(), "continues smoothly")
+end)
