@@ -226,7 +226,8 @@ const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
       prop(&S::fj_gap0, "fj_gap0", "m", 0, 0, kInf,
            "initial gap of unbonded interfaces (added to the gap at creation; set by unbond: slit 0, gapped > 0)"),
       state(&S::fj_gap, "fj_gap", "m", "interface gap at the centre"),
-      state_vec(&S::fj_thetab, "fj_thetab", "rad", "relative bend rotation"),
+      state_vec(&S::fj_thetab, "fj_thetab", "rad",
+                "relative bend rotation in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
       state_vec(&S::fj_t1, "fj_t1", "-", "in-plane reference direction of the element layout"),
       state_vec(&S::fj_force, "fj_force", "N", "interface force on piece 2"),
       state_vec(&S::fj_moment, "fj_moment", "N m", "interface moment on piece 2 about the contact point"),
@@ -273,8 +274,9 @@ void FlatJointModel::unbond(State& s) {
 }
 
 // The elements work in the interface's own frame (t1, t2 = n x t1), which turns with the
-// contact: their shear forces are stored as components along t1 and t2, so one rotation
-// of t1 per contact turns them all, and the per-element sums are scalars.
+// contact: their shear forces and the bend rotation are stored as components along t1
+// and t2, so one rotation of t1 per contact turns them all, and the per-element sums are
+// scalars.
 void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const std::size_t ne = std::size_t(s.fj_nr * s.fj_nal);
   if (s.el.size() != ne) s.el.assign(ne, FlatJointElement{});  // layout changed: fresh, unbonded
@@ -296,11 +298,12 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
     if (s.fj_nbond == 0) s.fj_gap = k.gap + s.fj_gap0;  // a new unbonded interface meets at its gap
   } else {
     s.fj_gap += vn * k.dt;
-    s.fj_thetab = rotate_into_plane(s.fj_thetab, k) + (k.wrel - wt * n) * k.dt;
+    s.fj_thetab.x() += k.wrel.dot(t1) * k.dt;  // (in the frame too: the bending part of wrel)
+    s.fj_thetab.y() += k.wrel.dot(t2) * k.dt;
   }
-  // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with b = n x thetab.
-  const Vec3 b = n.cross(s.fj_thetab);
-  const double b1 = b.dot(t1), b2 = b.dot(t2), beta = std::sqrt(b1 * b1 + b2 * b2);
+  // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with
+  // b = n x thetab, which in the frame is (-thetab_2, thetab_1).
+  const double b1 = -s.fj_thetab.y(), b2 = s.fj_thetab.x(), beta = std::sqrt(b1 * b1 + b2 * b2);
   const double kn = s.fj_kn, ks = s.fj_ks, g0 = s.fj_gap;
   const double tanfa = s.fj_fa != 0 ? std::tan(s.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
   // sums over the elements: normal force (tension positive), shear force, twisting moment

@@ -26,7 +26,7 @@ struct FlatJointState {
   double fj_fric = 0, fj_ten = 0, fj_coh = 0, fj_fa = 0, fj_cohres = 0, fj_gap0 = 0;
   // interface state
   double fj_gap = 0;               // surface gap at the centre
-  Vec3 fj_thetab = Vec3::Zero();   // relative bend rotation (in the contact plane)
+  Vec3 fj_thetab = Vec3::Zero();   // relative bend rotation, along (fj_t1, n x fj_t1, -)
   Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
   Vec3 fj_force = Vec3::Zero();    // interface force on piece 2
   Vec3 fj_moment = Vec3::Zero();   // interface moment on piece 2 (about the contact point)

@@ -2,8 +2,9 @@
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
 // Layout, format_version 2 (N balls, W walls, C contacts of a model):
-//   /                 attrs format, format_version, talus_version (format 1: flat-joint
-//                     elements held global shear forces and mb, converted when read)
+//   /                 attrs format, format_version, talus_version (format 1: flat joints
+//                     held a global fj_thetab and element shear forces, and element mb;
+//                     converted when read)
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
@@ -750,17 +751,26 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
   return x;
 }
 
-// Format 1 stored a flat-joint element's shear force as a global vector, and its bending
-// moment mb (now not kept: it follows from the interface's gap and rotation). Format 2
-// stores the shear force in the interface frame: along fj_t1 and along n x fj_t1.
+// Format 1 stored a flat joint's bend rotation and its elements' shear forces as global
+// vectors, and each element's bending moment mb (now not kept: it follows from the
+// interface's gap and rotation). Format 2 stores the rotation and the shear forces in
+// the interface frame: along fj_t1 and along n x fj_t1.
 void flatjoint_from_format_1(Saved::ContactData& cd) {
   const auto& fields = contact_models()[cd.model].fields;
   const auto& efields = contact_models()[cd.model].make()->element_fields();
   const std::vector<Vec3>* t1 = nullptr;
   for (const auto& [k, v] : cd.fields)
     if (fields[k].name == "fj_t1") t1 = &v;
+  if (!t1) return;
+  for (auto& [k, v] : cd.fields) {
+    if (fields[k].name != "fj_thetab") continue;
+    for (std::size_t i = 0; i < cd.common.size(); ++i) {
+      const Vec3 a = (*t1)[i], b = cd.common[i].normal.cross(a);
+      v[i] = Vec3(v[i].dot(a), v[i].dot(b), 0);
+    }
+  }
   for (auto& [k, v] : cd.elements) {
-    if (efields[k].name != "fs" || !t1) continue;
+    if (efields[k].name != "fs") continue;
     std::size_t j = 0;
     for (std::size_t i = 0; i < cd.common.size(); ++i) {
       const Vec3 a = (*t1)[i], b = cd.common[i].normal.cross(a);

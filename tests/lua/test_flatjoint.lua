@@ -256,7 +256,7 @@ end)
 
 -- tests/data/flatjoint_format1.h5: a 3x4 joint sheared, bent and twisted until partly
 -- broken, saved by Talus 67fea30 (checkpoint format 1, global element shear forces).
-test.case("a format-1 checkpoint's element shear forces are read into the interface frame", function()
+test.case("a format-1 checkpoint's bend rotation and element shear forces are read into the interface frame", function()
   local dir = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
   local m = talus.restore(dir .. "/../data/flatjoint_format1.h5")
   local c = m:contacts()[1]
@@ -277,8 +277,12 @@ test.case("a format-1 checkpoint's element shear forces are read into the interf
   test.near(f.x, F.x, 1e-12 * F:norm(), "force x")
   test.near(f.y, F.y, 1e-12 * F:norm(), "force y")
   test.near(f.z, F.z, 1e-12 * F:norm(), "force z")
-  -- and the next step's force is the old one plus a small increment
-  local before = F
+  test.equal(c.fj_thetab.z, 0, "bend rotation in the plane")
+  test.is_true(c.fj_thetab:norm() > 0, "bent")
+  -- and the next step's force and moment (the moment mostly from the converted bend
+  -- rotation) are the old ones plus a small increment
+  local F0, M0 = F, c.fj_moment
   m:cycle(1)
-  test.is_true((c.fj_force - before):norm() < 0.01 * before:norm(), "continues smoothly")
+  test.is_true((c.fj_force - F0):norm() < 0.01 * F0:norm(), "force continues smoothly")
+  test.is_true((c.fj_moment - M0):norm() < 0.01 * M0:norm(), "moment continues smoothly")
 end)
