@@ -2,9 +2,10 @@
 -- with the result set beside the lab values (thesis Table 4-2) and the thesis's own
 -- FNL3D-A numbers at the same coarsening factor (Table 4-6).
 --   talus run scenarios/sample_core.lua cf=6 --out out/cf6
---   talus run scenarios/ucs.lua sample=out/cf6/core_cf6.h5 [rate=1.0] --out out/cf6
+--   talus run scenarios/ucs.lua sample=out/cf6/core_cf6.h5 [rate=1.0] [save=tested.h5] --out out/cf6
+-- (save: checkpoint the broken sample at the end, for looking at its cracks later)
 local talus = require "talus"
-local p = talus.param_table{ sample = "out/core_cf6.h5", rate = 1.0, every = 50 }
+local p = talus.param_table{ sample = "out/core_cf6.h5", rate = 1.0, every = 50, save = "" }
 
 local f = io.open(p.sample)
 if not f then error("no sample at " .. p.sample .. ": build one first with scenarios/sample_core.lua", 0) end
@@ -32,3 +33,7 @@ row("Poisson's ratio", r.nu or 0 / 0, lab.nu, th.nu)
 print(string.format("  E from sensors %.4g GPa, from platens %.4g GPa; cracks %d (tension %d, shear %d)",
   r.modulus.gauge.tangent * 1e-9, r.modulus.platen.tangent * 1e-9, r.cracks.total, r.cracks.tension, r.cracks.shear))
 print("files: " .. r.files.csv .. ", " .. tostring(r.files.png) .. ", " .. r.files.txt)
+if p.save ~= "" then
+  m:save(p.save)
+  print("tested sample saved to " .. p.save)
+end

@@ -2,130 +2,11 @@
 #include "contact/contact_group.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-
 
 namespace talus {
 
 namespace {
-
-constexpr int kGauss = 12;  // radial points per smooth piece of a partly open element (3e-14 on a disc)
-
-// Gauss-Legendre nodes and weights on [-1, 1] (Newton on the Legendre polynomial).
-struct GaussLegendre {
-  std::array<double, kGauss> x{}, w{};
-  GaussLegendre() {
-    for (int i = 0; i < kGauss; ++i) {
-      double z = std::cos(kPi * (i + 0.75) / (kGauss + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1, p1 = z;
-        for (int k = 2; k <= kGauss; ++k) {
-          const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = kGauss * (z * p1 - p0) / (z * z - 1);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[i] = z;
-      w[i] = 2 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
-const GaussLegendre& gauss() {
-  static const GaussLegendre g;
-  return g;
-}
-
-// Angular integrals over [u, v] of (g + beta r cos(phi - phib)) times 1, cos phi, sin phi,
-// with cb, sb = cos phib, sin phib; angle-addition formulas leave one sincos per end.
-void arc_integrals(double u, double v, double g, double br, double cb, double sb, double out[3]) {
-  const double su = std::sin(u), cu = std::cos(u), sv = std::sin(v), cv = std::cos(v);
-  const double s2u = 2 * su * cu, c2u = cu * cu - su * su, s2v = 2 * sv * cv, c2v = cv * cv - sv * sv;
-  // sin(x - phib) = sin x cb - cos x sb; sin(2x - phib), cos(2x - phib) likewise
-  out[0] += g * (v - u) + br * ((sv - su) * cb - (cv - cu) * sb);
-  out[1] += g * (sv - su) + br * 0.5 * (0.5 * ((s2v - s2u) * cb - (c2v - c2u) * sb) + (v - u) * cb);
-  out[2] += g * (cu - cv) + br * 0.5 * (0.5 * ((c2u - c2v) * cb + (s2u - s2v) * sb) + (v - u) * sb);
-}
-
-// The inner (angular) integrals at radius r over the sector, clipped to sigma < 0 if asked.
-void inner(double r, double phi1, double phi2, double g, double beta, double phib, double cb, double sb, bool clip,
-           double out[3]) {
-  out[0] = out[1] = out[2] = 0;
-  const double br = beta * r;
-  if (!clip) return arc_integrals(phi1, phi2, g, br, cb, sb, out);
-  if (br <= 0) {
-    if (g < 0) arc_integrals(phi1, phi2, g, br, cb, sb, out);
-    return;
-  }
-  const double c = -g / br;  // compressed where cos(phi - phib) < c
-  if (c >= 1) return arc_integrals(phi1, phi2, g, br, cb, sb, out);
-  if (c <= -1) return;
-  const double a = std::acos(c);
-  const double s = phib + a, e = phib + 2 * kPi - a;
-  for (int k = -2; k <= 2; ++k) {
-    const double lo = std::max(phi1, s + 2 * kPi * k), hi = std::min(phi2, e + 2 * kPi * k);
-    if (hi > lo) arc_integrals(lo, hi, g, br, cb, sb, out);
-  }
-}
-
-SectorIntegral integrate_partly_open(double r1, double r2, double phi1, double phi2, double kn, double g,
-                                     double b1, double b2) {
-  const double beta = std::hypot(b1, b2), phib = std::atan2(b2, b1);
-  const double cb = beta > 0 ? b1 / beta : 1, sb = beta > 0 ? b2 / beta : 0;
-  // (a partly open element: the zero line of sigma crosses it)
-  // Break points in radius where the integrand is not smooth: where the zero line touches
-  // a circle (r = |g|/beta) and where it crosses the sector's straight sides.
-  std::array<double, 5> cut{r1, r2};
-  std::size_t ncut = 2;
-  if (beta > 0) {
-    const double rs = std::abs(g) / beta;
-    if (rs > r1 && rs < r2) cut[ncut++] = rs;
-    for (double phi : {phi1, phi2}) {
-      const double cs = std::cos(phi - phib);
-      if (cs != 0) {
-        const double r = -g / (beta * cs);
-        if (r > r1 && r < r2) cut[ncut++] = r;
-      }
-    }
-    for (std::size_t i = 1; i < ncut; ++i)  // at most five: insertion sort
-      for (std::size_t j = i; j > 0 && cut[j] < cut[j - 1]; --j) std::swap(cut[j], cut[j - 1]);
-  }
-  const auto& gl = gauss();
-  SectorIntegral out{0, 0, 0};
-  // Where the zero line touches a circle (r = rs) the compressed arc opens like
-  // sqrt(|r - rs|), which Gauss-Legendre integrates slowly; on a piece ending there the
-  // substitution r = rs +- (b - a) t^2 makes the integrand smooth again.
-  const double rs = beta > 0 ? std::abs(g) / beta : -1;
-  for (std::size_t p = 0; p + 1 < ncut; ++p) {
-    const double a = cut[p], b = cut[p + 1], len = b - a;
-    if (len <= 0) continue;
-    const int from = a == rs ? 1 : (b == rs ? -1 : 0);  // which end is the tangent point
-    for (int i = 0; i < kGauss; ++i) {
-      double r, wi;
-      if (from == 0) {
-        r = a + 0.5 * len * (1 + gl.x[i]);
-        wi = 0.5 * len * gl.w[i];
-      } else {
-        const double t = 0.5 * (1 + gl.x[i]);  // t in (0, 1), dr = 2 len t dt
-        r = from > 0 ? a + len * t * t : b - len * t * t;
-        wi = len * t * gl.w[i];
-      }
-      double in[3];
-      inner(r, phi1, phi2, g, beta, phib, cb, sb, true, in);
-      out.force += wi * r * in[0];
-      out.p1 += wi * r * r * in[1];
-      out.p2 += wi * r * r * in[2];
-    }
-  }
-  out.force *= kn;
-  out.p1 *= kn;
-  out.p2 *= kn;
-  return out;
-}
 
 // The geometry of an element layout on the unit disc: area, centroid and the first and
 // second moments of each sector (scaled by R^2, R^3, R^4 for a disc of radius R). Cached
@@ -186,26 +67,6 @@ bool element_shear(double& f1, double& f2, double du1, double du2, double stiffn
 }
 
 }  // namespace
-
-SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
-                                double b1, double b2, bool compressed_only) {
-  const double beta = std::hypot(b1, b2);
-  if (compressed_only) {
-    if (g - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
-    if (g + beta * r2 > 0) return integrate_partly_open(r1, r2, phi1, phi2, kn, g, b1, b2);
-  }
-  // Closed everywhere (or bonded): the linear field integrates in closed form from the
-  // sector's area A, first moment Q and second moments S: F = kn (g A + b.Q), P = kn (g Q + S b).
-  const double c1 = std::cos(phi1), s1 = std::sin(phi1), c2 = std::cos(phi2), s2 = std::sin(phi2);
-  const double A = 0.5 * (phi2 - phi1) * (r2 * r2 - r1 * r1);
-  const double q = (r2 * r2 * r2 - r1 * r1 * r1) / 3;
-  const double Q1 = q * (s2 - s1), Q2 = q * (c1 - c2);
-  const double w = (r2 * r2 * r2 * r2 - r1 * r1 * r1 * r1) / 4, dphi = phi2 - phi1;
-  const double Sxx = w * (0.5 * dphi + 0.25 * (2 * s2 * c2 - 2 * s1 * c1));
-  const double Syy = w * (0.5 * dphi - 0.25 * (2 * s2 * c2 - 2 * s1 * c1));
-  const double Sxy = w * 0.5 * (s2 * s2 - s1 * s1);
-  return {kn * (g * A + b1 * Q1 + b2 * Q2), kn * (g * Q1 + Sxx * b1 + Sxy * b2), kn * (g * Q2 + Sxy * b1 + Syy * b2)};
-}
 
 const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
   using S = FlatJointState;

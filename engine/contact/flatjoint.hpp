@@ -8,6 +8,7 @@
 
 #include "contact/field.hpp"
 #include "contact/model_api.hpp"
+#include "contact/sector_integral.hpp"
 
 namespace talus {
 
@@ -53,18 +54,5 @@ struct FlatJointModel {
   static void bond(State& s);
   static void unbond(State& s);
 };
-
-// The normal force (tension positive) and first moment of the stress sigma(x) = kn (g + b.x)
-// over the annular sector r1..r2, phi1..phi2 (polar coordinates in the plane, x =
-// r (cos phi, sin phi)); with `compressed_only`, over the part where sigma < 0. Exact in
-// angle; Gauss-Legendre in radius, split where the zero line touches a circle or crosses
-// a side of the sector: about 5e-9 relative for a partly open element (exact when closed).
-// Exposed for tests.
-struct SectorIntegral {
-  double force;       // integral of sigma dA
-  double p1, p2;      // integral of sigma x dA, components along the two plane axes
-};
-SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn,
-                                double g, double b1, double b2, bool compressed_only);
 
 }  // namespace talus

@@ -1,10 +1,13 @@
 // The flat joint's element integral: the compressed part of a linear stress field over an
-// annular sector, against closed forms for the disc and exact additivity over layouts.
+// annular sector, against closed forms for the disc, a brute-force sum over the sector
+// and exact additivity over layouts.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
-#include "contact/flatjoint.hpp"
+#include "contact/sector_integral.hpp"
+#include "core/vec.hpp"
 
 using namespace talus;
 
@@ -28,10 +31,61 @@ Disc disc_closed_form(double R, double kn, double g, double beta) {
           kn * (g * (S1(c) - S1(-R)) + beta * (S2(c) - S2(-R)))};
 }
 
+// Midpoint sum over an n x n polar grid of the sector, of the compressed part of sigma.
+SectorIntegral brute_force(double r1, double r2, double phi1, double phi2, double kn, double g, double b1,
+                           double b2, int n) {
+  SectorIntegral s{0, 0, 0};
+  const double dr = (r2 - r1) / n, dp = (phi2 - phi1) / n;
+  for (int j = 0; j < n; ++j) {
+    const double phi = phi1 + (j + 0.5) * dp, c = std::cos(phi), sn = std::sin(phi);
+    for (int i = 0; i < n; ++i) {
+      const double r = r1 + (i + 0.5) * dr, x = r * c, y = r * sn;
+      const double sigma = std::min(0.0, kn * (g + b1 * x + b2 * y)), dA = r * dr * dp;
+      s.force += sigma * dA;
+      s.p1 += sigma * x * dA;
+      s.p2 += sigma * y * dA;
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
+TEST_CASE("flat-joint element integral: partly open sectors match a brute-force sum") {
+  // The zero line cuts the sectors in every way: through both arcs, through an arc and a
+  // side, through the hole of an annulus, across a half disc, through the whole ring.
+  const double R = 0.01, kn = 1e12;
+  struct Case {
+    double r1, r2, phi1, phi2, g, b1, b2;
+  };
+  const Case cases[] = {
+      {0, R, 0, 2 * kPi / 3, 1e-7, -4e-5, -3e-5},          // a third of a disc
+      {0, R, 2 * kPi / 3, 4 * kPi / 3, -1e-7, 6e-5, 2e-5},  // another third: the line misses it
+      {R / 3, 2 * R / 3, 0, kPi / 2, 2e-8, -5e-5, 1e-5},    // an annular quarter
+      {R / 2, R, 0, 2 * kPi, 1e-8, 0, 5e-5},                // a ring, the line through its hole
+      {R / 2, R, 0, 2 * kPi, -3.5e-7, 5e-5, 0},             // a ring, the line through its band
+      {0, R, 0, kPi, 1e-7, 2e-5, -6e-5},                    // a half disc
+      {0.8 * R, R, kPi / 4, kPi / 3, 4.5e-7, -5e-5, -3e-5}, // a small outer element
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.r1);
+    CAPTURE(c.phi1);
+    CAPTURE(c.g);
+    const auto I = integrate_sector(c.r1, c.r2, c.phi1, c.phi2, kn, c.g, c.b1, c.b2, true);
+    const auto B = brute_force(c.r1, c.r2, c.phi1, c.phi2, kn, c.g, c.b1, c.b2, 3000);
+    // the whole sector's closed integral sets the scale of the check
+    const auto W = integrate_sector(c.r1, c.r2, c.phi1, c.phi2, kn, std::abs(c.g) + 1e-6, 0, 0, false);
+    const double rm = c.r2;
+    CHECK(std::abs(I.force) > 1e-3 * std::abs(W.force));  // partly open, not empty
+    // (the sum's own error, n = 3000: up to 6.5e-9 of the scale)
+    CHECK(std::abs(I.force - B.force) < 2e-8 * std::abs(W.force));
+    CHECK(std::abs(I.p1 - B.p1) < 2e-8 * std::abs(W.force) * rm);
+    CHECK(std::abs(I.p2 - B.p2) < 2e-8 * std::abs(W.force) * rm);
+  }
+}
+
 TEST_CASE("flat-joint element integral: a partly open disc matches the closed form to 1e-12") {
-  // (observed: 3e-14 relative; the spec asks for 1e-6)
+  // (the spec asks for 1e-6)
   const double R = 0.01, kn = 1e12;
   for (double g : {0.0, -3e-7, 2e-7, 6e-7}) {
     CAPTURE(g);
@@ -60,9 +114,9 @@ TEST_CASE("flat-joint element integral: elements add up to the disc for any layo
           p1 += e.p1;
           p2 += e.p2;
         }
-      CHECK(F == doctest::Approx(whole.force).epsilon(1e-9).scale(0));
-      CHECK(p1 == doctest::Approx(whole.p1).epsilon(1e-9).scale(0));
-      CHECK(p2 == doctest::Approx(whole.p2).epsilon(1e-9).scale(0));
+      CHECK(F == doctest::Approx(whole.force).epsilon(1e-12).scale(0));
+      CHECK(p1 == doctest::Approx(whole.p1).epsilon(1e-12).scale(0));
+      CHECK(p2 == doctest::Approx(whole.p2).epsilon(1e-12).scale(0));
     }
   }
   // unclipped: the linear field integrates exactly: F = kn g pi R^2, P = kn b pi R^4 / 4
