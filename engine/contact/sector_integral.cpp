@@ -75,41 +75,53 @@ void compressed_arc(Moments& M, double rho, double phi1, double phi2, double g, 
   for (int k = -2; k <= 2; ++k) add(std::max(phi1, s + 2 * kPi * k), std::min(phi2, e + 2 * kPi * k));
 }
 
-// The compressed part of the radial side at angle phi, from radius `from` to `to`.
-void compressed_side(Moments& M, double phi, double from, double to, double g, double b1, double b2) {
-  const double ux = std::cos(phi), uy = std::sin(phi), bu = b1 * ux + b2 * uy;
+// A radial side of the sector at angle phi (unit vector u) and where the zero line
+// crosses it: rho = -g / (b.u). The side's piece and the zero line's clip both read this
+// one number, so the two agree on where the line meets the side, however nearly
+// parallel they are.
+struct Side {
+  double ux, uy, bu;
+  Side(double phi, double b1, double b2) : ux(std::cos(phi)), uy(std::sin(phi)), bu(b1 * ux + b2 * uy) {}
+};
+
+// The compressed part of a side, from radius `from` to `to`.
+void compressed_side(Moments& M, const Side& S, double from, double to, double g) {
   double lo = std::min(from, to), hi = std::max(from, to);
-  if (bu == 0) {
-    if (g >= 0) return;
-  } else if (bu > 0) {
-    hi = std::min(hi, -g / bu);  // compressed for rho < -g / bu
+  if (S.bu == 0) {
+    if (g >= 0) return;  // (g = 0: the side lies on the zero line, which zero_line adds)
+  } else if (S.bu > 0) {
+    hi = std::min(hi, -g / S.bu);  // compressed for rho < -g / bu
   } else {
-    lo = std::max(lo, -g / bu);
+    lo = std::max(lo, -g / S.bu);
   }
   if (hi <= lo) return;
-  if (from < to) M.segment(lo * ux, lo * uy, hi * ux, hi * uy);
-  else M.segment(hi * ux, hi * uy, lo * ux, lo * uy);
+  if (from < to) M.segment(lo * S.ux, lo * S.uy, hi * S.ux, hi * S.uy);
+  else M.segment(hi * S.ux, hi * S.uy, lo * S.ux, lo * S.uy);
 }
 
-// The part of the zero line g + b.x = 0 inside the sector (angle at most pi), traversed
-// with the compressed side on its left: x0 + s d with d = (-b2, b1)/beta.
-void zero_line(Moments& M, double r1, double r2, double phi1, double phi2, bool ring, double g, double b1,
-               double b2, double beta) {
-  const double dx = -b2 / beta, dy = b1 / beta, x0 = -g * b1 / (beta * beta), y0 = -g * b2 / (beta * beta);
+// The part of the zero line g + b.x = 0 inside the sector, traversed with the compressed
+// side on its left: x0 + s d with d = (-b2, b1)/beta and x0 = -(g/beta) b/beta. `sides`
+// (null for a full ring) are the wedge's sides at phi1 and phi2, angle at most pi.
+void zero_line(Moments& M, double r1, double r2, const Side* sides, double g, double b1, double b2, double beta) {
+  const double e1 = b1 / beta, e2 = b2 / beta, dx = -e2, dy = e1, x0 = -(g / beta) * e1, y0 = -(g / beta) * e2;
   const double rho0_2 = x0 * x0 + y0 * y0;
   if (rho0_2 >= r2 * r2) return;
   const double s2 = std::sqrt(r2 * r2 - rho0_2), s1 = r1 > 0 && r1 * r1 > rho0_2 ? std::sqrt(r1 * r1 - rho0_2) : 0;
   double lo = -s2, hi = s2;
-  if (!ring) {
-    // inside the wedge: cross(u1, x) >= 0 and cross(x, u2) >= 0, each linear in s
-    auto clip = [&](double a0, double a1) {  // keep a0 + a1 s >= 0
-      if (a1 > 0) lo = std::max(lo, -a0 / a1);
-      else if (a1 < 0) hi = std::min(hi, -a0 / a1);
-      else if (a0 < 0) hi = lo;
-    };
-    const double u1x = std::cos(phi1), u1y = std::sin(phi1), u2x = std::cos(phi2), u2y = std::sin(phi2);
-    clip(u1x * y0 - u1y * x0, u1x * dy - u1y * dx);
-    clip(x0 * u2y - y0 * u2x, dx * u2y - dy * u2x);
+  for (int k = 0; sides && k < 2; ++k) {
+    // inside the wedge: past the side at phi1 counter-clockwise, before the side at phi2
+    const Side& S = sides[k];
+    const double sgn = k == 0 ? 1 : -1;
+    if (S.bu != 0) {
+      const double at = (-g / S.bu) * (S.ux * dx + S.uy * dy);  // where the line crosses the side's line
+      if (sgn * S.bu > 0) lo = std::max(lo, at);
+      else hi = std::min(hi, at);
+    } else {
+      // parallel to the side: inside or outside as a whole; on it (g = 0) it stands for
+      // the side when the sector beside it is compressed
+      const double cr = S.ux * b2 - S.uy * b1;
+      if (!(g != 0 ? sgn * -g * cr > 0 : sgn * cr < 0)) hi = lo;
+    }
   }
   auto add = [&](double a, double b) {
     if (b > a) M.segment(x0 + a * dx, y0 + a * dy, x0 + b * dx, y0 + b * dy);
@@ -129,11 +141,12 @@ void compressed_part(Moments& M, double r1, double r2, double phi1, double phi2,
   const bool ring = phi2 - phi1 >= 2 * kPi;
   compressed_arc(M, r2, phi1, phi2, g, beta, phib, false);
   if (r1 > 0) compressed_arc(M, r1, phi1, phi2, g, beta, phib, true);
+  const Side sides[2] = {Side(phi1, b1, b2), Side(phi2, b1, b2)};
   if (!ring) {
-    compressed_side(M, phi2, r2, r1, g, b1, b2);  // inwards
-    compressed_side(M, phi1, r1, r2, g, b1, b2);  // outwards
+    compressed_side(M, sides[1], r2, r1, g);  // inwards
+    compressed_side(M, sides[0], r1, r2, g);  // outwards
   }
-  if (beta > 0) zero_line(M, r1, r2, phi1, phi2, ring, g, b1, b2, beta);
+  if (beta > 0) zero_line(M, r1, r2, ring ? nullptr : sides, g, b1, b2, beta);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ struct SectorIntegral {
 
 // sigma(x) = kn (g + b.x) over the annular sector r1..r2, phi1..phi2 (polar coordinates in
 // the plane, x = r (cos phi, sin phi)); with `compressed_only`, over the part where
-// sigma < 0. Exact (to rounding) for any cut of the sector by the zero line.
+// sigma < 0. In closed form for any cut of the sector by the zero line (to rounding, and
+// to about 1e-11 of the element's scale where the line is nearly tangent to a circle).
 SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn,
                                 double g, double b1, double b2, bool compressed_only);
 

@@ -38,6 +38,7 @@
 #include "io/checkpoint.hpp"
 
 #include <hdf5.h>
+#include <malloc.h>
 
 #include <array>
 #include <cstring>
@@ -699,13 +700,24 @@ struct Saved {
   ContactRule defaults[kContactTypes];
   std::vector<ContactRule> rules;
 
+  // A field's values: one number per contact (or element), three for a vector field.
+  // Compact because a restore holds every field of every contact at once.
+  struct Column {
+    bool vector = false;
+    std::vector<double> v;
+    Vec3 at(std::size_t i) const { return vector ? Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) : Vec3(v[i], 0, 0); }
+    void put(std::size_t i, const Vec3& x) {
+      if (vector) v[3 * i] = x.x(), v[3 * i + 1] = x.y(), v[3 * i + 2] = x.z();
+      else v[i] = x.x();
+    }
+  };
   struct ContactData {
     std::uint8_t model = 0;
     std::vector<ContactCommon> common;
     std::vector<std::uint8_t> slip_changed;
-    std::vector<std::pair<std::size_t, std::vector<Vec3>>> fields;  // field index, values
-    std::vector<std::uint64_t> element_count;                         // models with elements
-    std::vector<std::pair<std::size_t, std::vector<Vec3>>> elements;  // element field, flattened
+    std::vector<std::pair<std::size_t, Column>> fields;    // field index, values
+    std::vector<std::uint64_t> element_count;              // models with elements
+    std::vector<std::pair<std::size_t, Column>> elements;  // element field, flattened
   };
   std::vector<ContactData> contacts;
 
@@ -751,6 +763,21 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
   return x;
 }
 
+// A field's column of n values (n x 3 for a vector field).
+Saved::Column read_column(const Reader& r, const std::string& path, FieldKind kind, std::size_t n) {
+  Saved::Column c;
+  if (kind == FieldKind::Vector) {
+    c.vector = true;
+    c.v.reserve(3 * n);
+    for (const Vec3& x : r.vectors(path, n)) c.v.insert(c.v.end(), {x.x(), x.y(), x.z()});
+  } else if (kind == FieldKind::Int) {
+    for (auto q : r.column<std::int64_t>(path, n)) c.v.push_back(double(q));
+  } else {
+    c.v = r.column<double>(path, n);
+  }
+  return c;
+}
+
 // Format 1 stored a flat joint's bend rotation and its elements' shear forces as global
 // vectors, and each element's bending moment mb (now not kept: it follows from the
 // interface's gap and rotation). Format 2 stores the rotation and the shear forces in
@@ -758,24 +785,22 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
 void flatjoint_from_format_1(Saved::ContactData& cd) {
   const auto& fields = contact_models()[cd.model].fields;
   const auto& efields = contact_models()[cd.model].make()->element_fields();
-  const std::vector<Vec3>* t1 = nullptr;
+  const Saved::Column* t1 = nullptr;
   for (const auto& [k, v] : cd.fields)
     if (fields[k].name == "fj_t1") t1 = &v;
   if (!t1) return;
-  for (auto& [k, v] : cd.fields) {
-    if (fields[k].name != "fj_thetab") continue;
-    for (std::size_t i = 0; i < cd.common.size(); ++i) {
-      const Vec3 a = (*t1)[i], b = cd.common[i].normal.cross(a);
-      v[i] = Vec3(v[i].dot(a), v[i].dot(b), 0);
-    }
-  }
+  auto in_frame = [&](Saved::Column& v, std::size_t j, std::size_t i) {
+    const Vec3 a = t1->at(i), b = cd.common[i].normal.cross(a), x = v.at(j);
+    v.put(j, Vec3(x.dot(a), x.dot(b), 0));
+  };
+  for (auto& [k, v] : cd.fields)
+    if (fields[k].name == "fj_thetab")
+      for (std::size_t i = 0; i < cd.common.size(); ++i) in_frame(v, i, i);
   for (auto& [k, v] : cd.elements) {
     if (efields[k].name != "fs") continue;
     std::size_t j = 0;
-    for (std::size_t i = 0; i < cd.common.size(); ++i) {
-      const Vec3 a = (*t1)[i], b = cd.common[i].normal.cross(a);
-      for (std::size_t e = 0; e < cd.element_count[i]; ++e, ++j) v[j] = Vec3(v[j].dot(a), v[j].dot(b), 0);
-    }
+    for (std::size_t i = 0; i < cd.common.size(); ++i)
+      for (std::size_t e = 0; e < cd.element_count[i]; ++e) in_frame(v, j++, i);
   }
 }
 
@@ -958,20 +983,8 @@ Saved read_all(const Reader& r) {
     for (const auto& fname : r.strings(C + "/field_names"))
       find_field(cd.model, fname, "contacts '" + C + "'");
     const auto& fields = contact_models()[cd.model].fields;
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      const std::string path = C + "/fields/" + std::string(fields[k].name);
-      std::vector<Vec3> v;
-      if (fields[k].kind == FieldKind::Vector) {
-        v = r.vectors(path, nc);
-      } else if (fields[k].kind == FieldKind::Int) {
-        const auto x = r.column<std::int64_t>(path, nc);
-        for (auto q : x) v.emplace_back(double(q), 0, 0);
-      } else {
-        const auto x = r.column<double>(path, nc);
-        for (auto q : x) v.emplace_back(q, 0, 0);
-      }
-      cd.fields.emplace_back(k, std::move(v));
-    }
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      cd.fields.emplace_back(k, read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
     const auto& efields = contact_models()[cd.model].make()->element_fields();
     if (!efields.empty()) {
       cd.element_count = r.column<std::uint64_t>(C + "/element_count", nc);
@@ -983,18 +996,9 @@ Saved read_all(const Reader& r) {
         if (!known && !(version < 2 && name == "flatjoint" && ename == "mb"))  // (see below)
           throw Error("contacts '" + C + "': unknown element field '" + ename + "'");
       }
-      for (std::size_t k = 0; k < efields.size(); ++k) {
-        const std::string path = C + "/elements/" + std::string(efields[k].name);
-        std::vector<Vec3> v;
-        if (efields[k].kind == FieldKind::Vector) {
-          v = r.vectors(path, total);
-        } else if (efields[k].kind == FieldKind::Int) {
-          for (auto q : r.column<std::int64_t>(path, total)) v.emplace_back(double(q), 0, 0);
-        } else {
-          for (auto q : r.column<double>(path, total)) v.emplace_back(q, 0, 0);
-        }
-        cd.elements.emplace_back(k, std::move(v));
-      }
+      for (std::size_t k = 0; k < efields.size(); ++k)
+        cd.elements.emplace_back(
+            k, read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
       if (version < 2 && name == "flatjoint") flatjoint_from_format_1(cd);
     }
     s.contacts.push_back(std::move(cd));
@@ -1196,13 +1200,13 @@ void apply(Model& m, Saved& s) {
     G.resize(nc);
     G.common = std::move(cd.common);
     for (const auto& [k, v] : cd.fields)
-      for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, v[i]);
+      for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, v.at(i));
     if (!cd.element_count.empty()) {
       for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), cd.element_count[i]);
       for (const auto& [k, v] : cd.elements) {
         std::size_t j = 0;
         for (std::size_t i = 0; i < nc; ++i)
-          for (std::size_t e = 0; e < cd.element_count[i]; ++e) G.set_element(std::uint32_t(i), e, k, v[j++]);
+          for (std::size_t e = 0; e < cd.element_count[i]; ++e) G.set_element(std::uint32_t(i), e, k, v.at(j++));
       }
     }
     G.slip_changed = std::move(cd.slip_changed);
@@ -1271,6 +1275,10 @@ void restore_checkpoint(Model& model, const std::string& path) {
   } catch (const Error& e) {
     throw Error(where + ": " + e.what());
   }
+  // The read buffers are freed by now; hand the heap they leave back to the system
+  // (glibc keeps freed heap memory otherwise: some 120 MB after restoring a CF 3 core).
+  saved = Saved{};
+  malloc_trim(0);
 }
 
 }  // namespace talus

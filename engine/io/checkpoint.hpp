@@ -17,7 +17,7 @@
 // re-attaches a sampler and keeps the data; until then the history is not sampled).
 // Built-in history probes get their sampler rebuilt from the saved spec.
 //
-// Layout (format_version 1): root attributes `format` ("talus checkpoint"),
+// Layout (format_version 2; 1 is still read): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
 // /assignment, /contacts/<model name>, /histories/<index>, /cracks (see checkpoint.cpp).
 // /histories, /cracks and the model attribute energy_bond_break were added later without

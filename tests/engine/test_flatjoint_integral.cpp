@@ -66,6 +66,7 @@ TEST_CASE("flat-joint element integral: partly open sectors match a brute-force 
       {R / 2, R, 0, 2 * kPi, -3.5e-7, 5e-5, 0},             // a ring, the line through its band
       {0, R, 0, kPi, 1e-7, 2e-5, -6e-5},                    // a half disc
       {0.8 * R, R, kPi / 4, kPi / 3, 4.5e-7, -5e-5, -3e-5}, // a small outer element
+      {R / 4, R, 0.3, 0.3 + 1.5 * kPi, -1e-7, 3e-5, 4e-5},  // wider than pi: split in two
   };
   for (const Case& c : cases) {
     CAPTURE(c.r1);
@@ -76,7 +77,7 @@ TEST_CASE("flat-joint element integral: partly open sectors match a brute-force 
     // the whole sector's closed integral sets the scale of the check
     const auto W = integrate_sector(c.r1, c.r2, c.phi1, c.phi2, kn, std::abs(c.g) + 1e-6, 0, 0, false);
     const double rm = c.r2;
-    CHECK(std::abs(I.force) > 1e-3 * std::abs(W.force));  // partly open, not empty
+    CHECK(std::abs(I.force) > 1e-3 * std::abs(W.force));  // not empty
     // (the sum's own error, n = 3000: up to 6.5e-9 of the scale)
     CHECK(std::abs(I.force - B.force) < 2e-8 * std::abs(W.force));
     CHECK(std::abs(I.p1 - B.p1) < 2e-8 * std::abs(W.force) * rm);
@@ -102,7 +103,7 @@ TEST_CASE("flat-joint element integral: elements add up to the disc for any layo
   const double R = 0.01, kn = 1e12, g = 1.5e-7, b1 = -6e-5, b2 = 8e-5;
   for (bool clip : {false, true}) {
     const auto whole = integrate_sector(0, R, 0, 2 * kPi, kn, g, b1, b2, clip);
-    for (auto [nr, nal] : {std::pair{1, 1}, {3, 1}, {1, 7}, {10, 5}}) {
+    for (auto [nr, nal] : {std::pair{1, 1}, {3, 1}, {1, 2}, {1, 3}, {2, 4}, {1, 7}, {10, 5}}) {
       CAPTURE(nr);
       CAPTURE(nal);
       double F = 0, p1 = 0, p2 = 0;
@@ -123,4 +124,38 @@ TEST_CASE("flat-joint element integral: elements add up to the disc for any layo
   const auto full = integrate_sector(0, R, 0, 2 * kPi, kn, g, b1, b2, false);
   CHECK(full.force == doctest::Approx(kn * g * kPi * R * R).epsilon(1e-12).scale(0));
   CHECK(full.p1 == doctest::Approx(kn * b1 * kPi * std::pow(R, 4) / 4).epsilon(1e-12).scale(0));
+}
+
+TEST_CASE("flat-joint element integral: a zero line along a side (g = 0, b normal to the side)") {
+  // Bent about an axis that lies along a side of a 1 x 3 layout (the thesis's): within a
+  // few ulps of the side's normal the side and the zero line must agree on whether they
+  // cross, or a whole side's share is lost. The three elements add up to the half disc:
+  // F = -kn beta (2/3) R^3, P = kn b pi R^4 / 8.
+  const double R = 0.01, kn = 1e12, beta = 1e-4;
+  for (int side = 0; side < 3; ++side) {
+    for (int ulp = -3; ulp <= 3; ++ulp) {
+      CAPTURE(side);
+      CAPTURE(ulp);
+      double angle = 2 * kPi * side / 3 + kPi / 2;  // normal to the side at 2 pi side / 3
+      for (int k = 0; k < std::abs(ulp); ++k) angle = std::nextafter(angle, ulp > 0 ? 10.0 : -10.0);
+      for (double sign : {1.0, -1.0}) {
+        const double b1 = sign * beta * std::cos(angle), b2 = sign * beta * std::sin(angle);
+        double F = 0, p1 = 0, p2 = 0;
+        for (int j = 0; j < 3; ++j) {
+          const auto e = integrate_sector(0, R, 2 * kPi * j / 3, 2 * kPi * (j + 1) / 3, kn, 0, b1, b2, true);
+          CHECK(e.force <= 1e-12 * kn * beta * R * R * R);  // never tension
+          F += e.force;
+          p1 += e.p1;
+          p2 += e.p2;
+        }
+        const double scale = kn * beta * R * R * R;
+        CHECK(std::abs(F + kn * beta * 2.0 / 3.0 * R * R * R) < 1e-12 * scale);
+        CHECK(std::abs(p1 - kn * b1 * kPi * std::pow(R, 4) / 8) < 1e-12 * scale * R);
+        CHECK(std::abs(p2 - kn * b2 * kPi * std::pow(R, 4) / 8) < 1e-12 * scale * R);
+      }
+    }
+  }
+  // an element open everywhere (sigma >= 0 on it, the line along its side) carries nothing
+  const auto open = integrate_sector(0, R, 4 * kPi / 3, 2 * kPi, kn, 0, 8.660254037844384e-05, -5.000000000000005e-05, true);
+  CHECK(std::abs(open.force) < 1e-12 * kn * beta * R * R * R);
 }
