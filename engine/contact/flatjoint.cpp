@@ -90,8 +90,6 @@ const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
       state_vec(&S::fj_thetab, "fj_thetab", "rad",
                 "relative bend rotation in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
       state_vec(&S::fj_t1, "fj_t1", "-", "in-plane reference direction of the element layout"),
-      state_vec(&S::fj_force, "fj_force", "N", "interface force on piece 2"),
-      state_vec(&S::fj_moment, "fj_moment", "N m", "interface moment on piece 2 about the contact point"),
       state_int(&S::fj_nbond, "fj_nbond", "number of bonded elements"),
       state(&S::fj_radius, "fj_radius", "m", "interface radius"),
   };
@@ -236,10 +234,8 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
   // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
   s.fj_nbond = nbond;
-  s.fj_force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
-  s.fj_moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
-  out.force = s.fj_force;
-  out.moment = s.fj_moment;
+  out.force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
+  out.moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
   out.slip_changed = slip_changed;
   out.k_tran = std::max(kn, ks) * kPi * R2;
   out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);

@@ -29,8 +29,6 @@ struct FlatJointState {
   double fj_gap = 0;               // surface gap at the centre
   Vec3 fj_thetab = Vec3::Zero();   // relative bend rotation, along (fj_t1, n x fj_t1, -)
   Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
-  Vec3 fj_force = Vec3::Zero();    // interface force on piece 2
-  Vec3 fj_moment = Vec3::Zero();   // interface moment on piece 2 (about the contact point)
   std::int64_t fj_nbond = 0;       // bonded elements
   double fj_radius = 0;            // interface radius
   std::vector<FlatJointElement> el;  // fj_nr * fj_nal elements, annulus-major

@@ -3,8 +3,8 @@
 //
 // Layout, format_version 2 (N balls, W walls, C contacts of a model):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
-//                     held a global fj_thetab and element shear forces, and element mb;
-//                     converted when read)
+//                     held a global fj_thetab and element shear forces: converted when
+//                     read; fields no longer kept are skipped, see retired())
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
@@ -763,6 +763,14 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
   return x;
 }
 
+// Fields (and element fields) that older builds saved and this one no longer keeps,
+// because they repeat or follow from what is kept: skipped when read. Flat joints until
+// 2026-12-15: fj_force and fj_moment (the contact's force and moment) and each element's
+// bending moment mb.
+bool retired(std::string_view model, std::string_view field) {
+  return model == "flatjoint" && (field == "fj_force" || field == "fj_moment" || field == "mb");
+}
+
 // A field's column of n values (n x 3 for a vector field).
 Saved::Column read_column(const Reader& r, const std::string& path, FieldKind kind, std::size_t n) {
   Saved::Column c;
@@ -981,7 +989,7 @@ Saved read_all(const Reader& r) {
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
     for (const auto& fname : r.strings(C + "/field_names"))
-      find_field(cd.model, fname, "contacts '" + C + "'");
+      if (!retired(name, fname)) find_field(cd.model, fname, "contacts '" + C + "'");
     const auto& fields = contact_models()[cd.model].fields;
     for (std::size_t k = 0; k < fields.size(); ++k)
       cd.fields.emplace_back(k, read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
@@ -993,7 +1001,7 @@ Saved read_all(const Reader& r) {
       for (const auto& ename : r.strings(C + "/element_names")) {
         bool known = false;
         for (const auto& f : efields) known = known || f.name == ename;
-        if (!known && !(version < 2 && name == "flatjoint" && ename == "mb"))  // (see below)
+        if (!known && !retired(name, ename))
           throw Error("contacts '" + C + "': unknown element field '" + ename + "'");
       }
       for (std::size_t k = 0; k < efields.size(); ++k)

@@ -37,7 +37,7 @@ local function run_until(m, c, stop, measure, max)
   error("condition not reached within " .. max .. " steps")
 end
 
-local function tension(c) return -c.fj_force.x end  -- pulling ball 2 back towards ball 1
+local function tension(c) return -c.force.x end  -- pulling ball 2 back towards ball 1
 
 test.case("uniform tension fails every element at once at sigma_c A, for 1x1, 3x1 and 10x5", function()
   local ten = 1e6
@@ -50,7 +50,7 @@ test.case("uniform tension fails every element at once at sigma_c A, for 1x1, 3x
     test.equal(c.fj_nbond, 0, "all elements broke in the same step")
     test.equal(#m:cracks{ mode = "tension" }, layout[1] * layout[2], "one tension crack per element")
     test.equal(c:element(1).state, 1, "element state: broken in tension")
-    test.near(c.fj_force:norm(), 0, 1e-12, "no force once open")
+    test.near(c.force:norm(), 0, 1e-12, "no force once open")
     m:cycle(10)
     test.is_true(not c:exists(), "an open, unbonded joint is deleted like any contact")
   end
@@ -62,9 +62,9 @@ test.case("pure normal load: 1x1, 3x1 and 10x5 layouts give the same elastic res
     local m, a, b, c = pair{ fj_nr = layout[1], fj_nal = layout[2] }
     b.vel = {-1e-3, 0, 0}
     m:cycle(1000)  -- closes 1e-6 m
-    forces[#forces + 1] = c.fj_force.x
-    test.near(c.fj_force.x, KN * A * 1e-6, 1e-9, "compression " .. layout[1] .. "x" .. layout[2])
-    test.near(c.fj_moment:norm(), 0, 1e-9, "no moment")
+    forces[#forces + 1] = c.force.x
+    test.near(c.force.x, KN * A * 1e-6, 1e-9, "compression " .. layout[1] .. "x" .. layout[2])
+    test.near(c.moment:norm(), 0, 1e-9, "no moment")
   end
   test.near(forces[2], forces[1], 1e-12)
   test.near(forces[3], forces[1], 1e-12)
@@ -75,10 +75,10 @@ test.case("shear under constant normal stress fails at (c - sigma tan phi) A", f
   local m, a, b, c = pair{ fj_coh = coh, fj_fa = fa, fj_fric = 0.3 }
   b.vel = {-1e-3, 0, 0}
   m:cycle(math.floor(-sigma / KN / 1e-9 + 0.5))
-  test.near(-c.fj_force.x / A, sigma, 1e-6, "normal stress")
+  test.near(-c.force.x / A, sigma, 1e-6, "normal stress")
   b.vel = {0, 1e-3, 0}
   local peak = run_until(m, c, function(k) return k.fj_nbond == 0 end,
-                         function(k) return math.abs(k.fj_force.y) end, 20000)
+                         function(k) return math.abs(k.force.y) end, 20000)
   test.near(peak, (coh - sigma * math.tan(fa * pi / 180)) * A, 2e-3, "peak shear")
   test.equal(m:cracks()[1].mode, "shear")
   -- afterwards the element slides with friction: |Fs| = mu |Fn|
@@ -94,7 +94,7 @@ test.case("bending breaks the tensile half first; the compressed half holds", fu
   local m, a, b, c = pair{ fj_ten = ten, fj_nal = 2 }
   b.spin = {0, 0, 1e-2}
   local peak = run_until(m, c, function(k) return k.fj_nbond < 2 end,
-                         function(k) return k.fj_moment:norm() end, 100000)
+                         function(k) return k.moment:norm() end, 100000)
   -- the open half fails when its mean stress kn theta (2R^3/3) / (pi R^2 / 2) reaches
   -- sigma_c, while the whole joint carries M = kn I theta: M = sigma_c 3 pi^2 R^3 / 16
   test.near(peak, ten * 3 * pi * pi * R ^ 3 / 16, 2e-3, "moment at the first failure")
@@ -112,25 +112,25 @@ test.case("a fully broken joint still resists rotation while compressed: M = kn 
   b.spin = {0, 0, 1e-3}    -- theta R stays below 1e-6 for 100 steps: the disc stays closed
   m:cycle(50)
   local theta = 50 * 1e-6 * 1e-3
-  test.near(c.fj_moment:norm(), KN * I * theta, 1e-6, "bending resistance of the closed disc")
+  test.near(c.moment:norm(), KN * I * theta, 1e-6, "bending resistance of the closed disc")
   -- rotate further, faster: theta R exceeds the closure, part of the disc opens, and the
   -- moment falls behind kn I theta
   b.spin = {0, 0, 1}
   m:cycle(300)
   local theta2 = theta + 300 * 1e-6
-  test.is_true(c.fj_moment:norm() < KN * I * theta2, "an opening joint is softer")
-  test.is_true(c.fj_moment:norm() > 0.2 * KN * I * theta2, "but still resists")
+  test.is_true(c.moment:norm() < KN * I * theta2, "an opening joint is softer")
+  test.is_true(c.moment:norm() > 0.2 * KN * I * theta2, "but still resists")
 end)
 
 test.case("a slit joint carries compression and no tension", function()
   local m, a, b, c = pair({ gap = 1e-6 }, false)  -- the contact lives while the gap < 1e-6
   b.vel = {-1e-3, 0, 0}
   m:cycle(500)
-  test.near(c.fj_force.x, KN * A * 5e-7, 1e-9, "compression")
+  test.near(c.force.x, KN * A * 5e-7, 1e-9, "compression")
   b.vel = {1e-3, 0, 0}
   m:cycle(600)  -- now open by 1e-7
   test.near(c.fj_gap, 1e-7, 1e-6, "open")
-  test.near(c.fj_force:norm(), 0, 1e-12, "no tension")
+  test.near(c.force:norm(), 0, 1e-12, "no tension")
   test.equal(m.crack_count, 0, "nothing to break")
 end)
 
@@ -141,9 +141,9 @@ test.case("a gapped joint carries nothing until its gap closes", function()
   test.near(c.fj_gap, g0, 1e-12, "initial gap")
   b.vel = {-1e-3, 0, 0}
   m:cycle(250)  -- closes 2.5e-7 < g0
-  test.near(c.fj_force:norm(), 0, 1e-12, "gap still open")
+  test.near(c.force:norm(), 0, 1e-12, "gap still open")
   m:cycle(750)  -- closed 1e-6: overlap 7e-7 beyond the gap
-  test.near(c.fj_force.x, KN * A * (1e-6 - g0), 1e-9, "force after closing")
+  test.near(c.force.x, KN * A * (1e-6 - g0), 1e-9, "force after closing")
 end)
 
 test.case("twist: elements shear around the axis and fail together at M_t = 4 c R^3 / 3", function()
@@ -151,7 +151,7 @@ test.case("twist: elements shear around the axis and fail together at M_t = 4 c 
   local m, a, b, c = pair{ fj_coh = coh, fj_nal = 2 }
   b.spin = {1e-2, 0, 0}
   local peak = run_until(m, c, function(k) return k.fj_nbond < 2 end,
-                         function(k) return math.abs(k.fj_moment.x) end, 100000)
+                         function(k) return math.abs(k.moment.x) end, 100000)
   -- each half disc shears by theta rc at its centroid rc = 4R/(3 pi): failure when
   -- ks theta rc = c, with M = 2 (c A/2) rc
   test.near(peak, 4 * coh * R ^ 3 / 3, 2e-3, "twisting moment at failure")
@@ -172,7 +172,7 @@ test.case("a partly broken 3x4 joint saves and restores bit-identically, element
     for _ = 1, 200 do
       model:cycle(1)
       local k = model:contacts()[1]
-      out[#out + 1] = string.format("%.17g %.17g %.17g %d %.17g", k.fj_moment.x, k.fj_moment.y, k.fj_moment.z,
+      out[#out + 1] = string.format("%.17g %.17g %.17g %d %.17g", k.moment.x, k.moment.y, k.moment.z,
                                     k.fj_nbond, k:element(7).fn)
     end
     return table.concat(out, "\n")
@@ -217,7 +217,7 @@ test.case("contacts that form during cycling get the rule's model: an unbonded f
   test.equal(c.fj_nbond, 0, "unbonded")
   test.equal(c:element_count(), 3)
   test.near(c.fj_gap, c.gap, 1e-6, "the interface gap follows the contact gap")
-  test.near(c.fj_force.x, KN * A * -c.gap, 1e-3, "compression kn A overlap")
+  test.near(c.force.x, KN * A * -c.gap, 1e-3, "compression kn A overlap")
 end)
 
 test.case("bonded samples give bit-identical results on 1 and 2 threads (flat joints and parallel bonds)", function()
@@ -273,7 +273,7 @@ test.case("a format-1 checkpoint's bend rotation and element shear forces are re
     for _, ax in ipairs{ "x", "y", "z" } do f[ax] = f[ax] - e.fn * n[ax] + e.fs.x * t1[ax] + e.fs.y * t2[ax] end
   end
   test.is_true(shear > 1, "the elements carry shear (" .. shear .. " N)")
-  local F = c.fj_force
+  local F = c.force
   test.near(f.x, F.x, 1e-12 * F:norm(), "force x")
   test.near(f.y, F.y, 1e-12 * F:norm(), "force y")
   test.near(f.z, F.z, 1e-12 * F:norm(), "force z")
@@ -281,8 +281,8 @@ test.case("a format-1 checkpoint's bend rotation and element shear forces are re
   test.is_true(c.fj_thetab:norm() > 0, "bent")
   -- and the next step's force and moment (the moment mostly from the converted bend
   -- rotation) are the old ones plus a small increment
-  local F0, M0 = F, c.fj_moment
+  local F0, M0 = F, c.moment
   m:cycle(1)
-  test.is_true((c.fj_force - F0):norm() < 0.01 * F0:norm(), "force continues smoothly")
-  test.is_true((c.fj_moment - M0):norm() < 0.01 * M0:norm(), "moment continues smoothly")
+  test.is_true((c.force - F0):norm() < 0.01 * F0:norm(), "force continues smoothly")
+  test.is_true((c.moment - M0):norm() < 0.01 * M0:norm(), "moment continues smoothly")
 end)
