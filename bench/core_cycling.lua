@@ -2,7 +2,7 @@
 -- checkpoint): restores it and cycles it as it is (no platens), reporting particle-steps
 -- per second and memory per grain after the restore and at the peak. The whole UCS test
 -- is scenarios/ucs.lua on the same file.
---   talus run bench/core_cycling.lua sample=out/cf3/core_cf3.h5 [steps=300] --threads 2
+--   talus run bench/core_cycling.lua sample=out/core_cf3.h5 [steps=300] --threads 2
 local talus = require "talus"
 local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
 local rss_kb = dofile(here .. "/memory.lua")
@@ -17,7 +17,7 @@ m:cycle(1)  -- (the first step maps the restored contacts to fresh pair lists)
 local t0 = talus.clock()
 m:cycle(p.steps)
 local wall = talus.clock() - t0
-print(string.format("%s: %d grains, %d contacts; %d steps in %.1f s: %.3g particle-steps/s; " ..
+print(string.format("%s: %d grains, %d contacts; %d steps on %d threads in %.1f s: %.3g particle-steps/s; " ..
                     "memory %.0f B per grain after the restore, %.0f B at the peak",
-                    p.sample, n, m.contact_count, p.steps, wall, n * p.steps / wall,
+                    p.sample, n, m.contact_count, p.steps, m.threads, wall, n * p.steps / wall,
                     after_restore * 1024 / n, rss_kb() * 1024 / n))

@@ -38,7 +38,9 @@
 #include "io/checkpoint.hpp"
 
 #include <hdf5.h>
+#ifdef __GLIBC__
 #include <malloc.h>
+#endif
 
 #include <array>
 #include <cstring>
@@ -779,6 +781,7 @@ Saved::Column read_column(const Reader& r, const std::string& path, FieldKind ki
     c.v.reserve(3 * n);
     for (const Vec3& x : r.vectors(path, n)) c.v.insert(c.v.end(), {x.x(), x.y(), x.z()});
   } else if (kind == FieldKind::Int) {
+    c.v.reserve(n);
     for (auto q : r.column<std::int64_t>(path, n)) c.v.push_back(double(q));
   } else {
     c.v = r.column<double>(path, n);
@@ -1283,10 +1286,12 @@ void restore_checkpoint(Model& model, const std::string& path) {
   } catch (const Error& e) {
     throw Error(where + ": " + e.what());
   }
-  // The read buffers are freed by now; hand the heap they leave back to the system
-  // (glibc keeps freed heap memory otherwise: some 120 MB after restoring a CF 3 core).
+  // Free the read buffers and hand the heap they leave back to the system (glibc keeps
+  // freed heap memory otherwise: some 120 MB after restoring a CF 3 core).
   saved = Saved{};
+#ifdef __GLIBC__
   malloc_trim(0);
+#endif
 }
 
 }  // namespace talus
