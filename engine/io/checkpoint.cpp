@@ -1,10 +1,11 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 2 (N balls, W walls, C contacts of a model):
+// Layout, format_version 3 (N balls, W walls, C contacts of a model):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
-//                     read; fields no longer kept are skipped, see retired())
+//                     read; formats 1 and 2 held flat-joint fields this one does not
+//                     keep: skipped, see retired())
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;

@@ -17,7 +17,7 @@
 // re-attaches a sampler and keeps the data; until then the history is not sampled).
 // Built-in history probes get their sampler rebuilt from the saved spec.
 //
-// Layout (format_version 2; 1 is still read): root attributes `format` ("talus checkpoint"),
+// Layout (format_version 3; 1 and 2 are still read): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
 // /assignment, /contacts/<model name>, /histories/<index>, /cracks (see checkpoint.cpp).
 // /histories, /cracks and the model attribute energy_bond_break were added later without
@@ -29,7 +29,7 @@ namespace talus {
 
 class Model;
 
-inline constexpr int kCheckpointFormatVersion = 2;
+inline constexpr int kCheckpointFormatVersion = 3;
 
 // Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
 // talus::Error naming the file on failure.
