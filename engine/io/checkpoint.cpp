@@ -670,7 +670,7 @@ struct Saved {
   bool forces_valid = false, rebuild_pending = true;
   WallId next_wall_id = 1;
   Energy energy;
-  std::string rng;
+  std::mt19937_64 rng;
   std::vector<std::string> group_names;
   std::vector<Vec3> rebuild_reference;
   std::vector<double> wall_travel;
@@ -863,7 +863,12 @@ Saved read_all(const Reader& r) {
   s.energy.dashpot = r.attr<double>(M, "energy_dashpot");
   if (r.has_attr(M, "energy_bond_break"))  // older checkpoints have no bond breaks
     s.energy.bond_break = r.attr<double>(M, "energy_bond_break");
-  s.rng = r.strings(M + "/rng", 1)[0];
+  {
+    std::istringstream is(r.strings(M + "/rng", 1)[0]);
+    is.imbue(std::locale::classic());
+    is >> s.rng;
+    if (is.fail()) throw Error("dataset '/model/rng': not a random-number generator state");
+  }
   s.group_names = r.strings(M + "/group_names");
   if (r.exists("/metadata")) {  // absent from files written before it existed
     const auto keys = r.strings("/metadata/keys");
@@ -1137,12 +1142,7 @@ void apply(Model& m, Saved& s) {
   m.energy_tracking = s.energy_tracking;
   m.reorder_every = s.reorder_every;
   m.domain = s.domain;
-  {
-    std::istringstream is(s.rng);
-    is.imbue(std::locale::classic());
-    is >> m.rng;
-    if (is.fail()) throw Error("dataset '/model/rng': not a random-number generator state");
-  }
+  m.rng = s.rng;
   m.group_names.assign(s.group_names);
 
   m.assignment.clear_rules();

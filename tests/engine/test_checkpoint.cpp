@@ -361,6 +361,32 @@ TEST_CASE("restore errors name the file and the item") {
     CHECK(m.balls.size() == 0);  // nothing applied before everything was read
   }
   {
+    // a damaged random-number state: found while reading, before the model is touched
+    const std::string bad = dir.file("bad_rng.h5");
+    fs::copy_file(good, bad);
+    hid_t f = H5Fopen(bad.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    REQUIRE(H5Ldelete(f, "/model/rng", H5P_DEFAULT) >= 0);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    const hsize_t one = 1;
+    hid_t sp = H5Screate_simple(1, &one, nullptr);
+    hid_t d = H5Dcreate2(f, "/model/rng", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const char* garbage = "not a generator";
+    REQUIRE(H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &garbage) >= 0);
+    H5Dclose(d);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Fclose(f);
+    Model m;
+    const Vec3 gravity0 = m.gravity;
+    const std::string e = error_of([&] { restore_checkpoint(m, bad); });
+    CHECK(contains(e, bad));
+    CHECK(contains(e, "/model/rng"));
+    CHECK(m.gravity == gravity0);  // nothing applied
+    CHECK(m.balls.size() == 0);
+  }
+  {
     const std::string bad = dir.file("bad_model.h5");
     fs::copy_file(good, bad);
     set_string_attr(bad, "/assignment/default_0", "model", "flatjoint9");
