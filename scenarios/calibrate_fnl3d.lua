@@ -5,14 +5,17 @@
 -- packed_cf<CF>_seed<S>.h5 in the output directory, and reused by a later run with the
 -- same seed); every trial restores that packing, bonds it with its micro-properties and
 -- runs a UCS and a direct tension test on it; trials are cached in calibration_cf<CF>.txt,
--- so the run can be stopped and started again at any time. The coarse pre-calibration is
+-- so the run can be stopped and started again at any time. Each stage is a secant
+-- least-squares search (talus.optimize.least_squares) that ends when its targets are met
+-- to rtol (2 %: the coarse resolution's own scatter; about 1 % at CF 3) or after
+-- max_evals trials. The coarse pre-calibration is
 -- cf=6; the refinement on the real resolution is cf=3 started from the coarse result
 -- (start=emod,ten,coh as printed by the coarse run). At the end the packing bonded with
 -- the best micro-properties is saved as calibrated_cf<CF>.h5 for the other scenarios.
 --   talus run scenarios/calibrate_fnl3d.lua cf=6 --out out/calibration
---   talus run scenarios/calibrate_fnl3d.lua cf=3 start=1.5e10,2.1e6,2.4e7 --out out/calibration
+--   talus run scenarios/calibrate_fnl3d.lua cf=3 rtol=0.01 start=1.5e10,2.1e6,2.4e7 --out out/calibration
 local talus = require "talus"
-local p = talus.param_table{ cf = 6, rate = 1.0, seed = 1, start = "", max_evals = 30 }
+local p = talus.param_table{ cf = 6, rate = 1.0, seed = 1, start = "", rtol = 0.02, max_evals = 12 }
 local a = talus.bentheimer.fnl3d_a
 local start = { a.fj_emod, a.fj_ten, a.fj_coh }
 if p.start ~= "" then
@@ -62,9 +65,9 @@ local function evaluate(x)
 end
 
 local r = talus.calibrate.run{
-  params = { { name = "fj_emod", lo = 5e9, hi = 40e9, start = start[1] },
+  params = { { name = "fj_emod", lo = 5e9, hi = 60e9, start = start[1] },
              { name = "fj_ten", lo = 0.5e6, hi = 10e6, start = start[2] },
-             { name = "fj_coh", lo = 5e6, hi = 80e6, start = start[3] } },
+             { name = "fj_coh", lo = 5e6, hi = 150e6, start = start[3] } },
   targets = { E = lab.E, ucs = lab.ucs, T = lab.T },
   -- E at 50 % of the peak falls as the strengths rise (more of the loading curve lies
   -- past the first cracks), so the modulus is tuned again once the strengths are set
@@ -72,12 +75,16 @@ local r = talus.calibrate.run{
   stages = { { params = { "fj_emod" }, targets = { "E" } },
              { params = { "fj_ten", "fj_coh" }, targets = { "T", "ucs" } },
              { params = { "fj_emod" }, targets = { "E" } } },
-  evaluate = evaluate, cache = talus.out(string.format("calibration_cf%g.txt", p.cf)), max_evals = p.max_evals,
-  xtol = 1e-3, log = true }
+  evaluate = evaluate, cache = talus.out(string.format("calibration_cf%g.txt", p.cf)), rtol = p.rtol,
+  max_evals = p.max_evals, log = true }
 print(string.format("CF %g: fj_emod %.4g, fj_ten %.4g, fj_coh %.4g (start=%.4g,%.4g,%.4g for the next run)", p.cf,
   r.params.fj_emod, r.params.fj_ten, r.params.fj_coh, r.params.fj_emod, r.params.fj_ten, r.params.fj_coh))
 for _, k in ipairs{ "ucs", "E", "T" } do
   print(string.format("  %-4s %.4g against lab %.4g (%+.1f %%)", k, r.macros[k], lab[k], 100 * (r.macros[k] - lab[k]) / lab[k]))
+end
+for i, st in ipairs(r.stages) do
+  print(string.format("  stage %d (%s against %s): %d trials, %s", i, table.concat(st.params, ", "),
+    table.concat(st.targets, ", "), st.evals, st.converged and "converged" or "stopped at max_evals"))
 end
 print(string.format("%d trials run now, %d from the cache; misfit %.3g", r.runs, r.cached, r.misfit))
 

@@ -1,13 +1,14 @@
 -- Calibration (thesis 4.3.3, figure 4-17): find the micro-properties whose virtual lab
 -- tests reproduce target macro-properties. The user supplies evaluate(params) -> macros
 -- (it builds or restores a sample, runs the tests and returns {ucs = ..., E = ..., ...});
--- the module minimises the weighted sum of squared relative misfits with the bounded
--- Nelder-Mead of talus.optimize, in stages (the thesis's ordered tuning: first the
--- elastic properties, then the strengths, each stage moving only its own parameters),
--- and caches every trial in a file, written atomically after each one, so a stopped
--- calibration run again replays the cached trials without running them and goes on
--- where it stopped. Sensitivity sweeps and the linear extrapolation of macro-properties
--- to CF 1 (thesis Table 4-7) are here too.
+-- the module minimises the weighted sum of squared relative misfits, in stages (the
+-- thesis's ordered tuning: first the elastic properties, then the strengths, each stage
+-- moving only its own parameters), with the secant least-squares method of
+-- talus.optimize (a few trials per parameter; its sensitivities carry from one stage to
+-- the next) or its bounded Nelder-Mead, and caches every trial in a file, written
+-- atomically after each one, so a stopped calibration run again replays the cached
+-- trials without running them and goes on where it stopped. Sensitivity sweeps and the
+-- linear extrapolation of macro-properties to CF 1 (thesis Table 4-7) are here too.
 local optimize = require "talus.optimize"
 local options = require "talus.options"
 local files = require "talus.files"
@@ -55,13 +56,20 @@ end
 -- Options: params = {{name = n, lo = a, hi = b, start = x0}, ...}, targets = {macro =
 -- value, ...}, weights = {macro = w} (1), evaluate = function(params) -> macros, stages =
 -- {{params = {names}, targets = {names}}, ...} (default one stage with everything),
--- cache (file path; nil: no cache), max_evals (per stage, 100), xtol (1e-4 of each
--- bound's width), ftol (1e-10), log (print each new trial). Returns {params, macros,
--- misfit, runs (new evaluations), cached (trials read from the cache), stages}.
+-- cache (file path; nil: no cache), method ("least_squares", needing 0 < lo, or
+-- "nelder_mead"), rtol (least squares: a stage ends when each of its targets is met to
+-- this relative misfit, 0.01), max_evals (per stage, 100), xtol (least squares: the
+-- smallest step in log x, 1e-6; Nelder-Mead: of each bound's width, 1e-4), ftol
+-- (Nelder-Mead, 1e-10), log (print each new trial). Returns {params, macros, misfit,
+-- runs (new evaluations), cached (trials read from the cache), stages}.
 function calibrate.run(t)
   local fn = "talus.calibrate"
-  options.check(t, fn, { "params", "targets", "weights", "evaluate", "stages", "cache", "max_evals", "xtol", "ftol",
-                         "log" })
+  options.check(t, fn, { "params", "targets", "weights", "evaluate", "stages", "cache", "method", "rtol", "max_evals",
+                         "xtol", "ftol", "log" })
+  local method = t.method or "least_squares"
+  if method ~= "least_squares" and method ~= "nelder_mead" then
+    error(fn .. ": method must be 'least_squares' or 'nelder_mead', not '" .. tostring(method) .. "'", 2)
+  end
   local params, targets = options.need(t, "params", fn), options.need(t, "targets", fn)
   local evaluate = options.need(t, "evaluate", fn)
   if type(evaluate) ~= "function" then error(fn .. ": evaluate must be a function(params) -> macros", 2) end
@@ -73,6 +81,10 @@ function calibrate.run(t)
     end
     local x0 = p.start or 0.5 * (p.lo + p.hi)
     if x0 < p.lo or x0 > p.hi then error(string.format("%s: start of '%s' is outside [lo, hi]", fn, p.name), 2) end
+    if method == "least_squares" and p.lo <= 0 then
+      error(string.format("%s: params[%d] ('%s'): least_squares works in log x and needs lo > 0 (or method = "
+        .. "'nelder_mead')", fn, i, p.name), 2)
+    end
     names[i], spec[p.name], current[p.name] = p.name, p, x0
   end
   table.sort(names)
@@ -98,16 +110,25 @@ function calibrate.run(t)
     if t.log then print(string.format("  trial %d: %s", #order, k)) end
     return m
   end
-  local function misfit(m, which)
-    local s = 0
-    for _, name in ipairs(which) do
+  -- the weighted relative misfits of macros m in the targets `which`, and their sum of squares
+  local function residuals_of(m, which)
+    local r = {}
+    for i, name in ipairs(which) do
       local v = m[name]
       if type(v) ~= "number" or v ~= v then error(fn .. ": evaluate returned no number for '" .. name .. "'", 0) end
-      s = s + (weights[name] or 1) * ((v - targets[name]) / targets[name]) ^ 2
+      r[i] = math.sqrt(weights[name] or 1) * (v - targets[name]) / targets[name]
     end
+    return r
+  end
+  local function misfit(m, which)
+    local s = 0
+    for _, x in ipairs(residuals_of(m, which)) do s = s + x * x end
     return s
   end
 
+  -- d residual / d log param, by target and parameter name: what one stage learnt of
+  -- the sensitivities starts the next stage that has the same pair
+  local slope = {}
   local report = {}
   for si, st in ipairs(stages) do
     local lo, hi, x0 = {}, {}, {}
@@ -115,14 +136,32 @@ function calibrate.run(t)
       if not spec[n] then error(string.format("%s: stage %d names an unknown parameter '%s'", fn, si, n), 2) end
       lo[i], hi[i], x0[i] = spec[n].lo, spec[n].hi, current[n]
     end
-    local function f(x)
+    for _, k in ipairs(st.targets) do
+      if not targets[k] then error(string.format("%s: stage %d names an unknown target '%s'", fn, si, k), 2) end
+    end
+    local function at(x)
       local p = {}
       for k, v in pairs(current) do p[k] = v end
       for i, n in ipairs(st.params) do p[n] = x[i] end
-      return misfit(macros_at(p), st.targets)
+      return macros_at(p)
     end
-    local xtol = t.xtol or 1e-4
-    local r = optimize.nelder_mead(f, x0, lo, hi, { xtol = xtol, ftol = t.ftol or 1e-10, max_evals = t.max_evals or 100 })
+    local r
+    if method == "least_squares" then
+      local function residuals(x) return residuals_of(at(x), st.targets) end
+      local J0 = {}
+      for i, k in ipairs(st.targets) do
+        J0[i] = {}
+        for j, n in ipairs(st.params) do J0[i][j] = slope[k .. "/" .. n] end
+      end
+      r = optimize.least_squares(residuals, x0, lo, hi, { rtol = t.rtol or 0.01, xtol = t.xtol or 1e-6,
+                                                          max_evals = t.max_evals or 100, jacobian = J0 })
+      for i, k in ipairs(st.targets) do
+        for j, n in ipairs(st.params) do slope[k .. "/" .. n] = r.jacobian[i][j] end
+      end
+    else
+      r = optimize.nelder_mead(function(x) return misfit(at(x), st.targets) end, x0, lo, hi,
+                               { xtol = t.xtol or 1e-4, ftol = t.ftol or 1e-10, max_evals = t.max_evals or 100 })
+    end
     for i, n in ipairs(st.params) do current[n] = r.x[i] end
     report[si] = { params = st.params, targets = st.targets, misfit = r.f, evals = r.evals, converged = r.converged }
   end

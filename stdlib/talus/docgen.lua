@@ -95,19 +95,27 @@ local stdlib = {
       .. "later get new_contacts, by default the table's linear group); pack and bond are its two halves, so a "
       .. "calibration packs once and bonds a restored copy per trial (genesis.vessel_in)." },
   { name = "calibrate", signature = "talus.calibrate.run{params = {{name, lo, hi, start}, ...}, targets = {macro = value}, "
-      .. "evaluate = function(params) -> macros [, weights, stages, cache, max_evals, xtol, ftol, log]} / "
+      .. "evaluate = function(params) -> macros [, weights, stages, cache, method, rtol, max_evals, xtol, ftol, log]} / "
       .. "talus.calibrate.sweep(values, run) / talus.calibrate.extrapolate(rows [, at = 1])",
     doc = "Calibration (thesis 4.3.3): minimises the weighted sum of squared relative misfits between evaluate's "
-      .. "macro-properties and the targets with bounded Nelder-Mead, stage by stage (each stage {params, targets} "
+      .. "macro-properties and the targets, stage by stage, by secant least squares (method = 'least_squares', "
+      .. "the default: each stage ends when its targets are met to rtol) or bounded Nelder-Mead ('nelder_mead') (each stage {params, targets} "
       .. "moves only its parameters, from where the last left them); every trial is cached in the cache file "
       .. "(written atomically after each), so a stopped calibration run again replays its trials from the cache "
       .. "and goes on. Returns {params, macros, misfit, runs, cached, stages}. sweep runs run(v) for each value and "
       .. "returns {{v, macros}, ...}; extrapolate fits each macro-property linearly in v and returns {macro = {value "
       .. "at `at`, slope, r2}} (the thesis's extrapolation to CF 1). See [calibration.md](calibration.md)." },
-  { name = "optimize", signature = "talus.optimize.nelder_mead(f, start, lo, hi [, {step, xtol, ftol, max_evals}]) -> {x, f, evals, converged}",
-    doc = "Minimises f(x) (x a list of numbers) within lo <= x <= hi without derivatives: Nelder-Mead in variables "
-      .. "mapped onto the bounds by x = lo + (hi - lo)(1 + sin y)/2; deterministic (the same f gives the same trial "
-      .. "points)." },
+  { name = "optimize", signature = "talus.optimize.nelder_mead(f, start, lo, hi [, {step, xtol, ftol, max_evals}]) -> {x, f, evals, converged} / "
+      .. "talus.optimize.least_squares(residuals, start, lo, hi [, {rtol, xtol, max_evals, fd_step, max_step, jacobian}]) -> "
+      .. "{x, f, r, evals, converged, jacobian}",
+    doc = "Bounded minimisation without derivatives, deterministic (the same function gives the same trial points). "
+      .. "nelder_mead minimises f(x) (x a list of numbers) within lo <= x <= hi: Nelder-Mead in variables mapped onto "
+      .. "the bounds by x = lo + (hi - lo)(1 + sin y)/2. least_squares minimises the sum of squares of the list "
+      .. "residuals(x) within 0 < lo <= x <= hi: Levenberg-Marquardt in log x with a forward-difference Jacobian "
+      .. "(fd_step in log x, 0.1) kept up to date by Broyden's update, one evaluation per iteration; stops when every "
+      .. "|r_i| <= rtol (1e-3), when a Gauss-Newton step moves no log x_i by xtol (1e-6), or after max_evals (50); "
+      .. "steps of at most max_step in log x (log 2); jacobian (d r_i / d log x_j) starts it, nil columns found by "
+      .. "differences. See [calibration.md](calibration.md)." },
   { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
     doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
       .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },

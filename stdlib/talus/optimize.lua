@@ -1,9 +1,18 @@
 -- Bounded minimisation without derivatives, for calibration (each evaluation is a virtual
--- lab test, so no gradients, a few tens of evaluations, and noise). Nelder-Mead
--- (Nelder & Mead 1965, with the standard coefficients 1, 2, 1/2, 1/2) in variables that
--- map onto the bounds by x = lo + (hi - lo)(1 + sin y)/2 (the transformation MINUIT
--- uses), so every trial point is inside the bounds. Deterministic: the same function
--- gives the same sequence of trial points, which is what lets a cached calibration resume.
+-- lab test: no gradients, each one minutes to hours, and some noise). Two methods, both
+-- deterministic (the same function gives the same sequence of trial points, which is what
+-- lets a cached calibration resume):
+-- * nelder_mead: the simplex method (Nelder & Mead 1965, with the standard coefficients
+--   1, 2, 1/2, 1/2) in variables that map onto the bounds by x = lo + (hi - lo)(1 + sin
+--   y)/2 (the transformation MINUIT uses), so every trial point is inside the bounds. Any
+--   function; a few tens of evaluations per parameter.
+-- * least_squares: for a vector of residuals (the relative misfits of the targets), a
+--   Levenberg-Marquardt iteration in the logarithms of the parameters whose Jacobian is
+--   found once by forward differences and then kept up to date by Broyden's rank-one
+--   update from every trial (Broyden 1965; Nocedal & Wright, Numerical Optimization,
+--   ch. 11), so each iteration costs one evaluation. A macro-property that grows about
+--   as a power of a micro-property is nearly linear in the logarithms, where a few
+--   iterations suffice.
 local optimize = {}
 
 local function to_x(y, lo, hi)
@@ -92,6 +101,153 @@ function optimize.nelder_mead(f, start, lo, hi, opts)
   end
   sort()
   return { x = to_x(simplex[1].y, lo, hi), f = simplex[1].f, evals = evals, converged = converged }
+end
+
+-- Solves the n x n system A x = b by Gaussian elimination with partial pivoting (A and b
+-- are copied); nil when A is singular.
+local function solve(A, b)
+  local n = #b
+  local M = {}
+  for i = 1, n do M[i] = { table.unpack(A[i]) }; M[i][n + 1] = b[i] end
+  for k = 1, n do
+    local p = k
+    for i = k + 1, n do if math.abs(M[i][k]) > math.abs(M[p][k]) then p = i end end
+    if M[p][k] == 0 then return nil end
+    M[k], M[p] = M[p], M[k]
+    for i = k + 1, n do
+      local f = M[i][k] / M[k][k]
+      for j = k, n + 1 do M[i][j] = M[i][j] - f * M[k][j] end
+    end
+  end
+  local x = {}
+  for i = n, 1, -1 do
+    local s = M[i][n + 1]
+    for j = i + 1, n do s = s - M[i][j] * x[j] end
+    x[i] = s / M[i][i]
+  end
+  return x
+end
+
+local function sum_sq(r)
+  local s = 0
+  for i = 1, #r do s = s + r[i] * r[i] end
+  return s
+end
+
+-- Minimises sum r_i(x)^2 over lo <= x <= hi (0 < lo) from `start`, where residuals(x)
+-- returns the list r. opts: rtol (stop when every |r_i| <= rtol, 1e-3), xtol (stop when a
+-- step changes no log x_i by more than this, 1e-6), max_evals (50), fd_step (the forward
+-- difference in log x, 0.1), max_step (the largest change of a log x_i in one step, log 2:
+-- at most a factor 2 per trial), jacobian (a starting Jacobian d r_i / d log x_j, as
+-- jacobian[i][j]; columns that hold a nil are found by differences). Returns {x, f (the
+-- sum of squares), r, evals, converged, jacobian (the last one, for a later call)}.
+function optimize.least_squares(residuals, start, lo, hi, opts)
+  opts = opts or {}
+  local n = #start
+  for i = 1, n do
+    if not (lo[i] > 0 and lo[i] < hi[i]) then
+      error(string.format("optimize.least_squares: bound %d: needs 0 < lo (%g) < hi (%g)", i, lo[i], hi[i]), 2)
+    end
+    if start[i] < lo[i] or start[i] > hi[i] then
+      error(string.format("optimize: start %d (%g) is outside its bounds [%g, %g]", i, start[i], lo[i], hi[i]), 2)
+    end
+  end
+  local rtol, xtol = opts.rtol or 1e-3, opts.xtol or 1e-6
+  local max_evals, fd_step, max_step = opts.max_evals or 50, opts.fd_step or 0.1, opts.max_step or math.log(2)
+  local ulo, uhi, u = {}, {}, {}
+  for i = 1, n do ulo[i], uhi[i], u[i] = math.log(lo[i]), math.log(hi[i]), math.log(start[i]) end
+  local evals = 0
+  local x = { table.unpack(start) }
+  -- the trial point at log-parameters v; a coordinate that did not move keeps its value
+  -- exactly, and a bound is the bound, not exp(log(bound)) (a cached trial is found by
+  -- its parameters' digits)
+  local function R(v)
+    evals = evals + 1
+    local xv = {}
+    for i = 1, n do
+      if v[i] == u[i] then xv[i] = x[i]
+      elseif v[i] == ulo[i] then xv[i] = lo[i]
+      elseif v[i] == uhi[i] then xv[i] = hi[i]
+      else xv[i] = math.exp(v[i]) end
+    end
+    local r = residuals(xv)
+    for i = 1, #r do
+      if type(r[i]) ~= "number" or r[i] ~= r[i] then error("optimize.least_squares: residual " .. i .. " is not a number", 0) end
+    end
+    return r, xv
+  end
+  local function done(r)
+    for i = 1, #r do if math.abs(r[i]) > rtol then return false end end
+    return true
+  end
+  local r = R(u)
+  local m = #r
+  local J = {}
+  for i = 1, m do J[i] = {} end
+  if opts.jacobian then
+    for i = 1, m do for j = 1, n do J[i][j] = opts.jacobian[i] and opts.jacobian[i][j] end end
+  end
+  local f, converged = sum_sq(r), done(r)
+  -- forward differences for the columns not given, towards the inside of the bounds
+  for j = 1, n do
+    local known = true
+    for i = 1, m do if J[i][j] == nil then known = false end end
+    if not known and not converged and evals < max_evals then
+      local h = (u[j] + fd_step <= uhi[j]) and fd_step or -fd_step
+      local v = { table.unpack(u) }
+      v[j] = u[j] + h
+      local rv, xv = R(v)
+      for i = 1, m do J[i][j] = (rv[i] - r[i]) / h end
+      local fv = sum_sq(rv)
+      if fv < f then u, r, x, f, converged = v, rv, xv, fv, done(rv) end
+    end
+  end
+  for i = 1, m do for j = 1, n do J[i][j] = J[i][j] or 0 end end
+  local lambda = 0
+  while not converged and evals < max_evals do
+    -- (J'J + lambda diag(J'J)) d = -J'r, a Gauss-Newton step while lambda is 0
+    local A, g = {}, {}
+    for a = 1, n do
+      A[a], g[a] = {}, 0
+      for i = 1, m do g[a] = g[a] - J[i][a] * r[i] end
+      for b = 1, n do
+        local s = 0
+        for i = 1, m do s = s + J[i][a] * J[i][b] end
+        A[a][b] = s
+      end
+    end
+    for a = 1, n do A[a][a] = A[a][a] * (1 + lambda) + 1e-12 end
+    local d = solve(A, g)
+    if not d then break end
+    local v, moved = {}, 0
+    for j = 1, n do
+      local dj = math.max(-max_step, math.min(max_step, d[j]))
+      v[j] = math.max(ulo[j], math.min(uhi[j], u[j] + dj))
+      d[j] = v[j] - u[j]
+      moved = math.max(moved, math.abs(d[j]))
+    end
+    -- a Gauss-Newton step that cannot move: a stationary point within the bounds
+    if moved < xtol then converged = lambda == 0; break end
+    local rv, xv = R(v)
+    -- Broyden's update from this trial, taken or not: J += (dr - J d) d' / d'd
+    local dd = 0
+    for j = 1, n do dd = dd + d[j] * d[j] end
+    for i = 1, m do
+      local Jd = 0
+      for j = 1, n do Jd = Jd + J[i][j] * d[j] end
+      local c = (rv[i] - r[i] - Jd) / dd
+      for j = 1, n do J[i][j] = J[i][j] + c * d[j] end
+    end
+    local fv = sum_sq(rv)
+    if fv < f then
+      u, r, x, f, converged = v, rv, xv, fv, done(rv)
+      lambda = lambda / 4
+      if lambda < 1e-3 then lambda = 0 end
+    else
+      lambda = math.max(1e-2, 4 * lambda)
+    end
+  end
+  return { x = x, f = f, r = r, evals = evals, converged = converged, jacobian = J }
 end
 
 return optimize

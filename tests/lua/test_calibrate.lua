@@ -1,4 +1,4 @@
--- Calibration: the bounded optimiser on functions with known minima, recovery of known
+-- Calibration: the bounded optimisers on functions with known minima, recovery of known
 -- micro-properties of a cheap synthetic model and of a bonded lattice through its UCS
 -- test, resuming from the trial cache after an interruption, and extrapolation to CF 1.
 local talus = require "talus"
@@ -17,6 +17,24 @@ test.case("bounded Nelder-Mead finds the Rosenbrock minimum, and a minimum outsi
   test.raises(function() talus.optimize.nelder_mead(rosen, { 5, 0 }, { -2, -2 }, { 2, 2 }) end, "outside its bounds")
 end)
 
+test.case("secant least squares finds the Rosenbrock minimum, and a root outside the bounds on the bound", function()
+  local calls = 0
+  local rosen = function(x) calls = calls + 1; return { 10 * (x[2] - x[1] ^ 2), 1 - x[1] } end
+  local r = talus.optimize.least_squares(rosen, { 0.5, 2 }, { 0.1, 0.1 }, { 3, 3 },
+                                         { rtol = 1e-12, xtol = 1e-14, max_evals = 200 })
+  test.is_true(r.converged, "converged in " .. r.evals .. " evaluations")
+  test.equal(r.evals, calls)
+  test.near(r.x[1], 1, 1e-10)
+  test.near(r.x[2], 1, 1e-10)
+  test.is_true(r.f < 1e-20, "sum of squares " .. r.f)
+  -- x - 3 on [0.5, 2]: the best point is the bound, and the bound exactly
+  local b = talus.optimize.least_squares(function(x) return { x[1] - 3 } end, { 0.7 }, { 0.5 }, { 2 })
+  test.equal(b.x[1], 2)
+  test.is_true(b.converged, "stationary on the bound")
+  test.raises(function() talus.optimize.least_squares(rosen, { 1, 1 }, { 0, 0.1 }, { 2, 2 }) end, "needs 0 < lo")
+  test.raises(function() talus.optimize.least_squares(rosen, { 5, 1 }, { 0.1, 0.1 }, { 2, 2 }) end, "outside its bounds")
+end)
+
 -- A synthetic "sample": macro-properties as smooth, invertible functions of three
 -- micro-properties, counting its evaluations.
 local truth = { emod = 15e9, fj_ten = 2.08e6, fj_coh = 24.1e6 }
@@ -32,19 +50,38 @@ local params = { { name = "emod", lo = 5e9, hi = 30e9, start = 10e9 }, { name = 
 local stages = { { params = { "emod" }, targets = { "E" } },
                  { params = { "fj_coh", "fj_ten" }, targets = { "T", "ucs" } } }
 
-test.case("calibration recovers the micro-properties of a synthetic model, stage by stage", function()
-  local r = talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, stages = stages,
-                                 max_evals = 400, xtol = 1e-10, ftol = 1e-16 }
-  for k, v in pairs(truth) do test.near(r.params[k], v, 1e-6, k) end
-  test.is_true(r.misfit < 1e-12, "misfit " .. r.misfit)
-  test.is_true(r.stages[1].converged and r.stages[2].converged, "both stages converged")
+test.case("calibration recovers the micro-properties of a synthetic model, stage by stage, with either method", function()
+  local evals = {}
+  for _, method in ipairs{ "least_squares", "nelder_mead" } do
+    calls = 0
+    local r = talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, stages = stages,
+                                   method = method, max_evals = 400, xtol = 1e-10, ftol = 1e-16, rtol = 1e-12 }
+    for k, v in pairs(truth) do test.near(r.params[k], v, 1e-6, method .. " " .. k) end
+    test.is_true(r.misfit < 1e-12, method .. " misfit " .. r.misfit)
+    test.is_true(r.stages[1].converged and r.stages[2].converged, method .. ": both stages converged")
+    evals[method] = calls
+  end
+  -- the point of the secant method: a trial is a lab test (Nelder-Mead: 196 trials here,
+  -- the secant method 18)
+  test.is_true(evals.least_squares * 5 < evals.nelder_mead,
+    string.format("trials: least squares %d, Nelder-Mead %d", evals.least_squares, evals.nelder_mead))
+  -- to the default 1 % on each target, a few trials per parameter
+  calls = 0
+  local r = talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, stages = stages }
+  for k, v in pairs(targets) do test.near(r.macros[k], v, 0.01, k) end
+  test.is_true(calls <= 12, calls .. " trials")  -- 10 measured
+  test.raises(function() talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, method = "newton" } end,
+    "method must be")
+  test.raises(function()
+    talus.calibrate.run{ params = { { name = "a", lo = 0, hi = 1 } }, targets = { E = 1 }, evaluate = synthetic }
+  end, "needs lo > 0")
 end)
 
 test.case("a calibration stopped half way resumes from its cache and ends where an unstopped one does", function()
   local dir = test.out_dir("calibrate")
   local path = dir .. "/trials.txt"
   os.remove(path)
-  local opts = { params = params, targets = targets, stages = stages, max_evals = 150, xtol = 1e-8 }
+  local opts = { params = params, targets = targets, stages = stages, max_evals = 150, rtol = 1e-10 }
   local function run(evaluate, cache)
     local o = { evaluate = evaluate, cache = cache }
     for k, v in pairs(opts) do o[k] = v end
@@ -53,15 +90,17 @@ test.case("a calibration stopped half way resumes from its cache and ends where 
   calls = 0
   local whole = run(synthetic, nil)
   local total = calls
-  -- stop after 25 evaluations (as a killed run would), then run again on the cache
+  -- stop half way (as a killed run would), then run again on the cache
+  local half = total // 2
+  test.is_true(half >= 3, total .. " trials")
   calls = 0
-  local ok, err = pcall(run, function(p) if calls >= 25 then error("stopped") end return synthetic(p) end, path)
+  local ok, err = pcall(run, function(p) if calls >= half then error("stopped") end return synthetic(p) end, path)
   test.is_true(not ok and tostring(err):find("stopped") ~= nil, "the first run stopped")
-  test.equal(calls, 25)
+  test.equal(calls, half)
   calls = 0
   local resumed = run(synthetic, path)
-  test.equal(resumed.cached >= 25, true, "trials read back from the cache")
-  test.equal(calls, total - 25, "only the trials not run before are run")
+  test.equal(resumed.cached >= half, true, "trials read back from the cache")
+  test.equal(calls, total - half, "only the trials not run before are run")
   for k in pairs(truth) do test.equal(resumed.params[k], whole.params[k], k .. " as without the stop") end
   os.remove(path)
 end)
@@ -75,8 +114,11 @@ test.case("calibration of a bonded lattice's bond stiffness through its UCS test
   end
   local target = 3e13 * math.pi * R ^ 2 / (2 * R)  -- E = pb_kn pi R^2 / (2R)
   local r = talus.calibrate.run{ params = { { name = "pb_kn", lo = 1e13, hi = 1e14, start = 6e13 } },
-                                 targets = { E = target }, evaluate = E_of, max_evals = 40, xtol = 1e-4 }
-  test.near(r.params.pb_kn, 3e13, 1e-2, "bond stiffness")
+                                 targets = { E = target }, evaluate = E_of, max_evals = 40 }
+  -- the gauge modulus of this 3 x 3 x 6 lattice reads 1.3-1.7 % above the column formula
+  -- and scatters by about 1 % between stiffnesses 0.2 % apart (measured), so the
+  -- stiffness is found to 2 % and E to the 1 % asked
+  test.near(r.params.pb_kn, 3e13, 2e-2, "bond stiffness")
   test.near(r.macros.E, target, 1e-2, "E")
 end)
 
