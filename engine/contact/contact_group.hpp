@@ -373,6 +373,7 @@ struct ModelEntry {
   std::string_view name;
   std::string_view doc;
   std::vector<FieldInfo> fields;
+  std::vector<FieldInfo> element_fields;  // empty for a model without elements
   std::function<std::unique_ptr<ContactGroupBase>()> make;
   std::size_t state_bytes, declared_bytes;
 };
@@ -381,5 +382,9 @@ const std::vector<ModelEntry>& contact_models();
 std::uint8_t model_index(std::string_view name);
 // Index of a field of a model by name, or an error with close matches.
 std::size_t field_index(std::uint8_t model, std::string_view field);
+// Index of `name` among `fields`, or an error "unknown <what> '<name>' for <where>" with
+// close matches.
+std::size_t field_index(const std::vector<FieldInfo>& fields, std::string_view name, std::string_view what,
+                        std::string_view where);
 
 }  // namespace talus

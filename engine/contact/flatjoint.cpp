@@ -8,13 +8,13 @@ namespace talus {
 
 namespace {
 
-// The geometry of an element layout on the unit disc: area, centroid and the first and
-// second moments of each sector (scaled by R^2, R^3, R^4 for a disc of radius R). Cached
-// per thread for the last layout seen, so the force loop needs no trigonometry.
+// The geometry of an element layout on the unit disc: each sector's area moments
+// (scaled by R^2, R^3, R^4 for a disc of radius R) and centroid. Cached per thread for
+// the last layout seen, so the force loop needs no trigonometry.
 struct ElementGeometry {
-  double r1, r2, phi1, phi2;    // unit disc
-  double area, xc1, xc2;        // area and centroid
-  double q1, q2, sxx, syy, sxy; // first and second moments about the centre
+  double r1, r2, phi1, phi2;  // unit disc
+  AreaMoments m;              // area m0, first moments about the centre, second moments
+  double xc1, xc2;            // centroid
 };
 const std::vector<ElementGeometry>& layout(std::int64_t nr, std::int64_t nal) {
   thread_local std::int64_t cached_nr = -1, cached_nal = -1;
@@ -27,14 +27,8 @@ const std::vector<ElementGeometry>& layout(std::int64_t nr, std::int64_t nal) {
     for (std::int64_t js = 0; js < nal; ++js) {
       ElementGeometry e;
       e.r1 = r1, e.r2 = r2, e.phi1 = dphi * double(js), e.phi2 = e.phi1 + dphi;
-      const double c1 = std::cos(e.phi1), s1 = std::sin(e.phi1), c2 = std::cos(e.phi2), s2 = std::sin(e.phi2);
-      e.area = 0.5 * dphi * (r2 * r2 - r1 * r1);
-      const double q = (r2 * r2 * r2 - r1 * r1 * r1) / 3, w = (r2 * r2 * r2 * r2 - r1 * r1 * r1 * r1) / 4;
-      e.q1 = q * (s2 - s1), e.q2 = q * (c1 - c2);
-      e.sxx = w * (0.5 * dphi + 0.5 * (s2 * c2 - s1 * c1));
-      e.syy = w * (0.5 * dphi - 0.5 * (s2 * c2 - s1 * c1));
-      e.sxy = w * 0.5 * (s2 * s2 - s1 * s1);
-      e.xc1 = e.q1 / e.area, e.xc2 = e.q2 / e.area;
+      e.m = sector_moments(r1, r2, e.phi1, dphi);
+      e.xc1 = e.m.mx / e.m.m0, e.xc2 = e.m.my / e.m.m0;
       g.push_back(e);
     }
   }
@@ -175,13 +169,14 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   for (std::size_t ie = 0; ie < ne; ++ie) {
     const ElementGeometry& G = geom[ie];
     FlatJointElement& E = s.el[ie];
-    const double r2 = R * G.r2, Ae = G.area * R2;
+    const double r2 = R * G.r2, Ae = G.m.m0 * R2;
     const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
     auto normal_part = [&](bool bonded) -> SectorIntegral {
       if (!bonded && g0 - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
       if (bonded || g0 + beta * r2 <= 0)  // closed everywhere (or bonded): from the cached moments
-        return {kn * (g0 * Ae + (b1 * G.q1 + b2 * G.q2) * R3), kn * (g0 * G.q1 * R3 + (G.sxx * b1 + G.sxy * b2) * R4),
-                kn * (g0 * G.q2 * R3 + (G.sxy * b1 + G.syy * b2) * R4)};
+        return {kn * (g0 * Ae + (b1 * G.m.mx + b2 * G.m.my) * R3),
+                kn * (g0 * G.m.mx * R3 + (G.m.mxx * b1 + G.m.mxy * b2) * R4),
+                kn * (g0 * G.m.my * R3 + (G.m.mxy * b1 + G.m.myy * b2) * R4)};
       return integrate_sector(R * G.r1, r2, G.phi1, G.phi2, kn, g0, b1, b2, true);
     };
     const bool was_bonded = E.state == Bonded;
@@ -247,7 +242,7 @@ double FlatJointModel::strain_energy(const State& s, const ContactGeometry&) {
   if (s.el.size() != geom.size() || s.fj_radius <= 0) return 0;
   const double R2 = s.fj_radius * s.fj_radius;
   double e = 0;
-  for (std::size_t ie = 0; ie < geom.size(); ++ie) e += element_energy(s.el[ie], s.fj_kn, s.fj_ks, geom[ie].area * R2);
+  for (std::size_t ie = 0; ie < geom.size(); ++ie) e += element_energy(s.el[ie], s.fj_kn, s.fj_ks, geom[ie].m.m0 * R2);
   return e;
 }
 

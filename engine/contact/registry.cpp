@@ -20,16 +20,17 @@ extern template class ContactGroup<FlatJointModel>;
 namespace {
 template <class M>
 ModelEntry entry() {
-  std::vector<FieldInfo> info;
+  std::vector<FieldInfo> info, element_info;
   for (const auto& f : M::fields()) info.push_back(f.info);
   std::size_t bytes = sizeof(typename M::State), declared = declared_bytes(M::fields());
   // Models with elements keep them in a vector member; the elements' own declarations
   // must cover the element struct.
   if constexpr (requires { M::element_fields(); }) {
+    for (const auto& f : M::element_fields()) element_info.push_back(f.info);
     bytes -= sizeof(std::vector<typename M::Element>);
     if (sizeof(typename M::Element) != declared_bytes(M::element_fields())) declared = ~std::size_t{0};
   }
-  return {M::name, M::doc, info, [] { return std::make_unique<ContactGroup<M>>(); }, bytes, declared};
+  return {M::name, M::doc, info, element_info, [] { return std::make_unique<ContactGroup<M>>(); }, bytes, declared};
 }
 }  // namespace
 
@@ -54,14 +55,18 @@ std::uint8_t model_index(std::string_view name) {
   throw_unknown("contact model", name, "", names);
 }
 
-std::size_t field_index(std::uint8_t model, std::string_view field) {
-  const auto& fs = contact_models()[model].fields;
+std::size_t field_index(const std::vector<FieldInfo>& fields, std::string_view name, std::string_view what,
+                        std::string_view where) {
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < fs.size(); ++i) {
-    if (fs[i].name == field) return i;
-    names.emplace_back(fs[i].name);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i].name == name) return i;
+    names.emplace_back(fields[i].name);
   }
-  throw_unknown("property", field, contact_models()[model].name, names);
+  throw_unknown(what, name, where, names);
+}
+
+std::size_t field_index(std::uint8_t model, std::string_view field) {
+  return field_index(contact_models()[model].fields, field, "property", contact_models()[model].name);
 }
 
 }  // namespace talus

@@ -9,15 +9,13 @@ namespace talus {
 
 namespace {
 
-// Area moments of a plane region (integrals of 1, x, y, x^2, xy, y^2 over it), gathered
-// from its boundary by Green's theorem: M0 = 1/2 (x dy - y dx), Mx = x^2/2 dy,
-// My = -y^2/2 dx, Mxx = x^3/3 dy, Mxy = x^2 y/2 dy, Myy = -y^3/3 dx, each integrated
-// along the boundary with the region on its left. Every piece adds its own share, so
-// the compressed part of a sector needs no polygon bookkeeping: its boundary is the part
-// of the sector's boundary where sigma < 0 plus the part of the zero line in the sector.
-struct Moments {
-  double m0 = 0, mx = 0, my = 0, mxx = 0, mxy = 0, myy = 0;
-
+// Area moments of a plane region gathered from its boundary by Green's theorem:
+// M0 = 1/2 (x dy - y dx), Mx = x^2/2 dy, My = -y^2/2 dx, Mxx = x^3/3 dy, Mxy = x^2 y/2 dy,
+// Myy = -y^3/3 dx, each integrated along the boundary with the region on its left. Every
+// piece adds its own share, so the compressed part of a sector needs no polygon
+// bookkeeping: its boundary is the part of the sector's boundary where sigma < 0 plus
+// the part of the zero line in the sector.
+struct Moments : AreaMoments {
   // The straight piece p -> q: the integrands are cubic in its parameter, so two Gauss
   // points are exact.
   void segment(double px, double py, double qx, double qy) {
@@ -151,23 +149,25 @@ void compressed_part(Moments& M, double r1, double r2, double phi1, double phi2,
 
 }  // namespace
 
+AreaMoments sector_moments(double r1, double r2, double phi1, double dphi) {
+  const double phi2 = phi1 + dphi;
+  const double c1 = std::cos(phi1), s1 = std::sin(phi1), c2 = std::cos(phi2), s2 = std::sin(phi2);
+  const double q = (r2 * r2 * r2 - r1 * r1 * r1) / 3, w = (r2 * r2 * r2 * r2 - r1 * r1 * r1 * r1) / 4;
+  AreaMoments M;
+  M.m0 = 0.5 * dphi * (r2 * r2 - r1 * r1);
+  M.mx = q * (s2 - s1), M.my = q * (c1 - c2);
+  M.mxx = w * (0.5 * dphi + 0.5 * (s2 * c2 - s1 * c1));
+  M.myy = w * (0.5 * dphi - 0.5 * (s2 * c2 - s1 * c1));
+  M.mxy = w * 0.5 * (s2 * s2 - s1 * s1);
+  return M;
+}
+
 SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, double kn, double g,
                                 double b1, double b2, bool compressed_only) {
   const double beta = std::hypot(b1, b2);
   if (compressed_only && g - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
-  if (!compressed_only || g + beta * r2 <= 0) {
-    // Closed everywhere (or bonded): the linear field integrates in closed form from the
-    // sector's area A, first moment Q and second moments S: F = kn (g A + b.Q), P = kn (g Q + S b).
-    const double c1 = std::cos(phi1), s1 = std::sin(phi1), c2 = std::cos(phi2), s2 = std::sin(phi2);
-    const double A = 0.5 * (phi2 - phi1) * (r2 * r2 - r1 * r1);
-    const double q = (r2 * r2 * r2 - r1 * r1 * r1) / 3;
-    const double Q1 = q * (s2 - s1), Q2 = q * (c1 - c2);
-    const double w = (r2 * r2 * r2 * r2 - r1 * r1 * r1 * r1) / 4, dphi = phi2 - phi1;
-    const double Sxx = w * (0.5 * dphi + 0.25 * (2 * s2 * c2 - 2 * s1 * c1));
-    const double Syy = w * (0.5 * dphi - 0.25 * (2 * s2 * c2 - 2 * s1 * c1));
-    const double Sxy = w * 0.5 * (s2 * s2 - s1 * s1);
-    return {kn * (g * A + b1 * Q1 + b2 * Q2), kn * (g * Q1 + Sxx * b1 + Sxy * b2), kn * (g * Q2 + Sxy * b1 + Syy * b2)};
-  }
+  if (!compressed_only || g + beta * r2 <= 0)  // closed everywhere (or bonded)
+    return linear_field(sector_moments(r1, r2, phi1, phi2 - phi1), kn, g, b1, b2);
   // Partly open: the zero line crosses the sector's disc. A sector wider than pi is
   // split in two, so that each wedge is convex (the zero line meets it in one piece).
   Moments M;
@@ -179,8 +179,7 @@ SectorIntegral integrate_sector(double r1, double r2, double phi1, double phi2, 
   } else {
     compressed_part(M, r1, r2, phi1, phi2, g, b1, b2);
   }
-  return {kn * (g * M.m0 + b1 * M.mx + b2 * M.my), kn * (g * M.mx + b1 * M.mxx + b2 * M.mxy),
-          kn * (g * M.my + b1 * M.mxy + b2 * M.myy)};
+  return linear_field(M, kn, g, b1, b2);
 }
 
 }  // namespace talus

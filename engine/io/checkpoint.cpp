@@ -731,20 +731,16 @@ struct Saved {
 };
 
 std::uint8_t find_model(const std::string& name, const std::string& item) {
-  const auto& ms = contact_models();
-  for (std::size_t i = 0; i < ms.size(); ++i)
-    if (ms[i].name == name) return std::uint8_t(i);
-  std::string known;
-  for (const auto& e : ms) known += (known.empty() ? "" : ", ") + std::string(e.name);
-  throw Error(item + ": unknown contact model '" + name + "' (this build has " + known + ")");
+  try {
+    return model_index(name);
+  } catch (const Error& e) {
+    throw Error(item + ": " + e.what());
+  }
 }
 
 std::size_t find_field(std::uint8_t model, const std::string& name, const std::string& item) {
-  const auto& fs = contact_models()[model].fields;
-  for (std::size_t i = 0; i < fs.size(); ++i)
-    if (fs[i].name == name) return i;
-  throw Error(item + ": contact model '" + std::string(contact_models()[model].name) +
-              "' has no field '" + name + "'");
+  return field_index(contact_models()[model].fields, name, "field",
+                     item + " (contact model '" + std::string(contact_models()[model].name) + "')");
 }
 
 ContactRule read_rule(const Reader& r, const std::string& path) {
@@ -796,7 +792,7 @@ Saved::Column read_column(const Reader& r, const std::string& path, FieldKind ki
 // the interface frame: along fj_t1 and along n x fj_t1.
 void flatjoint_from_format_1(Saved::ContactData& cd) {
   const auto& fields = contact_models()[cd.model].fields;
-  const auto& efields = contact_models()[cd.model].make()->element_fields();
+  const auto& efields = contact_models()[cd.model].element_fields;
   const Saved::Column* t1 = nullptr;
   for (const auto& [k, v] : cd.fields)
     if (fields[k].name == "fj_t1") t1 = &v;
@@ -1002,17 +998,13 @@ Saved read_all(const Reader& r) {
     const auto& fields = contact_models()[cd.model].fields;
     for (std::size_t k = 0; k < fields.size(); ++k)
       cd.fields.emplace_back(k, read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
-    const auto& efields = contact_models()[cd.model].make()->element_fields();
+    const auto& efields = contact_models()[cd.model].element_fields;
     if (!efields.empty()) {
       cd.element_count = r.column<std::uint64_t>(C + "/element_count", nc);
       std::size_t total = 0;
       for (auto c : cd.element_count) total += c;
-      for (const auto& ename : r.strings(C + "/element_names")) {
-        bool known = false;
-        for (const auto& f : efields) known = known || f.name == ename;
-        if (!known && !retired(name, ename))
-          throw Error("contacts '" + C + "': unknown element field '" + ename + "'");
-      }
+      for (const auto& ename : r.strings(C + "/element_names"))
+        if (!retired(name, ename)) field_index(efields, ename, "element field", "contacts '" + C + "'");
       for (std::size_t k = 0; k < efields.size(); ++k)
         cd.elements.emplace_back(
             k, read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));

@@ -395,6 +395,7 @@ TEST_CASE("restore errors name the file and the item") {
     CHECK(contains(e, bad));
     CHECK(contains(e, "flatjoint9"));
     CHECK(contains(e, "/assignment/default_0"));
+    CHECK(contains(e, "did you mean 'flatjoint'"));
   }
   {
     const std::string bad = dir.file("bad_format.h5");
