@@ -46,13 +46,36 @@ std::uint64_t BroadPhase::key_of(std::int64_t i, std::int64_t j, std::int64_t k)
   return ((std::uint64_t(i) & m) << 42) | ((std::uint64_t(j) & m) << 21) | (std::uint64_t(k) & m);
 }
 
-std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::cell(std::uint64_t key) const {
-  if (table.empty()) return {0, 0};
+std::int64_t BroadPhase::Level::find(std::uint64_t key) const {
+  if (table.empty()) return -1;
   for (std::uint64_t h = hash64(key, shift);; h = (h + 1) & mask) {
     const std::uint32_t e = table[h];
-    if (e == kEmpty) return {0, 0};
-    if (cell_key[e - 1] == key) return {cell_start[e - 1], cell_start[e]};
+    if (e == kEmpty) return -1;
+    if (cell_key[e - 1] == key) return std::int64_t(e - 1);
   }
+}
+
+std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::cell(std::uint64_t key) const {
+  const std::int64_t c = find(key);
+  return c < 0 ? std::pair<std::uint32_t, std::uint32_t>{0, 0} : std::pair{cell_start[c], cell_start[c + 1]};
+}
+
+std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::row(std::uint64_t first) const {
+  // The cells that exist are neighbours in the sorted cell list: the middle one, or else
+  // the ends, located by hash, the rest by stepping along the list.
+  const std::uint64_t last = first + 2;
+  std::int64_t c = find(first + 1);
+  std::int64_t lo = c, hi = c;
+  if (c < 0) {
+    lo = find(first), hi = find(last);
+    if (lo < 0 && hi < 0) return {0, 0};
+    if (lo < 0) lo = hi;
+    if (hi < 0) hi = lo;
+  } else {
+    if (lo > 0 && cell_key[lo - 1] == first) --lo;
+    if (hi + 1 < std::int64_t(cell_key.size()) && cell_key[hi + 1] == last) ++hi;
+  }
+  return {cell_start[lo], cell_start[hi + 1]};
 }
 
 void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double margin) {
@@ -119,24 +142,28 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
             if (L.balls.empty()) continue;
             const std::int64_t ci = cell_coord(x.x(), L.h), cj = cell_coord(x.y(), L.h),
                                ck = cell_coord(x.z(), L.h);
-            std::uint64_t seen[27];
-            int nseen = 0;
+            auto visit = [&](std::pair<std::uint32_t, std::uint32_t> range) {
+              for (std::uint32_t q = range.first; q < range.second; ++q) {
+                const std::uint32_t t = L.balls[q];
+                // Same level: report once, from the lower slot. Coarser level: always
+                // from the finer ball (the coarse one does not probe finer levels).
+                if (l == li && t <= s) continue;
+                const double reach = ri + balls.radius[t] + margin;
+                if ((pos[t] - x).squaredNorm() <= reach * reach) found.push_back(t);
+              }
+            };
+            // The 27 cells around, as 9 rows along z. (Their keys are distinct: offsets of
+            // at most 2 never alias in 21 bits.)
             for (int di = -1; di <= 1; ++di)
-              for (int dj = -1; dj <= 1; ++dj)
-                for (int dk = -1; dk <= 1; ++dk) {
-                  const std::uint64_t key = key_of(ci + di, cj + dj, ck + dk);
-                  if (std::find(seen, seen + nseen, key) != seen + nseen) continue;
-                  seen[nseen++] = key;
-                  auto [b, e] = L.cell(key);
-                  for (std::uint32_t q = b; q < e; ++q) {
-                    const std::uint32_t t = L.balls[q];
-                    // Same level: report once, from the lower slot. Coarser level: always
-                    // from the finer ball (the coarse one does not probe finer levels).
-                    if (l == li && t <= s) continue;
-                    const double reach = ri + balls.radius[t] + margin;
-                    if ((pos[t] - x).squaredNorm() <= reach * reach) found.push_back(t);
-                  }
+              for (int dj = -1; dj <= 1; ++dj) {
+                const std::uint64_t k0 = key_of(ci + di, cj + dj, ck - 1), k1 = key_of(ci + di, cj + dj, ck),
+                                    k2 = key_of(ci + di, cj + dj, ck + 1);
+                if (k1 == k0 + 1 && k2 == k1 + 1) {
+                  visit(L.row(k0));
+                } else {  // the row wraps in z's 21 bits
+                  visit(L.cell(k0)), visit(L.cell(k1)), visit(L.cell(k2));
                 }
+              }
           }
           std::sort(found.begin(), found.end());
           for (std::uint32_t t : found) {
@@ -162,8 +189,15 @@ std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
           const std::uint32_t f = facets[q][1];
           const Vec3 &a = W.vertex(f, 0), &b = W.vertex(f, 1), &c = W.vertex(f, 2);
           const Vec3 blo = a.cwiseMin(b).cwiseMin(c), bhi = a.cwiseMax(b).cwiseMax(c);
+          // No point of the triangle is nearer than its plane: a cheap test that rejects
+          // many balls of the facet's box before the closest point is worked out (a
+          // third of the cost of a cylindrical vessel's facet search). The factor keeps
+          // rounding on the safe side.
+          const Vec3 n = (b - a).cross(c - a);
+          const double n2 = n.squaredNorm() * (1 + 1e-9);
           auto test = [&](std::uint32_t s) {
-            const double reach = balls.radius[s] + margin;
+            const double reach = balls.radius[s] + margin, h = n.dot(pos[s] - a);
+            if (h * h > reach * reach * n2) return;
             const Vec3 p = closest_on_triangle(pos[s], a, b, c).p;
             if ((p - pos[s]).squaredNorm() <= reach * reach)
               res.push_back({s, facets[q][0], f});

@@ -34,8 +34,13 @@ class BroadPhase {
     std::vector<std::uint32_t> table;          // open-addressing hash: cell index + 1
     std::uint64_t mask = 0;
     int shift = 60;
+    // Index of the cell with this key, or -1.
+    std::int64_t find(std::uint64_t key) const;
     // Balls of the cell with this key, as [begin, end) into `balls`.
     std::pair<std::uint32_t, std::uint32_t> cell(std::uint64_t key) const;
+    // Balls of the cells with keys first, first + 1 and first + 2 (one row along z), as
+    // one [begin, end) into `balls`.
+    std::pair<std::uint32_t, std::uint32_t> row(std::uint64_t first) const;
   };
   static std::uint64_t key_of(std::int64_t i, std::int64_t j, std::int64_t k);
   std::vector<Level> levels_;

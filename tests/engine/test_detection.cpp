@@ -7,33 +7,68 @@
 #include <set>
 
 #include "core/wall_generators.hpp"
+#include "detect/triangle.hpp"
 #include "support.hpp"
 
 using namespace talus;
 using namespace talus::test;
 
 TEST_CASE("broad phase equals brute force for radii spread over a factor of 15") {
-  Model m(11);
+  // (again shifted so that the cells cover negative and positive coordinates, where
+  // rows of cells wrap in the keys' bits)
+  for (const Vec3& offset : {Vec3(0, 0, 0), Vec3(-6, -6, -6)}) {
+    Model m(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < 1500; ++i) {
+      const double r = 0.1 * std::pow(15.0, u(m.rng));
+      m.add_ball(ball_at(offset + Vec3(u(m.rng), u(m.rng), u(m.rng)) * 12.0, r));
+    }
+    m.skin = 0.05;
+    m.update_forces();
+    const double margin = m.effective_skin() + m.assignment.max_gap();
+    std::set<std::pair<BallId, BallId>> found, brute;
+    const auto& bb = m.ball_pairs();
+    for (std::size_t p = 0; p < bb.size(); ++p)
+      found.insert({m.balls.id[bb.a[p]], m.balls.id[bb.b[p]]});
+    CHECK(found.size() == bb.size());  // no duplicates
+    const auto& B = m.balls;
+    for (std::size_t i = 0; i < B.size(); ++i)
+      for (std::size_t j = i + 1; j < B.size(); ++j)
+        if ((B.pos[i] - B.pos[j]).norm() <= B.radius[i] + B.radius[j] + margin)
+          brute.insert({std::min(B.id[i], B.id[j]), std::max(B.id[i], B.id[j])});
+    CHECK(found == brute);
+    CHECK(brute.size() > 1000);
+  }
+}
+
+TEST_CASE("ball-facet candidates equal brute force for a faceted cylinder and its end caps") {
+  Model m(5);
   std::uniform_real_distribution<double> u(0, 1);
+  CylinderSpec side;
+  side.base = Vec3(0, 0, -1), side.radius = 2, side.height = 4, side.resolution = 24;
+  m.add_wall(make_cylinder("side", side));
+  m.add_wall(make_disk("bottom", Vec3(0, 0, -1), Vec3::UnitZ(), 2, 24));
+  m.add_wall(make_disk("top", Vec3(0, 0, 3), -Vec3::UnitZ(), 2, 24));
   for (int i = 0; i < 1500; ++i) {
-    const double r = 0.1 * std::pow(15.0, u(m.rng));
-    m.add_ball(ball_at(Vec3(u(m.rng), u(m.rng), u(m.rng)) * 12.0, r));
+    const double r = 0.05 * std::pow(4.0, u(m.rng));
+    m.add_ball(ball_at(Vec3(4.4 * u(m.rng) - 2.2, 4.4 * u(m.rng) - 2.2, 4.4 * u(m.rng) - 1.2), r));
   }
   m.skin = 0.05;
   m.update_forces();
   const double margin = m.effective_skin() + m.assignment.max_gap();
-  std::set<std::pair<BallId, BallId>> found, brute;
-  const auto& bb = m.ball_pairs();
-  for (std::size_t p = 0; p < bb.size(); ++p)
-    found.insert({m.balls.id[bb.a[p]], m.balls.id[bb.b[p]]});
-  CHECK(found.size() == bb.size());  // no duplicates
-  const auto& B = m.balls;
-  for (std::size_t i = 0; i < B.size(); ++i)
-    for (std::size_t j = i + 1; j < B.size(); ++j)
-      if ((B.pos[i] - B.pos[j]).norm() <= B.radius[i] + B.radius[j] + margin)
-        brute.insert({std::min(B.id[i], B.id[j]), std::max(B.id[i], B.id[j])});
+  std::set<std::array<std::uint64_t, 3>> found, brute;
+  const auto& bf = m.facet_pairs();
+  for (std::size_t p = 0; p < bf.size(); ++p)
+    found.insert({m.balls.id[bf.ball[p]], m.walls[bf.wall[p]].id, bf.facet[p]});
+  CHECK(found.size() == bf.size());
+  for (std::size_t s = 0; s < m.balls.size(); ++s)
+    for (const Wall& w : m.walls)
+      for (std::uint32_t f = 0; f < w.facet_count(); ++f) {
+        const Vec3 p = closest_on_triangle(m.balls.pos[s], w.vertex(f, 0), w.vertex(f, 1), w.vertex(f, 2)).p;
+        if ((p - m.balls.pos[s]).norm() <= m.balls.radius[s] + margin) brute.insert({m.balls.id[s], w.id, f});
+      }
   CHECK(found == brute);
-  CHECK(brute.size() > 1000);
+  CHECK(brute.size() > 500);
 }
 
 TEST_CASE("a positive creation gap creates contacts before the pieces touch") {
