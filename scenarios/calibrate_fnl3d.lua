@@ -84,7 +84,7 @@ for _, k in ipairs{ "ucs", "E", "T" } do
 end
 for i, st in ipairs(r.stages) do
   print(string.format("  stage %d (%s against %s): %d trials, %s", i, table.concat(st.params, ", "),
-    table.concat(st.targets, ", "), st.evals, st.converged and "converged" or "stopped at max_evals"))
+    table.concat(st.targets, ", "), st.evals, st.converged and "converged" or "not converged (max_evals or stalled)"))
 end
 print(string.format("%d trials run now, %d from the cache; misfit %.3g", r.runs, r.cached, r.misfit))
 

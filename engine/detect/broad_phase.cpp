@@ -191,13 +191,15 @@ std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
           const Vec3 blo = a.cwiseMin(b).cwiseMin(c), bhi = a.cwiseMax(b).cwiseMax(c);
           // No point of the triangle is nearer than its plane: a cheap test that rejects
           // many balls of the facet's box before the closest point is worked out (a
-          // third of the cost of a cylindrical vessel's facet search). The factor keeps
-          // rounding on the safe side.
+          // third of the cost of a cylindrical vessel's facet search). Not for a nearly
+          // degenerate facet, whose computed normal is mostly rounding; elsewhere the
+          // slack covers the dot product's rounding, which grows with the distance from a.
           const Vec3 n = (b - a).cross(c - a);
+          const bool plane_test = n.squaredNorm() > 1e-12 * (b - a).squaredNorm() * (c - a).squaredNorm();
           const double n2 = n.squaredNorm() * (1 + 1e-9);
           auto test = [&](std::uint32_t s) {
             const double reach = balls.radius[s] + margin, h = n.dot(pos[s] - a);
-            if (h * h > reach * reach * n2) return;
+            if (plane_test && h * h > (reach * reach + 1e-20 * (pos[s] - a).squaredNorm()) * n2) return;
             const Vec3 p = closest_on_triangle(pos[s], a, b, c).p;
             if ((p - pos[s]).squaredNorm() <= reach * reach)
               res.push_back({s, facets[q][0], f});

@@ -74,6 +74,11 @@ function calibrate.run(t)
   local evaluate = options.need(t, "evaluate", fn)
   if type(evaluate) ~= "function" then error(fn .. ": evaluate must be a function(params) -> macros", 2) end
   local weights = t.weights or {}
+  for k, w in pairs(weights) do
+    if type(w) ~= "number" or not (w >= 0) or w == math.huge then
+      error(string.format("%s: weight of '%s' must be a finite number >= 0", fn, tostring(k)), 2)
+    end
+  end
   local names, spec, current = {}, {}, {}
   for i, p in ipairs(params) do
     if type(p.name) ~= "string" or type(p.lo) ~= "number" or type(p.hi) ~= "number" or not (p.lo < p.hi) then
@@ -156,7 +161,9 @@ function calibrate.run(t)
       r = optimize.least_squares(residuals, x0, lo, hi, { rtol = t.rtol or 0.01, xtol = t.xtol or 1e-6,
                                                           max_evals = t.max_evals or 100, jacobian = J0 })
       for i, k in ipairs(st.targets) do
-        for j, n in ipairs(st.params) do slope[k .. "/" .. n] = r.jacobian[i][j] end
+        for j, n in ipairs(st.params) do
+          if r.jacobian[i][j] ~= nil then slope[k .. "/" .. n] = r.jacobian[i][j] end
+        end
       end
     else
       r = optimize.nelder_mead(function(x) return misfit(at(x), st.targets) end, x0, lo, hi,

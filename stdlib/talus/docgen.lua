@@ -112,10 +112,12 @@ local stdlib = {
       .. "nelder_mead minimises f(x) (x a list of numbers) within lo <= x <= hi: Nelder-Mead in variables mapped onto "
       .. "the bounds by x = lo + (hi - lo)(1 + sin y)/2. least_squares minimises the sum of squares of the list "
       .. "residuals(x) within 0 < lo <= x <= hi: Levenberg-Marquardt in log x with a forward-difference Jacobian "
-      .. "(fd_step in log x, 0.1) kept up to date by Broyden's update, one evaluation per iteration; stops when every "
-      .. "|r_i| <= rtol (1e-3), when a Gauss-Newton step moves no log x_i by xtol (1e-6), or after max_evals (50); "
-      .. "steps of at most max_step in log x (log 2); jacobian (d r_i / d log x_j) starts it, nil columns found by "
-      .. "differences. See [calibration.md](calibration.md)." },
+      .. "(fd_step in log x, 0.1, less where a bound leaves less room) kept up to date by Broyden's update, one "
+      .. "evaluation per iteration; a coordinate on a bound the descent pushes against is held there; stops when every "
+      .. "|r_i| <= rtol (1e-3) or no step within the bounds moves any log x_i by xtol (1e-6) (converged), when a "
+      .. "damped step cannot move or the linear solve fails (not converged), or after max_evals (50); steps of at most "
+      .. "max_step in log x (log 2); jacobian (d r_i / d log x_j) starts it, nil columns found by differences, and the "
+      .. "returned one has nil in columns never measured. x is the best point tried. See [calibration.md](calibration.md)." },
   { name = "psd", signature = "talus.psd.curve{...} / .bins{...} / .from_csv(path) / .lognormal{...} / .bentheimer([opts])",
     doc = "Particle-size distributions (cumulative volume passing against diameter): coarsening, replacing or "
       .. "dropping fines, sampling by volume, expected grain counts; see [talus.psd](#particle-size-distributions-taluspsd)." },

@@ -137,10 +137,12 @@ end
 -- Minimises sum r_i(x)^2 over lo <= x <= hi (0 < lo) from `start`, where residuals(x)
 -- returns the list r. opts: rtol (stop when every |r_i| <= rtol, 1e-3), xtol (stop when a
 -- step changes no log x_i by more than this, 1e-6), max_evals (50), fd_step (the forward
--- difference in log x, 0.1), max_step (the largest change of a log x_i in one step, log 2:
--- at most a factor 2 per trial), jacobian (a starting Jacobian d r_i / d log x_j, as
--- jacobian[i][j]; columns that hold a nil are found by differences). Returns {x, f (the
--- sum of squares), r, evals, converged, jacobian (the last one, for a later call)}.
+-- difference in log x, 0.1, less where a bound leaves less room), max_step (the largest
+-- change of a log x_i in one step, log 2: at most a factor 2 per trial), jacobian (a
+-- starting Jacobian d r_i / d log x_j, as jacobian[i][j]; columns that hold a nil are
+-- found by differences). Returns {x (the best point tried), f (its sum of squares), r,
+-- evals, converged (targets met to rtol, or a stationary point within the bounds),
+-- jacobian (the last one, for a later call; nil in the columns never measured)}.
 function optimize.least_squares(residuals, start, lo, hi, opts)
   opts = opts or {}
   local n = #start
@@ -189,15 +191,22 @@ function optimize.least_squares(residuals, start, lo, hi, opts)
   end
   local f, converged = sum_sq(r), done(r)
   -- forward differences for the columns not given, towards the inside of the bounds
+  -- (by fd_step, or by what room there is)
+  local measured = {}
   for j = 1, n do
-    local known = true
-    for i = 1, m do if J[i][j] == nil then known = false end end
-    if not known and not converged and evals < max_evals then
-      local h = (u[j] + fd_step <= uhi[j]) and fd_step or -fd_step
+    measured[j] = true
+    for i = 1, m do if J[i][j] == nil then measured[j] = false end end
+    if not measured[j] and not converged and evals < max_evals then
       local v = { table.unpack(u) }
-      v[j] = u[j] + h
+      local up, down = uhi[j] - u[j], u[j] - ulo[j]
+      if up >= fd_step then v[j] = u[j] + fd_step
+      elseif down >= fd_step then v[j] = u[j] - fd_step
+      elseif up >= down then v[j] = uhi[j]
+      else v[j] = ulo[j] end
+      local h = v[j] - u[j]
       local rv, xv = R(v)
       for i = 1, m do J[i][j] = (rv[i] - r[i]) / h end
+      measured[j] = true
       local fv = sum_sq(rv)
       if fv < f then u, r, x, f, converged = v, rv, xv, fv, done(rv) end
     end
@@ -205,20 +214,31 @@ function optimize.least_squares(residuals, start, lo, hi, opts)
   for i = 1, m do for j = 1, n do J[i][j] = J[i][j] or 0 end end
   local lambda = 0
   while not converged and evals < max_evals do
-    -- (J'J + lambda diag(J'J)) d = -J'r, a Gauss-Newton step while lambda is 0
-    local A, g = {}, {}
+    -- (J'J + lambda diag(J'J)) d = -J'r over the free coordinates (a Gauss-Newton step
+    -- while lambda is 0); a coordinate on a bound that the descent direction -J'r pushes
+    -- outwards is held there
+    local g, free = {}, {}
     for a = 1, n do
-      A[a], g[a] = {}, 0
+      g[a] = 0
       for i = 1, m do g[a] = g[a] - J[i][a] * r[i] end
-      for b = 1, n do
+      if not ((u[a] <= ulo[a] and g[a] <= 0) or (u[a] >= uhi[a] and g[a] >= 0)) then free[#free + 1] = a end
+    end
+    if #free == 0 then converged = true; break end  -- stationary on the bounds
+    local A, gf = {}, {}
+    for p, a in ipairs(free) do
+      A[p], gf[p] = {}, g[a]
+      for q, b in ipairs(free) do
         local s = 0
         for i = 1, m do s = s + J[i][a] * J[i][b] end
-        A[a][b] = s
+        A[p][q] = s
       end
     end
-    for a = 1, n do A[a][a] = A[a][a] * (1 + lambda) + 1e-12 end
-    local d = solve(A, g)
-    if not d then break end
+    for p = 1, #free do A[p][p] = A[p][p] * (1 + lambda) + 1e-12 end
+    local df = solve(A, gf)
+    if not df then break end
+    local d = {}
+    for j = 1, n do d[j] = 0 end
+    for p, a in ipairs(free) do d[a] = df[p] end
     local v, moved = {}, 0
     for j = 1, n do
       local dj = math.max(-max_step, math.min(max_step, d[j]))
@@ -226,7 +246,8 @@ function optimize.least_squares(residuals, start, lo, hi, opts)
       d[j] = v[j] - u[j]
       moved = math.max(moved, math.abs(d[j]))
     end
-    -- a Gauss-Newton step that cannot move: a stationary point within the bounds
+    -- a Gauss-Newton step that cannot move: a stationary point within the bounds (a
+    -- damped one that cannot: stalled)
     if moved < xtol then converged = lambda == 0; break end
     local rv, xv = R(v)
     -- Broyden's update from this trial, taken or not: J += (dr - J d) d' / d'd
@@ -247,6 +268,8 @@ function optimize.least_squares(residuals, start, lo, hi, opts)
       lambda = math.max(1e-2, 4 * lambda)
     end
   end
+  -- columns never measured (the run ended before their differences) are not passed on
+  for i = 1, m do for j = 1, n do if not measured[j] then J[i][j] = nil end end end
   return { x = x, f = f, r = r, evals = evals, converged = converged, jacobian = J }
 end
 

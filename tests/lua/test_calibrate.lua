@@ -35,6 +35,42 @@ test.case("secant least squares finds the Rosenbrock minimum, and a root outside
   test.raises(function() talus.optimize.least_squares(rosen, { 5, 1 }, { 0.1, 0.1 }, { 2, 2 }) end, "outside its bounds")
 end)
 
+test.case("secant least squares stays within narrow bounds and finds the best point on a bound", function()
+  -- bounds closer than the forward difference: every trial inside them
+  local tried = {}
+  local r = talus.optimize.least_squares(function(x) tried[#tried + 1] = x[1]; return { x[1] - 1.04 } end,
+    { 1.02 }, { 1 }, { 1.05 }, { rtol = 1e-9, xtol = 1e-12 })
+  for _, x in ipairs(tried) do test.is_true(x >= 1 and x <= 1.05, "trial " .. x .. " inside [1, 1.05]") end
+  test.near(r.x[1], 1.04, 1e-9)
+  -- the first coordinate starts on its upper bound, where the descent pushes it: it stays,
+  -- the second moves to the best point left, (2, 2), sum of squares ln(2)^2
+  local function res(x) return { math.log(x[1] / 4), math.log(x[1] * x[2] / 4) } end
+  for _, J in ipairs{ { { 1, 0 }, { 1, 1 } }, false } do
+    local b = talus.optimize.least_squares(res, { 2, 1 }, { 0.5, 0.5 }, { 2, 2 }, { jacobian = J or nil })
+    test.equal(b.x[1], 2)
+    test.near(b.x[2], 2, 1e-9)
+    test.near(b.f, math.log(2) ^ 2, 1e-9)
+    test.is_true(b.converged, "stationary on the bound")
+  end
+end)
+
+test.case("a stage that ends on its first trial passes on no sensitivities it never measured", function()
+  -- stage 1 starts at its target (no difference taken); stage 3 has the same pair and
+  -- must still find its own
+  local function ev(p) return { E = p.a * p.b ^ 0.5, T = p.b } end
+  local r = talus.calibrate.run{
+    params = { { name = "a", lo = 0.1, hi = 10, start = 1 }, { name = "b", lo = 0.1, hi = 10, start = 1 } },
+    targets = { E = 1, T = 4 }, evaluate = ev, rtol = 1e-6,
+    stages = { { params = { "a" }, targets = { "E" } }, { params = { "b" }, targets = { "T" } },
+               { params = { "a" }, targets = { "E" } } } }
+  test.equal(r.stages[1].evals, 1)
+  test.near(r.params.b, 4, 1e-6)
+  test.near(r.params.a, 0.5, 1e-6)
+  test.raises(function()
+    talus.calibrate.run{ params = { { name = "a", lo = 0.1, hi = 10 } }, targets = { E = 1 }, weights = { E = -1 }, evaluate = ev }
+  end, "weight of 'E'")
+end)
+
 -- A synthetic "sample": macro-properties as smooth, invertible functions of three
 -- micro-properties, counting its evaluations.
 local truth = { emod = 15e9, fj_ten = 2.08e6, fj_coh = 24.1e6 }
