@@ -56,9 +56,10 @@ end
 -- Options: params = {{name = n, lo = a, hi = b, start = x0}, ...}, targets = {macro =
 -- value, ...}, weights = {macro = w} (1), evaluate = function(params) -> macros, stages =
 -- {{params = {names}, targets = {names}}, ...} (default one stage with everything),
--- cache (file path; nil: no cache), method ("least_squares", needing 0 < lo, or
--- "nelder_mead"), rtol (least squares: a stage ends when each of its targets is met to
--- this relative misfit, 0.01), max_evals (per stage, 100), xtol (least squares: the
+-- cache (file path; nil: no cache), method ("least_squares", fitting log(macro / target),
+-- needing 0 < lo and positive targets and macros, or "nelder_mead"), rtol (least
+-- squares: a stage ends when each of its targets has |log(macro / target)| below this,
+-- 0.01), max_evals (per stage, 100), xtol (least squares: the
 -- smallest step in log x, 1e-6; Nelder-Mead: of each bound's width, 1e-4), ftol
 -- (Nelder-Mead, 1e-10), log (print each new trial). Returns {params, macros, misfit,
 -- runs (new evaluations), cached (trials read from the cache), stages}.
@@ -95,6 +96,10 @@ function calibrate.run(t)
   table.sort(names)
   for k, v in pairs(targets) do
     if type(v) ~= "number" or v == 0 then error(fn .. ": target '" .. k .. "' must be a non-zero number", 2) end
+    if method == "least_squares" and not (v > 0) then
+      error(fn .. ": target '" .. k .. "': least_squares fits log(macro / target) and needs targets > 0 (or method = "
+        .. "'nelder_mead')", 2)
+    end
   end
   local all_targets = {}
   for k in pairs(targets) do all_targets[#all_targets + 1] = k end
@@ -115,19 +120,14 @@ function calibrate.run(t)
     if t.log then print(string.format("  trial %d: %s", #order, k)) end
     return m
   end
-  -- the weighted relative misfits of macros m in the targets `which`, and their sum of squares
-  local function residuals_of(m, which)
-    local r = {}
-    for i, name in ipairs(which) do
-      local v = m[name]
-      if type(v) ~= "number" or v ~= v then error(fn .. ": evaluate returned no number for '" .. name .. "'", 0) end
-      r[i] = math.sqrt(weights[name] or 1) * (v - targets[name]) / targets[name]
-    end
-    return r
-  end
+  -- the weighted sum of squared relative misfits of macros m in the targets `which`
   local function misfit(m, which)
     local s = 0
-    for _, x in ipairs(residuals_of(m, which)) do s = s + x * x end
+    for _, name in ipairs(which) do
+      local v = m[name]
+      if type(v) ~= "number" or v ~= v then error(fn .. ": evaluate returned no number for '" .. name .. "'", 0) end
+      s = s + (weights[name] or 1) * ((v - targets[name]) / targets[name]) ^ 2
+    end
     return s
   end
 
@@ -152,7 +152,21 @@ function calibrate.run(t)
     end
     local r
     if method == "least_squares" then
-      local function residuals(x) return residuals_of(at(x), st.targets) end
+      -- log(m / target): a macro-property that goes as a power of the parameters is then
+      -- linear in their logarithms, so a secant step lands on it; near the target it is
+      -- the relative misfit
+      local function residuals(x)
+        local m, out = at(x), {}
+        for i, k in ipairs(st.targets) do
+          local v = m[k]
+          if type(v) ~= "number" or not (v > 0) then
+            error(string.format("%s: evaluate returned %s for '%s'; least_squares needs macro-properties > 0 (or "
+              .. "method = 'nelder_mead')", fn, tostring(v), k), 0)
+          end
+          out[i] = math.sqrt(weights[k] or 1) * math.log(v / targets[k])
+        end
+        return out
+      end
       local J0 = {}
       for i, k in ipairs(st.targets) do
         J0[i] = {}
@@ -170,7 +184,8 @@ function calibrate.run(t)
                                { xtol = t.xtol or 1e-4, ftol = t.ftol or 1e-10, max_evals = t.max_evals or 100 })
     end
     for i, n in ipairs(st.params) do current[n] = r.x[i] end
-    report[si] = { params = st.params, targets = st.targets, misfit = r.f, evals = r.evals, converged = r.converged }
+    report[si] = { params = st.params, targets = st.targets, misfit = misfit(cache[key_of(names, current)], st.targets),
+                   evals = r.evals, converged = r.converged }
   end
   local best = macros_at(current)
   return { params = current, macros = best, misfit = misfit(best, all_targets), runs = runs, cached = cached,

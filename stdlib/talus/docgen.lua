@@ -98,8 +98,8 @@ local stdlib = {
       .. "evaluate = function(params) -> macros [, weights, stages, cache, method, rtol, max_evals, xtol, ftol, log]} / "
       .. "talus.calibrate.sweep(values, run) / talus.calibrate.extrapolate(rows [, at = 1])",
     doc = "Calibration (thesis 4.3.3): minimises the weighted sum of squared relative misfits between evaluate's "
-      .. "macro-properties and the targets, stage by stage, by secant least squares (method = 'least_squares', "
-      .. "the default: each stage ends when its targets are met to rtol) or bounded Nelder-Mead ('nelder_mead') (each stage {params, targets} "
+      .. "macro-properties and the targets, stage by stage, by secant least squares on log(macro / target) (method = "
+      .. "'least_squares', the default: each stage ends when its targets are met to rtol) or bounded Nelder-Mead ('nelder_mead') (each stage {params, targets} "
       .. "moves only its parameters, from where the last left them); every trial is cached in the cache file "
       .. "(written atomically after each), so a stopped calibration run again replays its trials from the cache "
       .. "and goes on. Returns {params, macros, misfit, runs, cached, stages}. sweep runs run(v) for each value and "

@@ -69,6 +69,14 @@ test.case("a stage that ends on its first trial passes on no sensitivities it ne
   test.raises(function()
     talus.calibrate.run{ params = { { name = "a", lo = 0.1, hi = 10 } }, targets = { E = 1 }, weights = { E = -1 }, evaluate = ev }
   end, "weight of 'E'")
+  -- logarithmic misfits: positive targets and macro-properties only
+  test.raises(function()
+    talus.calibrate.run{ params = { { name = "a", lo = 0.1, hi = 10 } }, targets = { E = -1 }, evaluate = ev }
+  end, "needs targets > 0")
+  test.raises(function()
+    talus.calibrate.run{ params = { { name = "a", lo = 0.1, hi = 10 } }, targets = { E = 1 },
+                         evaluate = function() return { E = 0 } end }
+  end, "returned 0 for 'E'")
 end)
 
 -- A synthetic "sample": macro-properties as smooth, invertible functions of three
@@ -98,14 +106,14 @@ test.case("calibration recovers the micro-properties of a synthetic model, stage
     evals[method] = calls
   end
   -- the point of the secant method: a trial is a lab test (Nelder-Mead: 196 trials here,
-  -- the secant method 18)
+  -- the secant method 11)
   test.is_true(evals.least_squares * 5 < evals.nelder_mead,
     string.format("trials: least squares %d, Nelder-Mead %d", evals.least_squares, evals.nelder_mead))
   -- to the default 1 % on each target, a few trials per parameter
   calls = 0
   local r = talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, stages = stages }
   for k, v in pairs(targets) do test.near(r.macros[k], v, 0.01, k) end
-  test.is_true(calls <= 12, calls .. " trials")  -- 10 measured
+  test.is_true(calls <= 10, calls .. " trials")  -- 8 measured
   test.raises(function() talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, method = "newton" } end,
     "method must be")
   test.raises(function()
