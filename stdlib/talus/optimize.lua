@@ -30,18 +30,26 @@ local function to_y(x, lo, hi)
   return y
 end
 
+-- Errors (at the caller's caller) for bounds that are not lo < hi (with `positive`,
+-- 0 < lo < hi) or a start outside them.
+local function check_bounds(fn, start, lo, hi, positive)
+  for i = 1, #start do
+    if not (lo[i] < hi[i]) or (positive and not (lo[i] > 0)) then
+      error(string.format("%s: bound %d: needs %slo (%g) < hi (%g)", fn, i, positive and "0 < " or "", lo[i], hi[i]), 3)
+    end
+    if start[i] < lo[i] or start[i] > hi[i] then
+      error(string.format("%s: start %d (%g) is outside its bounds [%g, %g]", fn, i, start[i], lo[i], hi[i]), 3)
+    end
+  end
+end
+
 -- Minimises f(x) over lo <= x <= hi from `start`. opts: step (initial simplex edge in the
 -- transformed variables, 0.3 rad), xtol (relative to the bounds' width, 1e-6), ftol
 -- (1e-12), max_evals (200). Returns {x, f, evals, converged}.
 function optimize.nelder_mead(f, start, lo, hi, opts)
   opts = opts or {}
   local n = #start
-  for i = 1, n do
-    if not (lo[i] < hi[i]) then error(string.format("optimize: bound %d: lo (%g) must be below hi (%g)", i, lo[i], hi[i]), 2) end
-    if start[i] < lo[i] or start[i] > hi[i] then
-      error(string.format("optimize: start %d (%g) is outside its bounds [%g, %g]", i, start[i], lo[i], hi[i]), 2)
-    end
-  end
+  check_bounds("optimize.nelder_mead", start, lo, hi, false)
   local step, xtol, ftol = opts.step or 0.3, opts.xtol or 1e-6, opts.ftol or 1e-12
   local max_evals, evals = opts.max_evals or 200, 0
   local function F(y)
@@ -146,14 +154,7 @@ end
 function optimize.least_squares(residuals, start, lo, hi, opts)
   opts = opts or {}
   local n = #start
-  for i = 1, n do
-    if not (lo[i] > 0 and lo[i] < hi[i]) then
-      error(string.format("optimize.least_squares: bound %d: needs 0 < lo (%g) < hi (%g)", i, lo[i], hi[i]), 2)
-    end
-    if start[i] < lo[i] or start[i] > hi[i] then
-      error(string.format("optimize: start %d (%g) is outside its bounds [%g, %g]", i, start[i], lo[i], hi[i]), 2)
-    end
-  end
+  check_bounds("optimize.least_squares", start, lo, hi, true)
   local rtol, xtol = opts.rtol or 1e-3, opts.xtol or 1e-6
   local max_evals, fd_step, max_step = opts.max_evals or 50, opts.fd_step or 0.1, opts.max_step or math.log(2)
   local ulo, uhi, u = {}, {}, {}
