@@ -7,6 +7,10 @@
 #include "lua_util.hpp"
 #include "measure/history.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
 namespace talus::lua {
 
 void push_model(lua_State* L, std::unique_ptr<Model> m);
@@ -19,8 +23,20 @@ int m_save(lua_State* L) {
   return 0;
 }
 
+// A float as the shortest text that reads back as the same double (Lua's own
+// conversion keeps 14 digits: a platen modulus taken from a sample's metadata would then
+// differ from the one the sample was calibrated with, and a test's peak with it).
+std::string exact_text(double x) {
+  char buf[32];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
 // m:meta(key) -> string or nil; m:meta(key, value) sets it (value: string, number or
-// boolean, kept as text); m:meta() -> {key = value, ...}.
+// boolean, kept as text; a float to all the digits it needs); m:meta() -> {key = value, ...}.
 int m_meta(lua_State* L) {
   LuaModel& lm = check_model(L, 1);
   auto& md = lm.model->metadata;
@@ -40,8 +56,12 @@ int m_meta(lua_State* L) {
       const int t = lua_type(L, 3);
       if (t != LUA_TSTRING && t != LUA_TNUMBER && t != LUA_TBOOLEAN)
         type_error(L, "model:meta: value", "a string, number or boolean", 3);
-      md[key] = luaL_tolstring(L, 3, nullptr);
-      lua_pop(L, 1);
+      if (t == LUA_TNUMBER && !lua_isinteger(L, 3)) {
+        md[key] = exact_text(lua_tonumber(L, 3));
+      } else {
+        md[key] = luaL_tolstring(L, 3, nullptr);
+        lua_pop(L, 1);
+      }
     }
     return 0;
   }
@@ -210,7 +230,8 @@ const std::vector<Method> kModelOutputMethods = {
      "controllers and Lua-function histories are code, not data: attach them again after restoring."},
     {"meta", guarded<m_meta>, "m:meta([key [, value]])",
      "Named text kept with the model and in checkpoints (the parameters a sample was made with): m:meta(key) "
-     "reads, m:meta(key, value) sets (nil removes), m:meta() returns them all."},
+     "reads, m:meta(key, value) sets (a number as text, a float with every digit it needs to read back exactly; "
+     "nil removes), m:meta() returns them all."},
     {"history", guarded<m_history>,
      "m:history{name = n, probe = \"...\" | fn = function(m) return x end [, every = 1]}",
      "Records a time series after every `every` steps. Probes: time, step, dt, kinetic_energy, strain_energy, "

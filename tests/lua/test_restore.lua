@@ -130,3 +130,23 @@ test.case("a script error in `talus run` exits non-zero with file and line", fun
   test.is_true(out:find("invalid radius -1", 1, true) ~= nil, "says what is wrong: " .. out)
   os.remove(s)
 end)
+
+test.case("metadata keeps a float to every digit it needs, through a checkpoint", function()
+  -- a sample's recorded bond modulus sets a later test's platens: Lua's own %.14g would
+  -- change it in the 15th digit, and a chaotic peak with it (a CF 6 UCS test: 39.92
+  -- against 40.45 MPa)
+  local m = talus.model{}
+  m:ball{ pos = { 0, 0, 0 }, radius = 1e-3 }
+  local x = 26528389547.248932
+  m:meta("emod", x)
+  m:meta("ratio", 0.1)
+  m:meta("count", 12)
+  m:meta("third", 1 / 3)
+  local path = out_dir("restore_meta") .. "/meta.h5"
+  m:save(path)
+  local r = talus.restore(path)
+  test.equal(tonumber(r:meta("emod")), x)
+  test.equal(r:meta("ratio"), "0.1")  -- the shortest text that reads back exactly
+  test.equal(r:meta("count"), "12")
+  test.equal(tonumber(r:meta("third")), 1 / 3)
+end)
