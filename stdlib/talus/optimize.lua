@@ -146,7 +146,7 @@ end
 -- returns the list r. opts: rtol (stop when every |r_i| <= rtol, 1e-3), xtol (stop when a
 -- step changes no log x_i by more than this, 1e-6), max_evals (50), fd_step (the forward
 -- difference in log x, 0.1, less where a bound leaves less room), max_step (the largest
--- change of a log x_i in one step, log 2: at most a factor 2 per trial), jacobian (a
+-- change of a log x_i in one step, log 2: at most a factor 2 per trial; a longer step is shortened as a whole), jacobian (a
 -- starting Jacobian d r_i / d log x_j, as jacobian[i][j]; columns that hold a nil are
 -- found by differences). Returns {x (the best point tried), f (its sum of squares), r,
 -- evals, converged (targets met to rtol, or a stationary point within the bounds),
@@ -240,10 +240,14 @@ function optimize.least_squares(residuals, start, lo, hi, opts)
     local d = {}
     for j = 1, n do d[j] = 0 end
     for p, a in ipairs(free) do d[a] = df[p] end
+    -- a step longer than max_step is shortened as a whole (clipping one coordinate
+    -- would turn it), then projected onto the bounds
+    local longest = 0
+    for j = 1, n do longest = math.max(longest, math.abs(d[j])) end
+    local shorten = longest > max_step and max_step / longest or 1
     local v, moved = {}, 0
     for j = 1, n do
-      local dj = math.max(-max_step, math.min(max_step, d[j]))
-      v[j] = math.max(ulo[j], math.min(uhi[j], u[j] + dj))
+      v[j] = math.max(ulo[j], math.min(uhi[j], u[j] + shorten * d[j]))
       d[j] = v[j] - u[j]
       moved = math.max(moved, math.abs(d[j]))
     end

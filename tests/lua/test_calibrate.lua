@@ -113,7 +113,7 @@ test.case("calibration recovers the micro-properties of a synthetic model, stage
   calls = 0
   local r = talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, stages = stages }
   for k, v in pairs(targets) do test.near(r.macros[k], v, 0.01, k) end
-  test.is_true(calls <= 10, calls .. " trials")  -- 8 measured
+  test.is_true(calls <= 10, calls .. " trials")  -- 7 measured
   test.raises(function() talus.calibrate.run{ params = params, targets = targets, evaluate = synthetic, method = "newton" } end,
     "method must be")
   test.raises(function()
