@@ -1,7 +1,8 @@
 -- Calibration (thesis 4.3.3, figure 4-17): find the micro-properties whose virtual lab
 -- tests reproduce target macro-properties. The user supplies evaluate(params) -> macros
 -- (it builds or restores a sample, runs the tests and returns {ucs = ..., E = ..., ...});
--- the module minimises the weighted sum of squared relative misfits, in stages (the
+-- the module brings the macro-properties to the targets (least squares on the weighted
+-- log(macro / target), or Nelder-Mead on the weighted squared relative misfits), in stages (the
 -- thesis's ordered tuning: first the elastic properties, then the strengths, each stage
 -- moving only its own parameters), with the secant least-squares method of
 -- talus.optimize (a few trials per parameter; its sensitivities carry from one stage to
