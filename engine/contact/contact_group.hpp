@@ -37,6 +37,7 @@ void read_member(const T& obj, const V& member, Vec3& out) {
       [&](auto m) {
         using U = typename member_type<decltype(m)>::type;
         if constexpr (std::is_same_v<U, Vec3>) out = obj.*m;
+        else if constexpr (std::is_same_v<U, InPlane>) out = Vec3((obj.*m)[0], (obj.*m)[1], 0);
         else out[0] = double(obj.*m);
       },
       member);
@@ -47,6 +48,7 @@ void write_member(T& obj, const V& member, const Vec3& v) {
       [&](auto m) {
         using U = typename member_type<decltype(m)>::type;
         if constexpr (std::is_same_v<U, Vec3>) obj.*m = v;
+        else if constexpr (std::is_same_v<U, InPlane>) obj.*m = InPlane{v[0], v[1]};
         else obj.*m = U(v[0]);
       },
       member);
@@ -207,15 +209,7 @@ class ContactGroup final : public ContactGroupBase {
 
   Vec3 get(std::uint32_t i, std::size_t k) const override {
     Vec3 out = Vec3::Zero();
-    std::visit(
-        [&](auto m) {
-          using T = typename member_type<decltype(m)>::type;
-          if constexpr (std::is_same_v<T, Vec3>)
-            out = state[i].*m;
-          else
-            out[0] = double(state[i].*m);
-        },
-        M::fields()[k].member);
+    read_member(state[i], M::fields()[k].member, out);
     return out;
   }
   void set(std::uint32_t i, std::size_t k, const Vec3& v) override { write(state[i], k, v); }
@@ -266,17 +260,7 @@ class ContactGroup final : public ContactGroupBase {
   template <bool kEnergy>
   void loop(ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
-  static void write(State& s, std::size_t k, const Vec3& v) {
-    std::visit(
-        [&](auto m) {
-          using T = typename member_type<decltype(m)>::type;
-          if constexpr (std::is_same_v<T, Vec3>)
-            s.*m = v;
-          else
-            s.*m = T(v[0]);
-        },
-        M::fields()[k].member);
-  }
+  static void write(State& s, std::size_t k, const Vec3& v) { write_member(s, M::fields()[k].member, v); }
 };
 
 template <class M>

@@ -3,6 +3,7 @@
 // through assignment rules, with a default and an allowed range) or an internal state
 // variable (read-only: forces, slip flags, accumulated energies). The Lua bindings, the
 // checkpoint layout and the generated reference docs all read these declarations.
+#include <array>
 #include <cstdint>
 #include <string_view>
 #include <variant>
@@ -35,10 +36,15 @@ struct member_type<T C::*> {
   using type = T;
 };
 
+// Two components in a contact's own frame (a flat-joint element's shear force): a
+// vector field whose third component is zero, stored in 16 bytes.
+using InPlane = std::array<double, 2>;
+
 template <class S>
 struct Field {
   FieldInfo info;
-  std::variant<double S::*, std::int64_t S::*, Vec3 S::*> member;
+  // (32-bit integers where a model packs two into 8 bytes)
+  std::variant<double S::*, std::int64_t S::*, std::int32_t S::*, Vec3 S::*, InPlane S::*> member;
 };
 
 // Builders that keep each model's declaration table short and readable.
@@ -47,8 +53,8 @@ Field<S> prop(double S::*m, std::string_view name, std::string_view unit, double
               double lo, double hi, std::string_view doc, Inherit inh = Inherit::None) {
   return {{name, unit, doc, FieldKind::Real, true, def, lo, hi, inh}, m};
 }
-template <class S>
-Field<S> prop_int(std::int64_t S::*m, std::string_view name, double def, double lo, double hi,
+template <class S, class I>
+Field<S> prop_int(I S::*m, std::string_view name, double def, double lo, double hi,
                   std::string_view doc) {
   return {{name, "-", doc, FieldKind::Int, true, def, lo, hi, Inherit::None}, m};
 }
@@ -57,12 +63,12 @@ Field<S> state(double S::*m, std::string_view name, std::string_view unit,
                std::string_view doc) {
   return {{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None}, m};
 }
-template <class S>
-Field<S> state_int(std::int64_t S::*m, std::string_view name, std::string_view doc) {
+template <class S, class I>
+Field<S> state_int(I S::*m, std::string_view name, std::string_view doc) {
   return {{name, "-", doc, FieldKind::Int, false, 0, -kInf, kInf, Inherit::None}, m};
 }
-template <class S>
-Field<S> state_vec(Vec3 S::*m, std::string_view name, std::string_view unit,
+template <class S, class V>
+Field<S> state_vec(V S::*m, std::string_view name, std::string_view unit,
                    std::string_view doc) {
   return {{name, unit, doc, FieldKind::Vector, false, 0, -kInf, kInf, Inherit::None}, m};
 }
@@ -72,7 +78,8 @@ Field<S> state_vec(Vec3 S::*m, std::string_view name, std::string_view unit,
 template <class S>
 std::size_t declared_bytes(const std::vector<Field<S>>& fields) {
   std::size_t n = 0;
-  for (const auto& f : fields) n += f.info.kind == FieldKind::Vector ? sizeof(Vec3) : 8;
+  for (const auto& f : fields)
+    n += std::visit([](auto m) { return sizeof(typename member_type<decltype(m)>::type); }, f.member);
   return n;
 }
 

@@ -38,7 +38,8 @@ const std::vector<ElementGeometry>& layout(std::int64_t nr, std::int64_t nal) {
 
 // Energy in an element's normal and shear springs (stiffnesses per area, element area Ae).
 double element_energy(const FlatJointElement& E, double kn, double ks, double Ae) {
-  return (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * E.fs.squaredNorm() / (ks * Ae) : 0);
+  const double fs2 = E.fs[0] * E.fs[0] + E.fs[1] * E.fs[1];
+  return (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * fs2 / (ks * Ae) : 0);
 }
 
 // An element's shear spring in interface coordinates (components along t1, t2): the
@@ -185,15 +186,15 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
     E.gap = g0 + b1 * xc1 + b2 * xc2;
     // shear displacement at the centroid: sliding plus the twist's n x xe
     const double du1 = (vs1 - wt * xc2) * k.dt, du2 = (vs2 + wt * xc1) * k.dt;
-    double& f1 = E.fs.x();
-    double& f2 = E.fs.y();
-    const std::int64_t slip0 = E.slip;
+    double& f1 = E.fs[0];
+    double& f2 = E.fs[1];
+    const std::int32_t slip0 = E.slip;
     E.slip = 0;
     if (was_bonded) {
       element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
       // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
       const double shear_strength = s.fj_coh * Ae - E.fn * tanfa;
-      std::int64_t mode = Bonded;
+      std::int32_t mode = Bonded;
       if (E.fn >= s.fj_ten * Ae) mode = BrokenTension;
       else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
       if (mode != Bonded) {

@@ -4,25 +4,24 @@
 // is bonded (carries tension, fails in tension or shear) or unbonded (carries only the
 // compressed part of its area, with friction), so a joint can be partly broken and still
 // resists rotation while compressed (physics.md, "Flat joint").
-#include <vector>
-
 #include "contact/field.hpp"
 #include "contact/model_api.hpp"
 #include "contact/sector_integral.hpp"
+#include "core/inline_vector.hpp"
 
 namespace talus {
 
 struct FlatJointElement {
-  std::int64_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
+  std::int32_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
+  std::int32_t slip = 0;      // 1 while an unbonded element slides
   double fn = 0;              // normal force, tension positive
-  Vec3 fs = Vec3::Zero();     // shear force on piece 2, along (fj_t1, n x fj_t1, -)
+  InPlane fs = {0, 0};        // shear force on piece 2, along fj_t1 and n x fj_t1
   double gap = 0;             // gap at the centroid
-  std::int64_t slip = 0;      // 1 while an unbonded element slides
 };
 
 struct FlatJointState {
   // properties
-  std::int64_t fj_nr = 1, fj_nal = 1;
+  std::int32_t fj_nr = 1, fj_nal = 1;
   double fj_rmul = 1, fj_kn = 0, fj_ks = 0, fj_emod = 0, fj_kratio = 1;
   double fj_fric = 0, fj_ten = 0, fj_coh = 0, fj_fa = 0, fj_cohres = 0, fj_gap0 = 0;
   // interface state
@@ -31,7 +30,8 @@ struct FlatJointState {
   Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
   std::int64_t fj_nbond = 0;       // bonded elements
   double fj_radius = 0;            // interface radius
-  std::vector<FlatJointElement> el;  // fj_nr * fj_nal elements, annulus-major
+  // fj_nr * fj_nal elements, annulus-major; the thesis's 1 x 3 layout needs no allocation
+  InlineVector<FlatJointElement, 3> el;
 };
 
 struct FlatJointModel {
@@ -40,7 +40,7 @@ struct FlatJointModel {
   static constexpr std::string_view name = "flatjoint";
   static constexpr std::string_view doc =
       "Flat joint: an interface of bonded or frictional elements that fail one by one (PFC's flatjoint).";
-  enum ElementState : std::int64_t { Unbonded = 0, BrokenTension = 1, BrokenShear = 2, Bonded = 3 };
+  enum ElementState : std::int32_t { Unbonded = 0, BrokenTension = 1, BrokenShear = 2, Bonded = 3 };
   static const std::vector<Field<State>>& fields();
   static const std::vector<Field<Element>>& element_fields();
   static void init(State& s, const InitContext& c);

@@ -23,11 +23,11 @@ ModelEntry entry() {
   std::vector<FieldInfo> info, element_info;
   for (const auto& f : M::fields()) info.push_back(f.info);
   std::size_t bytes = sizeof(typename M::State), declared = declared_bytes(M::fields());
-  // Models with elements keep them in a vector member; the elements' own declarations
-  // must cover the element struct.
+  // Models with elements keep them in a container member, `el`; the elements' own
+  // declarations must cover the element struct.
   if constexpr (requires { M::element_fields(); }) {
     for (const auto& f : M::element_fields()) element_info.push_back(f.info);
-    bytes -= sizeof(std::vector<typename M::Element>);
+    bytes -= sizeof(std::declval<typename M::State>().el);
     if (sizeof(typename M::Element) != declared_bytes(M::element_fields())) declared = ~std::size_t{0};
   }
   return {M::name, M::doc, info, element_info, [] { return std::make_unique<ContactGroup<M>>(); }, bytes, declared};

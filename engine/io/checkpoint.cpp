@@ -1201,16 +1201,19 @@ void apply(Model& m, Saved& s) {
   for (auto& cd : s.contacts) {
     ContactGroupBase& G = m.group(cd.model);
     const std::size_t nc = cd.common.size();
+    G.common = std::move(cd.common);  // first: resizing then replacing it held two copies at the peak
     G.resize(nc);
-    G.common = std::move(cd.common);
-    for (const auto& [k, v] : cd.fields)
+    for (auto& [k, v] : cd.fields) {
       for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, v.at(i));
+      v = {};  // (each column is returned as soon as it is installed)
+    }
     if (!cd.element_count.empty()) {
       for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), cd.element_count[i]);
-      for (const auto& [k, v] : cd.elements) {
+      for (auto& [k, v] : cd.elements) {
         std::size_t j = 0;
         for (std::size_t i = 0; i < nc; ++i)
           for (std::size_t e = 0; e < cd.element_count[i]; ++e) G.set_element(std::uint32_t(i), e, k, v.at(j++));
+        v = {};
       }
     }
     G.slip_changed = std::move(cd.slip_changed);

@@ -75,5 +75,26 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
         CHECK(G->get_element(k, order[k], 1)[0] == 7.0 + order[k]);
       }
     }
+    if (!joint) continue;
+    // A joint's first three elements live in its state, more on the heap: shrinking
+    // across that limit keeps the leading elements, and removing a contact moves the
+    // last one (with its elements) into the hole.
+    const std::uint32_t big = 0;  // holds the contact of order[0] = 3: four elements
+    G->set_element(big, 1, 1, Vec3(-2.5, 0, 0));
+    G->resize_elements(big, 2);
+    REQUIRE(G->element_count(big) == 2);
+    CHECK(G->get_element(big, 1, 1)[0] == -2.5);
+    G->resize_elements(big, 5);
+    CHECK(G->get_element(big, 1, 1)[0] == -2.5);
+    CHECK(G->get_element(big, 4, 1)[0] == 0.0);
+    const std::size_t fs = 2;  // the shear force: two components in the joint's frame
+    G->set_element(big, 4, fs, Vec3(1.5, -0.5, 0));
+    CHECK(G->get_element(big, 4, fs) == Vec3(1.5, -0.5, 0));
+    const std::uint32_t last = std::uint32_t(G->size() - 1);
+    const std::size_t moved = G->element_count(last);
+    const double last_fn = G->get_element(last, moved - 1, 1)[0];
+    G->remove(big);
+    REQUIRE(G->element_count(big) == moved);
+    CHECK(G->get_element(big, moved - 1, 1)[0] == last_fn);
   }
 }
