@@ -12,15 +12,17 @@ struct ContactCommon {
   BallId id1 = 0;           // piece 1: a ball
   std::uint64_t piece2 = 0; // a ball id, or facet_key(wall id, facet)
   ContactType type = ContactType::BallBall;
+  bool fresh = true;        // no force computed yet (beside type: 8 bytes for the four)
   std::uint16_t rule = 0;   // the assignment rule that created it
   std::uint32_t pair = 0;   // index into the current pair list of its type
-  bool fresh = true;        // no force computed yet
   Vec3 normal = Vec3::UnitX();
   Vec3 point = Vec3::Zero();
   double gap = 0;
   Vec3 force = Vec3::Zero();   // on piece 2
   Vec3 moment = Vec3::Zero();  // pure moment on piece 2
 };
+
+static_assert(sizeof(ContactCommon) == 128, "two cache lines per contact: keep the small members together");
 
 inline std::uint64_t facet_key(WallId wall, std::uint32_t facet) {
   return (std::uint64_t(wall) << 32) | facet;
