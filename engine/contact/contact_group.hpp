@@ -14,6 +14,7 @@
 #include "contact/assignment.hpp"
 #include "contact/contact.hpp"
 #include "contact/field.hpp"
+#include "contact/property_table.hpp"
 #include "core/balls.hpp"
 #include "core/det_sum.hpp"
 #include "core/wall.hpp"
@@ -110,42 +111,63 @@ class ContactGroupBase {
   std::vector<std::uint8_t> slip_changed;
 };
 
+// The shared property set of a model: M::Shared, or nothing.
+struct Unshared {};
+template <class M>
+struct SharedOf {
+  using type = Unshared;
+};
+template <class M>
+  requires requires { typename M::Shared; }
+struct SharedOf<M> {
+  using type = typename M::Shared;
+};
+
 template <class M>
 class ContactGroup final : public ContactGroupBase {
  public:
   using State = typename M::State;
   static constexpr bool kHasElements = requires { M::element_fields(); };
+  // Models whose properties live in shared sets (property_table.hpp): M::Shared with
+  // its declarations M::shared_fields(), and State::shared, the contact's set. Field
+  // index k < shared_count() is shared field k, the others M::fields()[k - shared_count()].
+  static constexpr bool kShared = requires { typename M::Shared; };
+  using Shared = typename SharedOf<M>::type;
   // Only bonded models have contacts that outlive their creation gap.
   static constexpr bool kBondable = requires(State& s) { M::bond(s); };
 
   std::string_view name() const override { return M::name; }
-  const std::vector<FieldInfo>& fields() const override {
+  // Every field: the shared ones first.
+  static const std::vector<FieldInfo>& all_fields() {
     static const std::vector<FieldInfo> info = [] {
       std::vector<FieldInfo> v;
+      if constexpr (kShared)
+        for (const auto& f : M::shared_fields()) v.push_back(f.info);
       for (const auto& f : M::fields()) v.push_back(f.info);
       return v;
     }();
     return info;
   }
+  static std::size_t shared_count() {
+    if constexpr (kShared) return M::shared_fields().size();
+    else return 0;
+  }
+  const std::vector<FieldInfo>& fields() const override { return all_fields(); }
 
   std::uint32_t create(const ContactCommon& c, const ContactRule& rule, const InitContext& ic,
                        const PieceLookup& p1, const PieceLookup& p2) override {
-    const auto& fs = M::fields();
+    const auto& fs = all_fields();
     // the declared defaults, written once per model rather than field by field per contact
-    static const State defaults = [&] {
-      State d{};
-      for (std::size_t k = 0; k < fs.size(); ++k)
-        if (fs[k].info.property) write(d, k, Vec3(fs[k].info.def, 0, 0));
-      return d;
-    }();
+    static const State defaults = declared_defaults(M::fields());
     State s = defaults;
+    Shared p = shared_defaults();
     std::bitset<kMaxFields> given;  // (no allocation per contact)
     for (const auto& pv : rule.values) {
-      write(s, pv.field, pv.v);
+      write(s, p, pv.field, pv.v);
       given[pv.field] = true;
     }
     for (std::size_t k = 0; k < fs.size(); ++k) {
-      const auto& inf = fs[k].info;
+      const auto& inf = fs[k];
       if (inf.inherit == Inherit::None || given[k]) continue;
       auto a = p1(inf.name), b = p2(inf.name);
       if (!a || !b) continue;
@@ -156,9 +178,14 @@ class ContactGroup final : public ContactGroupBase {
         case Inherit::Mean: v = 0.5 * (*a + *b); break;
         case Inherit::None: break;
       }
-      write(s, k, Vec3(v, 0, 0));
+      write(s, p, k, Vec3(v, 0, 0));
     }
-    M::init(s, ic);
+    if constexpr (kShared) {
+      M::init(s, p, ic);
+      s.shared = intern(p);
+    } else {
+      M::init(s, ic);
+    }
     state.push_back(s);
     common.push_back(c);
     return std::uint32_t(common.size() - 1);
@@ -203,22 +230,35 @@ class ContactGroup final : public ContactGroupBase {
       // by id: after a deletion the pair lists wait for the next rebuild
       const double r1 = B.radius[B.slot(c.id1)];
       const double r2 = c.type == ContactType::BallBall ? B.radius[B.slot(c.piece2)] : 0;
-      return M::strain_energy(state[i], ContactGeometry{c.type, c.gap, r1, r2});
+      const ContactGeometry g{c.type, c.gap, r1, r2};
+      if constexpr (kShared) return M::strain_energy(state[i], shared_of(std::uint32_t(i)), g);
+      else return M::strain_energy(state[i], g);
     });
   }
 
   Vec3 get(std::uint32_t i, std::size_t k) const override {
     Vec3 out = Vec3::Zero();
-    read_member(state[i], M::fields()[k].member, out);
+    if constexpr (kShared)
+      if (k < shared_count()) {
+        read_member(shared_of(i), M::shared_fields()[k].member, out);
+        return out;
+      }
+    read_member(state[i], M::fields()[k - shared_count()].member, out);
     return out;
   }
-  void set(std::uint32_t i, std::size_t k, const Vec3& v) override { write(state[i], k, v); }
+  void set(std::uint32_t i, std::size_t k, const Vec3& v) override {
+    Shared p = shared_of(i);
+    write(state[i], p, k, v);
+    if constexpr (kShared)
+      if (k < shared_count()) state[i].shared = intern(p);
+  }
   bool can_bond() const override { return kBondable; }
   void bond(std::uint32_t i) override {
     if constexpr (kBondable) M::bond(state[i]);
   }
   void unbond(std::uint32_t i) override {
-    if constexpr (requires(State& s) { M::unbond(s); }) M::unbond(state[i]);
+    if constexpr (kShared) M::unbond(state[i], shared_of(i));
+    else if constexpr (requires(State& s) { M::unbond(s); }) M::unbond(state[i]);
   }
   const std::vector<FieldInfo>& element_fields() const override {
     static const std::vector<FieldInfo> info = [] {
@@ -246,7 +286,7 @@ class ContactGroup final : public ContactGroupBase {
   }
   void resize(std::size_t n) override {
     common.resize(n);
-    state.resize(n);
+    state.resize(n);  // (new contacts have the default shared set, 0)
     k_tran.resize(n);
     k_rot.resize(n);
     slip_changed.resize(n);
@@ -260,7 +300,46 @@ class ContactGroup final : public ContactGroupBase {
   template <bool kEnergy>
   void loop(ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
-  static void write(State& s, std::size_t k, const Vec3& v) { write_member(s, M::fields()[k].member, v); }
+  template <class S>
+  static S declared_defaults(const std::vector<Field<S>>& fs) {
+    S d{};
+    for (const auto& f : fs)
+      if (f.info.property) write_member(d, f.member, Vec3(f.info.def, 0, 0));
+    return d;
+  }
+  static const Shared& shared_defaults() {
+    static const Shared d = [] {
+      if constexpr (kShared) return declared_defaults(M::shared_fields());
+      else return Shared{};
+    }();
+    return d;
+  }
+  // Field k of a contact whose state is s and whose shared set is p.
+  static void write(State& s, Shared& p, std::size_t k, const Vec3& v) {
+    if constexpr (kShared)
+      if (k < shared_count()) return write_member(p, M::shared_fields()[k].member, v);
+    write_member(s, M::fields()[k - shared_count()].member, v);
+  }
+  // The index of set p, dropping unused sets first once they outnumber the contacts
+  // (a scatter that gives every contact its own set leaves one stale set per contact).
+  std::uint32_t intern(const Shared& p) {
+    if constexpr (kShared) {
+      if (shared_.size() > 2 * state.size() + 64)
+        shared_.compact(state.size(), [&](std::size_t i) -> std::uint32_t& { return state[i].shared; });
+      return shared_.intern(p);
+    } else {
+      return 0;
+    }
+  }
+  const Shared& shared_of(std::uint32_t i) const {
+    if constexpr (kShared) return shared_[state[i].shared];
+    else return shared_defaults();
+  }
+  std::conditional_t<kShared, PropertyTable<Shared>, Unshared> shared_{make_table()};
+  static auto make_table() {
+    if constexpr (kShared) return PropertyTable<Shared>(shared_defaults());
+    else return Unshared{};
+  }
 };
 
 template <class M>
@@ -328,7 +407,8 @@ template <bool kEnergy>
       ForceResult out;
       const std::size_t before = mine.size();
       out.breaks = &mine;
-      M::force(state[i], k, out);
+      if constexpr (kShared) M::force(state[i], shared_[state[i].shared], k, out);
+      else M::force(state[i], k, out);
       for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
       // (other models' pairs keep the 0 their contact was created with: no store per step)
       if constexpr (kBondable)

@@ -63,24 +63,31 @@ bool element_shear(double& f1, double& f2, double du1, double du2, double stiffn
 
 }  // namespace
 
+const std::vector<Field<FlatJointShared>>& FlatJointModel::shared_fields() {
+  using P = FlatJointShared;
+  static const std::vector<Field<P>> f = {
+      prop_int(&P::fj_nr, "fj_nr", 1, 1, 100, "elements in the radial direction (annuli)"),
+      prop_int(&P::fj_nal, "fj_nal", 1, 1, 360, "elements around the circumference (sectors)"),
+      prop(&P::fj_rmul, "fj_rmul", "-", 1, 1e-6, kInf, "interface radius multiplier: R = fj_rmul min(R1, R2)"),
+      prop(&P::fj_emod, "fj_emod", "Pa", 0, 0, kInf,
+           "modulus E*; when > 0, fj_kn = E*/L (L = R1 + R2, facet: R) and fj_ks = fj_kn/fj_kratio"),
+      prop(&P::fj_kratio, "fj_kratio", "-", 1, 1e-12, kInf, "normal-to-shear stiffness ratio"),
+      prop(&P::fj_fric, "fj_fric", "-", 0, 0, kInf, "friction coefficient of unbonded elements"),
+      prop(&P::fj_ten, "fj_ten", "Pa", 0, 0, kInf, "tensile strength of bonded elements"),
+      prop(&P::fj_coh, "fj_coh", "Pa", 0, 0, kInf, "cohesion of bonded elements: shear strength c - sigma tan(phi)"),
+      prop(&P::fj_fa, "fj_fa", "deg", 0, 0, 89.999, "friction angle of the shear strength"),
+      prop(&P::fj_cohres, "fj_cohres", "Pa", 0, 0, kInf, "residual cohesion of broken elements"),
+      prop(&P::fj_gap0, "fj_gap0", "m", 0, 0, kInf,
+           "initial gap of unbonded interfaces (added to the gap at creation; set by unbond: slit 0, gapped > 0)"),
+  };
+  return f;
+}
+
 const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
   using S = FlatJointState;
   static const std::vector<Field<S>> f = {
-      prop_int(&S::fj_nr, "fj_nr", 1, 1, 100, "elements in the radial direction (annuli)"),
-      prop_int(&S::fj_nal, "fj_nal", 1, 1, 360, "elements around the circumference (sectors)"),
-      prop(&S::fj_rmul, "fj_rmul", "-", 1, 1e-6, kInf, "interface radius multiplier: R = fj_rmul min(R1, R2)"),
       prop(&S::fj_kn, "fj_kn", "Pa/m", 0, 0, kInf, "normal stiffness per area"),
       prop(&S::fj_ks, "fj_ks", "Pa/m", 0, 0, kInf, "shear stiffness per area"),
-      prop(&S::fj_emod, "fj_emod", "Pa", 0, 0, kInf,
-           "modulus E*; when > 0, fj_kn = E*/L (L = R1 + R2, facet: R) and fj_ks = fj_kn/fj_kratio"),
-      prop(&S::fj_kratio, "fj_kratio", "-", 1, 1e-12, kInf, "normal-to-shear stiffness ratio"),
-      prop(&S::fj_fric, "fj_fric", "-", 0, 0, kInf, "friction coefficient of unbonded elements"),
-      prop(&S::fj_ten, "fj_ten", "Pa", 0, 0, kInf, "tensile strength of bonded elements"),
-      prop(&S::fj_coh, "fj_coh", "Pa", 0, 0, kInf, "cohesion of bonded elements: shear strength c - sigma tan(phi)"),
-      prop(&S::fj_fa, "fj_fa", "deg", 0, 0, 89.999, "friction angle of the shear strength"),
-      prop(&S::fj_cohres, "fj_cohres", "Pa", 0, 0, kInf, "residual cohesion of broken elements"),
-      prop(&S::fj_gap0, "fj_gap0", "m", 0, 0, kInf,
-           "initial gap of unbonded interfaces (added to the gap at creation; set by unbond: slit 0, gapped > 0)"),
       state(&S::fj_gap, "fj_gap", "m", "interface gap at the centre"),
       state_vec(&S::fj_thetab, "fj_thetab", "rad",
                 "relative bend rotation in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
@@ -104,26 +111,26 @@ const std::vector<Field<FlatJointElement>>& FlatJointModel::element_fields() {
   return f;
 }
 
-void FlatJointModel::init(State& s, const InitContext& c) {
-  if (s.fj_emod > 0) {
+void FlatJointModel::init(State& s, const Shared& p, const InitContext& c) {
+  if (p.fj_emod > 0) {
     const double L = c.type == ContactType::BallFacet ? c.r1 : c.r1 + c.r2;
-    s.fj_kn = s.fj_emod / L;
-    s.fj_ks = s.fj_kn / s.fj_kratio;
+    s.fj_kn = p.fj_emod / L;
+    s.fj_ks = s.fj_kn / p.fj_kratio;
   }
-  s.el.assign(std::size_t(s.fj_nr * s.fj_nal), FlatJointElement{});
+  s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{});
 }
 
 void FlatJointModel::bond(State& s) {
   for (auto& e : s.el) e = FlatJointElement{Bonded};
   s.fj_gap = 0;
-  s.fj_thetab.setZero();
-  s.fj_nbond = std::int64_t(s.el.size());
+  s.fj_thetab = {0, 0};
+  s.fj_nbond = std::int32_t(s.el.size());
 }
 
-void FlatJointModel::unbond(State& s) {
+void FlatJointModel::unbond(State& s, const Shared& p) {
   for (auto& e : s.el) e = FlatJointElement{};
-  s.fj_gap = s.fj_gap0;
-  s.fj_thetab.setZero();
+  s.fj_gap = p.fj_gap0;
+  s.fj_thetab = {0, 0};
   s.fj_nbond = 0;
 }
 
@@ -131,11 +138,11 @@ void FlatJointModel::unbond(State& s) {
 // contact: their shear forces and the bend rotation are stored as components along t1
 // and t2, so one rotation of t1 per contact turns them all, and the per-element sums are
 // scalars.
-void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
-  const std::size_t ne = std::size_t(s.fj_nr * s.fj_nal);
+void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, ForceResult& out) {
+  const std::size_t ne = std::size_t(p.fj_nr * p.fj_nal);
   if (s.el.size() != ne) s.el.assign(ne, FlatJointElement{});  // layout changed: fresh, unbonded
   const Vec3& n = k.n;
-  const double R = s.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
+  const double R = p.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
   s.fj_radius = R;
   if (s.fj_t1.squaredNorm() == 0) {
     const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
@@ -149,23 +156,23 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const double vn = k.vrel.dot(n), vs1 = k.vrel.dot(t1), vs2 = k.vrel.dot(t2);
   const double wt = k.wrel.dot(n);
   if (k.first) {
-    if (s.fj_nbond == 0) s.fj_gap = k.gap + s.fj_gap0;  // a new unbonded interface meets at its gap
+    if (s.fj_nbond == 0) s.fj_gap = k.gap + p.fj_gap0;  // a new unbonded interface meets at its gap
   } else {
     s.fj_gap += vn * k.dt;
-    s.fj_thetab.x() += k.wrel.dot(t1) * k.dt;  // (in the frame too: the bending part of wrel)
-    s.fj_thetab.y() += k.wrel.dot(t2) * k.dt;
+    s.fj_thetab[0] += k.wrel.dot(t1) * k.dt;  // (in the frame too: the bending part of wrel)
+    s.fj_thetab[1] += k.wrel.dot(t2) * k.dt;
   }
   // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with
   // b = n x thetab, which in the frame is (-thetab_2, thetab_1).
-  const double b1 = -s.fj_thetab.y(), b2 = s.fj_thetab.x(), beta = std::sqrt(b1 * b1 + b2 * b2);
+  const double b1 = -s.fj_thetab[1], b2 = s.fj_thetab[0], beta = std::sqrt(b1 * b1 + b2 * b2);
   const double kn = s.fj_kn, ks = s.fj_ks, g0 = s.fj_gap;
-  const double tanfa = s.fj_fa != 0 ? std::tan(s.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
+  const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
   // sums over the elements: normal force (tension positive), shear force, twisting moment
   // about n, first moment of the normal stress
   double sum_fn = 0, sum_fs1 = 0, sum_fs2 = 0, sum_mt = 0, sum_p1 = 0, sum_p2 = 0;
-  std::int64_t nbond = 0;
+  std::int32_t nbond = 0;
   bool slip_changed = false;
-  const auto& geom = layout(s.fj_nr, s.fj_nal);
+  const auto& geom = layout(p.fj_nr, p.fj_nal);
   const double R2 = R * R, R3 = R2 * R, R4 = R2 * R2;
   for (std::size_t ie = 0; ie < ne; ++ie) {
     const ElementGeometry& G = geom[ie];
@@ -193,9 +200,9 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
     if (was_bonded) {
       element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
       // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
-      const double shear_strength = s.fj_coh * Ae - E.fn * tanfa;
+      const double shear_strength = p.fj_coh * Ae - E.fn * tanfa;
       std::int32_t mode = Bonded;
-      if (E.fn >= s.fj_ten * Ae) mode = BrokenTension;
+      if (E.fn >= p.fj_ten * Ae) mode = BrokenTension;
       else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
       if (mode != Bonded) {
         if (out.breaks)
@@ -205,7 +212,7 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
         I = normal_part(false);  // it keeps only its compressed part
         E.fn = I.force;
         // and its shear force is limited by friction from now on
-        const double limit = s.fj_fric * std::max(0.0, -E.fn) + s.fj_cohres * Ae;
+        const double limit = p.fj_fric * std::max(0.0, -E.fn) + p.fj_cohres * Ae;
         const double mag = std::sqrt(f1 * f1 + f2 * f2);
         if (mag > limit) {
           f1 *= limit / mag;
@@ -216,8 +223,8 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
         ++nbond;
       }
     } else {
-      const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? s.fj_cohres * Ae : 0;
-      E.slip = element_shear(f1, f2, du1, du2, ks * Ae, s.fj_fric * std::max(0.0, -E.fn) + cohres, out);
+      const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? p.fj_cohres * Ae : 0;
+      E.slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -E.fn) + cohres, out);
     }
     slip_changed = slip_changed || E.slip != slip0;
     sum_fn += E.fn;
@@ -237,8 +244,8 @@ void FlatJointModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
 }
 
-double FlatJointModel::strain_energy(const State& s, const ContactGeometry&) {
-  const auto& geom = layout(s.fj_nr, s.fj_nal);
+double FlatJointModel::strain_energy(const State& s, const Shared& p, const ContactGeometry&) {
+  const auto& geom = layout(p.fj_nr, p.fj_nal);
   // a changed layout (the next step starts it unloaded), or no force computed yet
   if (s.el.size() != geom.size() || s.fj_radius <= 0) return 0;
   const double R2 = s.fj_radius * s.fj_radius;

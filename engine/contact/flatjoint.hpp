@@ -19,16 +19,23 @@ struct FlatJointElement {
   double gap = 0;             // gap at the centroid
 };
 
-struct FlatJointState {
-  // properties
+// The micro-properties a group of joints usually shares (one set per distinct value,
+// property_table.hpp).
+struct FlatJointShared {
   std::int32_t fj_nr = 1, fj_nal = 1;
-  double fj_rmul = 1, fj_kn = 0, fj_ks = 0, fj_emod = 0, fj_kratio = 1;
+  double fj_rmul = 1, fj_emod = 0, fj_kratio = 1;
   double fj_fric = 0, fj_ten = 0, fj_coh = 0, fj_fa = 0, fj_cohres = 0, fj_gap0 = 0;
+};
+
+struct FlatJointState {
+  std::uint32_t shared = 0;        // its FlatJointShared set
+  std::int32_t fj_nbond = 0;       // bonded elements
+  // the stiffnesses, per joint: from fj_emod and the grains' radii, or set directly
+  double fj_kn = 0, fj_ks = 0;
   // interface state
   double fj_gap = 0;               // surface gap at the centre
-  Vec3 fj_thetab = Vec3::Zero();   // relative bend rotation, along (fj_t1, n x fj_t1, -)
+  InPlane fj_thetab = {0, 0};      // relative bend rotation, along fj_t1 and n x fj_t1
   Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
-  std::int64_t fj_nbond = 0;       // bonded elements
   double fj_radius = 0;            // interface radius
   // fj_nr * fj_nal elements, annulus-major; the thesis's 1 x 3 layout needs no allocation
   InlineVector<FlatJointElement, 3> el;
@@ -36,21 +43,23 @@ struct FlatJointState {
 
 struct FlatJointModel {
   using State = FlatJointState;
+  using Shared = FlatJointShared;
   using Element = FlatJointElement;
   static constexpr std::string_view name = "flatjoint";
   static constexpr std::string_view doc =
       "Flat joint: an interface of bonded or frictional elements that fail one by one (PFC's flatjoint).";
   enum ElementState : std::int32_t { Unbonded = 0, BrokenTension = 1, BrokenShear = 2, Bonded = 3 };
+  static const std::vector<Field<Shared>>& shared_fields();
   static const std::vector<Field<State>>& fields();
   static const std::vector<Field<Element>>& element_fields();
-  static void init(State& s, const InitContext& c);
-  static void force(State& s, const Kinematics& k, ForceResult& out);
-  static double strain_energy(const State& s, const ContactGeometry& g);
+  static void init(State& s, const Shared& p, const InitContext& c);
+  static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.fj_nbond > 0; }
   // Bonded type: every element bonded, gap and rotation zero, no stress. Unbonding makes
   // every element unbonded with the interface gap fj_gap0: slit when 0, gapped when > 0.
   static void bond(State& s);
-  static void unbond(State& s);
+  static void unbond(State& s, const Shared& p);
 };
 
 }  // namespace talus

@@ -20,9 +20,14 @@ extern template class ContactGroup<FlatJointModel>;
 namespace {
 template <class M>
 ModelEntry entry() {
-  std::vector<FieldInfo> info, element_info;
-  for (const auto& f : M::fields()) info.push_back(f.info);
+  std::vector<FieldInfo> info = ContactGroup<M>::all_fields(), element_info;
   std::size_t bytes = sizeof(typename M::State), declared = declared_bytes(M::fields());
+  // Models with shared property sets: the set's declarations must cover it, and the
+  // contact's index of its set is not a field.
+  if constexpr (requires { typename M::Shared; }) {
+    bytes -= sizeof(std::declval<typename M::State>().shared);
+    if (sizeof(typename M::Shared) != declared_bytes(M::shared_fields())) declared = ~std::size_t{0};
+  }
   // Models with elements keep them in a container member, `el`; the elements' own
   // declarations must cover the element struct.
   if constexpr (requires { M::element_fields(); }) {

@@ -98,3 +98,33 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
     CHECK(G->get_element(big, moved - 1, 1)[0] == last_fn);
   }
 }
+
+TEST_CASE("a flat joint's shared properties change for that joint alone, and survive compaction") {
+  // Joints made by one rule share one property set; setting a property on one joint
+  // gives it a set of its own. Giving every joint its own value (a scatter) many times
+  // over leaves stale sets behind, which the group drops; each joint keeps its values.
+  const std::uint8_t model = model_index("flatjoint");
+  auto G = contact_models()[model].make();
+  ContactRule rule;
+  rule.model = model;
+  rule.values = validate_values(model, {{"fj_ten", 2e6}, {"fj_coh", 3e7}, {"fj_emod", 1e9}});
+  const InitContext ic{1e-3, 2e-3, 1e-5, 8e-5, ContactType::BallBall};
+  const PieceLookup none = [](std::string_view) { return std::optional<double>(); };
+  const std::uint32_t n = 300;
+  for (std::uint32_t i = 0; i < n; ++i) REQUIRE(G->create(ContactCommon{}, rule, ic, none, none) == i);
+  const std::size_t ten = field_index(model, "fj_ten"), coh = field_index(model, "fj_coh"),
+                    kn = field_index(model, "fj_kn");
+  G->set(7, ten, Vec3(5e6, 0, 0));
+  CHECK(G->get(7, ten)[0] == 5e6);
+  CHECK(G->get(6, ten)[0] == 2e6);
+  CHECK(G->get(8, ten)[0] == 2e6);
+  CHECK(G->get(7, coh)[0] == 3e7);
+  CHECK(G->get(7, kn)[0] == 1e9 / 3e-3);  // per joint, from fj_emod and the radii
+  for (int round = 0; round < 5; ++round)
+    for (std::uint32_t i = 0; i < n; ++i) G->set(i, ten, Vec3(1e6 + 1000.0 * i + round, 0, 0));
+  for (std::uint32_t i = 0; i < n; ++i) {
+    CAPTURE(i);
+    CHECK(G->get(i, ten)[0] == 1e6 + 1000.0 * i + 4);
+    CHECK(G->get(i, coh)[0] == 3e7);
+  }
+}
