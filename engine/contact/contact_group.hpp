@@ -186,7 +186,7 @@ class ContactGroup final : public ContactGroupBase {
     } else {
       M::init(s, ic);
     }
-    state.push_back(s);
+    state.push_back(std::move(s));
     common.push_back(c);
     return std::uint32_t(common.size() - 1);
   }

@@ -4,6 +4,7 @@
 // variable (read-only: forces, slip flags, accumulated energies). The Lua bindings, the
 // checkpoint layout and the generated reference docs all read these declarations.
 #include <array>
+#include <concepts>
 #include <cstdint>
 #include <string_view>
 #include <variant>
@@ -53,7 +54,7 @@ Field<S> prop(double S::*m, std::string_view name, std::string_view unit, double
               double lo, double hi, std::string_view doc, Inherit inh = Inherit::None) {
   return {{name, unit, doc, FieldKind::Real, true, def, lo, hi, inh}, m};
 }
-template <class S, class I>
+template <class S, std::integral I>
 Field<S> prop_int(I S::*m, std::string_view name, double def, double lo, double hi,
                   std::string_view doc) {
   return {{name, "-", doc, FieldKind::Int, true, def, lo, hi, Inherit::None}, m};
@@ -63,11 +64,12 @@ Field<S> state(double S::*m, std::string_view name, std::string_view unit,
                std::string_view doc) {
   return {{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None}, m};
 }
-template <class S, class I>
+template <class S, std::integral I>
 Field<S> state_int(I S::*m, std::string_view name, std::string_view doc) {
   return {{name, "-", doc, FieldKind::Int, false, 0, -kInf, kInf, Inherit::None}, m};
 }
 template <class S, class V>
+  requires std::same_as<V, Vec3> || std::same_as<V, InPlane>
 Field<S> state_vec(V S::*m, std::string_view name, std::string_view unit,
                    std::string_view doc) {
   return {{name, unit, doc, FieldKind::Vector, false, 0, -kInf, kInf, Inherit::None}, m};

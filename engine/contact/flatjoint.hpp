@@ -27,6 +27,9 @@ struct FlatJointShared {
   double fj_fric = 0, fj_ten = 0, fj_coh = 0, fj_fa = 0, fj_cohres = 0, fj_gap0 = 0;
 };
 
+// (compared and hashed as bytes: no padding)
+static_assert(sizeof(FlatJointShared) == 2 * sizeof(std::int32_t) + 9 * sizeof(double));
+
 struct FlatJointState {
   std::uint32_t shared = 0;        // its FlatJointShared set
   std::int32_t fj_nbond = 0;       // bonded elements

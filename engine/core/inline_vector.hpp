@@ -39,9 +39,10 @@ class InlineVector {
 
   // n copies of v (the old elements are dropped).
   void assign(std::size_t n, const T& v) {
+    const T copy = v;  // (v may be one of ours)
     release();
     allocate(n);
-    for (T& e : *this) e = v;
+    for (T& e : *this) e = copy;
   }
   // Keeps the first min(n, size) elements; new ones are value-initialised.
   void resize(std::size_t n) {
@@ -53,9 +54,9 @@ class InlineVector {
   }
 
  private:
-  void allocate(std::size_t n) {  // on an empty vector
-    size_ = std::uint32_t(n);
+  void allocate(std::size_t n) {  // on an empty vector; a failed allocation leaves it empty
     if (n > N) u_.heap = new T[n];
+    size_ = std::uint32_t(n);
   }
   void release() {
     if (size_ > N) delete[] u_.heap;
