@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -84,6 +85,9 @@ class ContactGroupBase {
   // Field access by declaration index (component 0 for scalars).
   virtual Vec3 get(std::uint32_t i, std::size_t field) const = 0;
   virtual void set(std::uint32_t i, std::size_t field, const Vec3& v) = 0;
+  // Several fields of contact i at once (a restore): a model with shared property sets
+  // then makes one new set, not one per field.
+  virtual void set_fields(std::uint32_t i, std::span<const PropValue> values) = 0;
   virtual void resize(std::size_t n) = 0;
   // Bonded models: install a bond at contact i (false if the model has no bond), or
   // remove it.
@@ -247,10 +251,18 @@ class ContactGroup final : public ContactGroupBase {
     return out;
   }
   void set(std::uint32_t i, std::size_t k, const Vec3& v) override {
+    const PropValue one{std::uint16_t(k), v};
+    set_fields(i, {&one, 1});
+  }
+  void set_fields(std::uint32_t i, std::span<const PropValue> values) override {
     Shared p = shared_of(i);
-    write(state[i], p, k, v);
+    bool shared_changed = false;
+    for (const auto& pv : values) {
+      write(state[i], p, pv.field, pv.v);
+      shared_changed = shared_changed || pv.field < shared_count();
+    }
     if constexpr (kShared)
-      if (k < shared_count()) state[i].shared = intern(p);
+      if (shared_changed) state[i].shared = intern(p);
   }
   bool can_bond() const override { return kBondable; }
   void bond(std::uint32_t i) override {

@@ -1203,10 +1203,14 @@ void apply(Model& m, Saved& s) {
     const std::size_t nc = cd.common.size();
     G.common = std::move(cd.common);  // first: resizing then replacing it held two copies at the peak
     G.resize(nc);
-    for (auto& [k, v] : cd.fields) {
-      for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, v.at(i));
-      v = {};  // (each column is returned as soon as it is installed)
+    // contact by contact, all fields at once (shared property sets: one new set each)
+    std::vector<PropValue> row(cd.fields.size());
+    for (std::size_t i = 0; i < nc; ++i) {
+      for (std::size_t j = 0; j < row.size(); ++j) row[j] = {std::uint16_t(cd.fields[j].first), cd.fields[j].second.at(i)};
+      G.set_fields(std::uint32_t(i), row);
     }
+    cd.fields.clear();
+    cd.fields.shrink_to_fit();
     if (!cd.element_count.empty()) {
       for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), cd.element_count[i]);
       for (auto& [k, v] : cd.elements) {
