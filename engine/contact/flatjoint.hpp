@@ -19,6 +19,8 @@ struct FlatJointElement {
   double gap = 0;             // gap at the centroid
 };
 
+static_assert(sizeof(FlatJointElement) == 40, "an element's size sets a joint's (docs/performance.md)");
+
 // The micro-properties a group of joints usually shares (one set per distinct value,
 // property_table.hpp).
 struct FlatJointShared {
@@ -43,6 +45,8 @@ struct FlatJointState {
   // fj_nr * fj_nal elements, annulus-major; the thesis's 1 x 3 layout needs no allocation
   InlineVector<FlatJointElement, 3> el;
 };
+
+static_assert(sizeof(FlatJointState) == 208, "a 1 x 3 joint's whole state, elements included");
 
 struct FlatJointModel {
   using State = FlatJointState;
