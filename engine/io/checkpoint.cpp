@@ -704,14 +704,29 @@ struct Saved {
   std::vector<ContactRule> rules;
 
   // A field's values: one number per contact (or element), three for a vector field.
-  // Compact because a restore holds every field of every contact at once.
+  // Compact because a restore holds every field of every contact at once: a column
+  // whose values are all the same (the shared properties of a uniform sample, the
+  // flags of an intact one) keeps one.
   struct Column {
     bool vector = false;
+    std::size_t n = 0;  // values
     std::vector<double> v;
-    Vec3 at(std::size_t i) const { return vector ? Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) : Vec3(v[i], 0, 0); }
-    void put(std::size_t i, const Vec3& x) {
+    bool constant() const { return n > 1 && v.size() == (vector ? 3u : 1u); }
+    Vec3 at(std::size_t i) const {
+      if (constant()) i = 0;
+      return vector ? Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) : Vec3(v[i], 0, 0);
+    }
+    void put(std::size_t i, const Vec3& x) {  // (on a column not compressed yet)
       if (vector) v[3 * i] = x.x(), v[3 * i + 1] = x.y(), v[3 * i + 2] = x.z();
       else v[i] = x.x();
+    }
+    void compress() {  // to one value when all are the same (bit for bit)
+      const std::size_t w = vector ? 3 : 1;
+      if (n < 2) return;
+      for (std::size_t j = w; j < v.size(); ++j)
+        if (std::memcmp(&v[j], &v[j % w], sizeof(double)) != 0) return;
+      v.resize(w);
+      v.shrink_to_fit();
     }
   };
   struct ContactData {
@@ -773,6 +788,7 @@ bool retired(std::string_view model, std::string_view field) {
 // A field's column of n values (n x 3 for a vector field).
 Saved::Column read_column(const Reader& r, const std::string& path, FieldKind kind, std::size_t n) {
   Saved::Column c;
+  c.n = n;
   if (kind == FieldKind::Vector) {
     c.vector = true;
     c.v.reserve(3 * n);
@@ -996,8 +1012,13 @@ Saved read_all(const Reader& r) {
     for (const auto& fname : r.strings(C + "/field_names"))
       if (!retired(name, fname)) find_field(cd.model, fname, "contacts '" + C + "'");
     const auto& fields = contact_models()[cd.model].fields;
-    for (std::size_t k = 0; k < fields.size(); ++k)
+    // Each column is compressed as soon as it is read, except where format 1 still has
+    // to be converted value by value.
+    const bool convert = version < 2 && name == "flatjoint";
+    for (std::size_t k = 0; k < fields.size(); ++k) {
       cd.fields.emplace_back(k, read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
+      if (!convert) cd.fields.back().second.compress();
+    }
     const auto& efields = contact_models()[cd.model].element_fields;
     if (!efields.empty()) {
       cd.element_count = r.column<std::uint64_t>(C + "/element_count", nc);
@@ -1005,10 +1026,16 @@ Saved read_all(const Reader& r) {
       for (auto c : cd.element_count) total += c;
       for (const auto& ename : r.strings(C + "/element_names"))
         if (!retired(name, ename)) field_index(efields, ename, "element field", "contacts '" + C + "'");
-      for (std::size_t k = 0; k < efields.size(); ++k)
+      for (std::size_t k = 0; k < efields.size(); ++k) {
         cd.elements.emplace_back(
             k, read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
-      if (version < 2 && name == "flatjoint") flatjoint_from_format_1(cd);
+        if (!convert) cd.elements.back().second.compress();
+      }
+    }
+    if (convert) {
+      flatjoint_from_format_1(cd);
+      for (auto& [k, c] : cd.fields) c.compress();
+      for (auto& [k, c] : cd.elements) c.compress();
     }
     s.contacts.push_back(std::move(cd));
   }
