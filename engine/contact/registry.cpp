@@ -24,13 +24,13 @@ ModelEntry entry() {
   std::size_t bytes = sizeof(typename M::State), declared = declared_bytes(M::fields());
   // Models with shared property sets: the set's declarations must cover it, and the
   // contact's index of its set is not a field.
-  if constexpr (requires { typename M::Shared; }) {
+  if constexpr (ContactGroup<M>::kShared) {
     bytes -= sizeof(std::declval<typename M::State>().shared);
     if (sizeof(typename M::Shared) != declared_bytes(M::shared_fields())) declared = ~std::size_t{0};
   }
   // Models with elements keep them in a container member, `el`; the elements' own
   // declarations must cover the element struct.
-  if constexpr (requires { M::element_fields(); }) {
+  if constexpr (ContactGroup<M>::kHasElements) {
     for (const auto& f : M::element_fields()) element_info.push_back(f.info);
     bytes -= sizeof(std::declval<typename M::State>().el);
     if (sizeof(typename M::Element) != declared_bytes(M::element_fields())) declared = ~std::size_t{0};

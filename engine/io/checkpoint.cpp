@@ -1233,7 +1233,8 @@ void apply(Model& m, Saved& s) {
     // contact by contact, all fields at once (shared property sets: one new set each)
     std::vector<PropValue> row(cd.fields.size());
     for (std::size_t i = 0; i < nc; ++i) {
-      for (std::size_t j = 0; j < row.size(); ++j) row[j] = {std::uint16_t(cd.fields[j].first), cd.fields[j].second.at(i)};
+      for (std::size_t j = 0; j < row.size(); ++j)
+        row[j] = {std::uint16_t(cd.fields[j].first), cd.fields[j].second.at(i)};
       G.set_fields(std::uint32_t(i), row);
     }
     cd.fields.clear();
