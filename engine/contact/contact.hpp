@@ -24,6 +24,13 @@ struct ContactCommon {
 
 static_assert(sizeof(ContactCommon) == 128, "two cache lines per contact: keep the small members together");
 
+// A contact's stiffnesses for the automatic time step, side by side because the gather
+// reads both for every contact of a ball.
+struct ContactStiffness {
+  double tran = 0;  // translational
+  double rot = 0;   // rotational, of pure moment springs
+};
+
 inline std::uint64_t facet_key(WallId wall, std::uint32_t facet) {
   return (std::uint64_t(wall) << 32) | facet;
 }

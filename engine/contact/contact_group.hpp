@@ -106,11 +106,10 @@ class ContactGroupBase {
   std::vector<ContactCommon> common;
   // Bond failures of the last compute, in contact order.
   std::vector<BondBreak> breaks;
-  // Per-contact results of the last compute: timestep stiffnesses (translational, and
-  // rotational of pure moment springs), energy dissipated (only while energy is
-  // tracked; empty otherwise) and slip changes for events. Indexed by contact, as
-  // `common`: each thread writes its own block of contacts.
-  std::vector<double> k_tran, k_rot;
+  // Per-contact results of the last compute: timestep stiffnesses, energy dissipated
+  // (only while energy is tracked; empty otherwise) and slip changes for events.
+  // Indexed by contact, as `common`: each thread writes its own block of contacts.
+  std::vector<ContactStiffness> stiffness;
   std::vector<double> de_slip, de_dashpot;
   std::vector<std::uint8_t> slip_changed;
 };
@@ -299,8 +298,7 @@ class ContactGroup final : public ContactGroupBase {
   void resize(std::size_t n) override {
     common.resize(n);
     state.resize(n);  // (new contacts have the default shared set, 0)
-    k_tran.resize(n);
-    k_rot.resize(n);
+    stiffness.resize(n);
     slip_changed.resize(n);
   }
 
@@ -358,8 +356,7 @@ template <class M>
 template <bool kEnergy>
 [[gnu::flatten]] void ContactGroup<M>::loop(ForceContext& x) {
   const std::size_t n = common.size();
-  k_tran.resize(n);
-  k_rot.resize(n);
+  stiffness.resize(n);
   de_slip.resize(kEnergy ? n : 0);
   de_dashpot.resize(kEnergy ? n : 0);
   slip_changed.resize(n);
@@ -431,8 +428,7 @@ template <bool kEnergy>
       cc.gap = k.gap;
       cc.force = out.force;
       cc.moment = out.moment;
-      k_tran[i] = out.k_tran;
-      k_rot[i] = out.k_rot;
+      stiffness[i] = {out.k_tran, out.k_rot};
       if constexpr (kEnergy) {
         de_slip[i] = out.de_slip;
         de_dashpot[i] = out.de_dashpot;

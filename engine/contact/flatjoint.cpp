@@ -164,7 +164,9 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   }
   // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with
   // b = n x thetab, which in the frame is (-thetab_2, thetab_1).
-  const double b1 = -s.fj_thetab[1], b2 = s.fj_thetab[0], beta = std::sqrt(b1 * b1 + b2 * b2);
+  // |b| is needed only where an element is unbonded: a bonded joint skips the sqrt.
+  const double b1 = -s.fj_thetab[1], b2 = s.fj_thetab[0];
+  double beta = -1;
   const double kn = s.fj_kn, ks = s.fj_ks, g0 = s.fj_gap;
   const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
   // sums over the elements: normal force (tension positive), shear force, twisting moment
@@ -180,6 +182,7 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
     const double r2 = R * G.r2, Ae = G.m.m0 * R2;
     const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
     auto normal_part = [&](bool bonded) -> SectorIntegral {
+      if (!bonded && beta < 0) beta = std::sqrt(b1 * b1 + b2 * b2);
       if (!bonded && g0 - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
       if (bonded || g0 + beta * r2 <= 0)  // closed everywhere (or bonded): from the cached moments
         return {kn * (g0 * Ae + (b1 * G.m.mx + b2 * G.m.my) * R3),

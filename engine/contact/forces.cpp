@@ -38,8 +38,9 @@ void Model::gather(bool stiffness) {
         M -= arm.cross(f) + cc.moment;
       }
       if (stiffness) {
-        kt += G.k_tran[c];
-        kr += G.k_tran[c] * arm.squaredNorm() + G.k_rot[c];
+        const ContactStiffness& k = G.stiffness[c];
+        kt += k.tran;
+        kr += k.tran * arm.squaredNorm() + k.rot;
       }
       load += f.norm();
     });
@@ -60,7 +61,7 @@ void Model::gather(bool stiffness) {
     const ContactCommon& cc = G.common[c];
     w.force += cc.force;
     w.moment += (cc.point - w.pivot).cross(cc.force) + cc.moment;
-    w.stiffness += G.k_tran[c];
+    w.stiffness += G.stiffness[c].tran;
   }
 }
 
