@@ -14,10 +14,11 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 # For the machine it is built on: AVX's three-operand instructions shorten the vector
 # code of the contact laws (CF 6 core, one thread: 8 % faster). With contraction off the
 # results are the same bits as without it; build with -DTALUS_NATIVE=OFF for a binary
-# that runs on any x86-64.
+# that runs on any x86-64. AVX-512 is left out: 3-vectors gain nothing from it, and
+# GCC 12 warns falsely inside Eigen's AVX-512 code.
 option(TALUS_NATIVE "Compile for the building machine's processor (-march=native)" ON)
 if(TALUS_NATIVE)
-  add_compile_options(-march=native)
+  add_compile_options(-march=native -mno-avx512f)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -18,6 +18,7 @@
 #include "contact/property_table.hpp"
 #include "core/balls.hpp"
 #include "core/det_sum.hpp"
+#include "core/error.hpp"
 #include "core/wall.hpp"
 #include "detect/pairs.hpp"
 
@@ -131,6 +132,9 @@ class ContactGroup final : public ContactGroupBase {
  public:
   using State = typename M::State;
   static constexpr bool kHasElements = requires { M::element_fields(); };
+  // Element fields that follow from the joint's stored state (M::derived_element_fields()):
+  // listed after the stored ones.
+  static constexpr bool kDerivedElements = requires { M::derived_element_fields(); };
   // Models whose properties live in shared sets (property_table.hpp): M::Shared with
   // its declarations M::shared_fields(), and State::shared, the contact's set. Field
   // index k < shared_count() is shared field k, the others M::fields()[k - shared_count()].
@@ -276,6 +280,8 @@ class ContactGroup final : public ContactGroupBase {
       std::vector<FieldInfo> v;
       if constexpr (kHasElements)
         for (const auto& f : M::element_fields()) v.push_back(f.info);
+      if constexpr (kDerivedElements)
+        for (const auto& f : M::derived_element_fields()) v.push_back(f.info);
       return v;
     }();
     return info;
@@ -286,11 +292,21 @@ class ContactGroup final : public ContactGroupBase {
   }
   Vec3 get_element(std::uint32_t i, std::size_t e, std::size_t k) const override {
     Vec3 out = Vec3::Zero();
-    if constexpr (kHasElements) read_member(state[i].el[e], M::element_fields()[k].member, out);
+    if constexpr (kHasElements) {
+      const std::size_t stored = M::element_fields().size();
+      if (k < stored) read_member(state[i].el[e], M::element_fields()[k].member, out);
+      if constexpr (kDerivedElements)
+        if (k >= stored) out.x() = M::derived_element_fields()[k - stored].get(state[i], shared_of(i), e);
+    }
     return out;
   }
   void set_element(std::uint32_t i, std::size_t e, std::size_t k, const Vec3& v) override {
-    if constexpr (kHasElements) write_member(state[i].el[e], M::element_fields()[k].member, v);
+    if constexpr (kHasElements) {
+      if (k >= M::element_fields().size())
+        throw Error("element field '" + std::string(element_fields()[k].name) +
+                    "' follows from the joint's state and cannot be set");
+      write_member(state[i].el[e], M::element_fields()[k].member, v);
+    }
   }
   void resize_elements(std::uint32_t i, std::size_t n) override {
     if constexpr (kHasElements) state[i].el.resize(n);

@@ -27,6 +27,7 @@ struct FieldInfo {
   bool property = true;  // false: internal state, read-only
   double def = 0, lo = -kInf, hi = kInf;
   Inherit inherit = Inherit::None;
+  bool derived = false;  // follows from the stored state: computed when read, not stored or saved
 };
 
 // The value type of a pointer to member.
@@ -73,6 +74,21 @@ template <class S, class V>
 Field<S> state_vec(V S::*m, std::string_view name, std::string_view unit,
                    std::string_view doc) {
   return {{name, unit, doc, FieldKind::Vector, false, 0, -kInf, kInf, Inherit::None}, m};
+}
+
+// A read-only element field that follows from its joint's stored state (state S, shared
+// set P): computed when read, so it costs no memory per element.
+template <class S, class P>
+struct DerivedElementField {
+  FieldInfo info;
+  double (*get)(const S& s, const P& p, std::size_t element);
+};
+template <class S, class P>
+DerivedElementField<S, P> derived(std::string_view name, std::string_view unit, std::string_view doc,
+                                  double (*get)(const S&, const P&, std::size_t)) {
+  FieldInfo info{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None};
+  info.derived = true;
+  return {info, get};
 }
 
 // Bytes the declarations cover; a model whose State has undeclared members fails the

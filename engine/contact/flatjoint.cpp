@@ -36,10 +36,40 @@ const std::vector<ElementGeometry>& layout(std::int64_t nr, std::int64_t nal) {
   return g;
 }
 
+// The interface's gap field g(x) = g0 + b.x over a disc of radius R, and the normal
+// stiffness per area. With b = n x thetab, which in the frame is (-thetab_2, thetab_1).
+struct Interface {
+  Interface(double radius, double stiffness, const FlatJointState& s)
+      : R(radius), R2(R * R), R3(R2 * R), R4(R2 * R2), kn(stiffness), g0(s.fj_gap), b1(-s.fj_thetab[1]),
+        b2(s.fj_thetab[0]) {}
+  double R, R2, R3, R4, kn, g0, b1, b2;
+  double beta = -1;  // |b|, needed only where an element is unbonded: a bonded joint skips the sqrt
+};
+
+// An element's normal force (tension positive) and first moments: of its whole area when
+// bonded, otherwise of its compressed part only.
+SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonded) {
+  const double r2 = f.R * G.r2, Ae = G.m.m0 * f.R2;
+  if (!bonded && f.beta < 0) f.beta = std::sqrt(f.b1 * f.b1 + f.b2 * f.b2);
+  if (!bonded && f.g0 - f.beta * r2 >= 0) return {0, 0, 0};  // open everywhere
+  if (bonded || f.g0 + f.beta * r2 <= 0)  // closed everywhere (or bonded): from the cached moments
+    return {f.kn * (f.g0 * Ae + (f.b1 * G.m.mx + f.b2 * G.m.my) * f.R3),
+            f.kn * (f.g0 * G.m.mx * f.R3 + (G.m.mxx * f.b1 + G.m.mxy * f.b2) * f.R4),
+            f.kn * (f.g0 * G.m.my * f.R3 + (G.m.mxy * f.b1 + G.m.myy * f.b2) * f.R4)};
+  return integrate_sector(f.R * G.r1, r2, G.phi1, G.phi2, f.kn, f.g0, f.b1, f.b2, true);
+}
+
 // Energy in an element's normal and shear springs (stiffnesses per area, element area Ae).
-double element_energy(const FlatJointElement& E, double kn, double ks, double Ae) {
-  const double fs2 = E.fs[0] * E.fs[0] + E.fs[1] * E.fs[1];
-  return (kn > 0 ? 0.5 * E.fn * E.fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * fs2 / (ks * Ae) : 0);
+double element_energy(double fn, const InPlane& fs, double kn, double ks, double Ae) {
+  const double fs2 = fs[0] * fs[0] + fs[1] * fs[1];
+  return (kn > 0 ? 0.5 * fn * fn / (kn * Ae) : 0) + (ks > 0 ? 0.5 * fs2 / (ks * Ae) : 0);
+}
+
+// A stored joint's element e, as its last force computation left it: the layout, or
+// nothing when the layout has changed since (the next step starts it unloaded).
+const ElementGeometry* stored_geometry(const FlatJointState& s, const FlatJointShared& p, std::size_t e) {
+  const auto& geom = layout(p.fj_nr, p.fj_nal);
+  return s.el.size() == geom.size() && e < geom.size() ? &geom[e] : nullptr;
 }
 
 // An element's shear spring in interface coordinates (components along t1, t2): the
@@ -102,11 +132,31 @@ const std::vector<Field<FlatJointElement>>& FlatJointModel::element_fields() {
   using E = FlatJointElement;
   static const std::vector<Field<E>> f = {
       state_int(&E::state, "state", "0 unbonded, 1 broken in tension, 2 broken in shear, 3 bonded"),
-      state(&E::fn, "fn", "N", "normal force, tension positive"),
       state_vec(&E::fs, "fs", "N",
                 "shear force on piece 2 in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
-      state(&E::gap, "gap", "m", "gap at the centroid"),
       state_int(&E::slip, "slip", "1 while the (unbonded) element slides"),
+  };
+  return f;
+}
+
+const std::vector<DerivedElementField<FlatJointState, FlatJointShared>>& FlatJointModel::derived_element_fields() {
+  using S = FlatJointState;
+  using P = FlatJointShared;
+  static const std::vector<DerivedElementField<S, P>> f = {
+      derived<S, P>("fn", "N", "normal force, tension positive (from the joint's gap and rotation)",
+                    [](const S& s, const P& p, std::size_t e) {
+                      const ElementGeometry* G = stored_geometry(s, p, e);
+                      if (!G) return 0.0;
+                      Interface f(s.fj_radius, s.fj_kn, s);
+                      return element_normal(*G, f, s.el[e].state == Bonded).force;
+                    }),
+      derived<S, P>("gap", "m", "gap at the centroid (from the joint's gap and rotation)",
+                    [](const S& s, const P& p, std::size_t e) {
+                      const ElementGeometry* G = stored_geometry(s, p, e);
+                      if (!G) return 0.0;
+                      const Interface f(s.fj_radius, s.fj_kn, s);
+                      return f.g0 + f.b1 * (G->xc1 * f.R) + f.b2 * (G->xc2 * f.R);
+                    }),
   };
   return f;
 }
@@ -162,12 +212,8 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
     s.fj_thetab[0] += k.wrel.dot(t1) * k.dt;  // (in the frame too: the bending part of wrel)
     s.fj_thetab[1] += k.wrel.dot(t2) * k.dt;
   }
-  // Gap over the interface: g(x) = fj_gap + (thetab x x).n = fj_gap + b.x with
-  // b = n x thetab, which in the frame is (-thetab_2, thetab_1).
-  // |b| is needed only where an element is unbonded: a bonded joint skips the sqrt.
-  const double b1 = -s.fj_thetab[1], b2 = s.fj_thetab[0];
-  double beta = -1;
-  const double kn = s.fj_kn, ks = s.fj_ks, g0 = s.fj_gap;
+  Interface f(R, s.fj_kn, s);
+  const double kn = s.fj_kn, ks = s.fj_ks;
   const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
   // sums over the elements: normal force (tension positive), shear force, twisting moment
   // about n, first moment of the normal stress
@@ -175,25 +221,14 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   std::int32_t nbond = 0;
   bool slip_changed = false;
   const auto& geom = layout(p.fj_nr, p.fj_nal);
-  const double R2 = R * R, R3 = R2 * R, R4 = R2 * R2;
   for (std::size_t ie = 0; ie < ne; ++ie) {
     const ElementGeometry& G = geom[ie];
     FlatJointElement& E = s.el[ie];
-    const double r2 = R * G.r2, Ae = G.m.m0 * R2;
+    const double Ae = G.m.m0 * f.R2;
     const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
-    auto normal_part = [&](bool bonded) -> SectorIntegral {
-      if (!bonded && beta < 0) beta = std::sqrt(b1 * b1 + b2 * b2);
-      if (!bonded && g0 - beta * r2 >= 0) return {0, 0, 0};  // open everywhere
-      if (bonded || g0 + beta * r2 <= 0)  // closed everywhere (or bonded): from the cached moments
-        return {kn * (g0 * Ae + (b1 * G.m.mx + b2 * G.m.my) * R3),
-                kn * (g0 * G.m.mx * R3 + (G.m.mxx * b1 + G.m.mxy * b2) * R4),
-                kn * (g0 * G.m.my * R3 + (G.m.mxy * b1 + G.m.myy * b2) * R4)};
-      return integrate_sector(R * G.r1, r2, G.phi1, G.phi2, kn, g0, b1, b2, true);
-    };
     const bool was_bonded = E.state == Bonded;
-    SectorIntegral I = normal_part(was_bonded);
-    E.fn = I.force;
-    E.gap = g0 + b1 * xc1 + b2 * xc2;
+    SectorIntegral I = element_normal(G, f, was_bonded);
+    double fn = I.force;
     // shear displacement at the centroid: sliding plus the twist's n x xe
     const double du1 = (vs1 - wt * xc2) * k.dt, du2 = (vs2 + wt * xc1) * k.dt;
     double& f1 = E.fs[0];
@@ -203,19 +238,19 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
     if (was_bonded) {
       element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
       // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
-      const double shear_strength = p.fj_coh * Ae - E.fn * tanfa;
+      const double shear_strength = p.fj_coh * Ae - fn * tanfa;
       std::int32_t mode = Bonded;
-      if (E.fn >= p.fj_ten * Ae) mode = BrokenTension;
+      if (fn >= p.fj_ten * Ae) mode = BrokenTension;
       else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
       if (mode != Bonded) {
         if (out.breaks)
           out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xc1 * t1 + xc2 * t2,
-                                 std::sqrt(Ae / kPi), element_energy(E, kn, ks, Ae)});
+                                 std::sqrt(Ae / kPi), element_energy(fn, E.fs, kn, ks, Ae)});
         E.state = mode;
-        I = normal_part(false);  // it keeps only its compressed part
-        E.fn = I.force;
+        I = element_normal(G, f, false);  // it keeps only its compressed part
+        fn = I.force;
         // and its shear force is limited by friction from now on
-        const double limit = p.fj_fric * std::max(0.0, -E.fn) + p.fj_cohres * Ae;
+        const double limit = p.fj_fric * std::max(0.0, -fn) + p.fj_cohres * Ae;
         const double mag = std::sqrt(f1 * f1 + f2 * f2);
         if (mag > limit) {
           f1 *= limit / mag;
@@ -227,10 +262,10 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
       }
     } else {
       const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? p.fj_cohres * Ae : 0;
-      E.slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -E.fn) + cohres, out);
+      E.slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
     }
     slip_changed = slip_changed || E.slip != slip0;
-    sum_fn += E.fn;
+    sum_fn += fn;
     sum_fs1 += f1;
     sum_fs2 += f2;
     sum_mt += xc1 * f2 - xc2 * f1;
@@ -243,17 +278,20 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   out.force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
   out.moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
   out.slip_changed = slip_changed;
-  out.k_tran = std::max(kn, ks) * kPi * R2;
-  out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
+  out.k_tran = std::max(kn, ks) * kPi * f.R2;
+  out.k_rot = std::max(kn * kPi * f.R2 * f.R2 / 4, ks * kPi * f.R2 * f.R2 / 2);
 }
 
 double FlatJointModel::strain_energy(const State& s, const Shared& p, const ContactGeometry&) {
   const auto& geom = layout(p.fj_nr, p.fj_nal);
   // a changed layout (the next step starts it unloaded), or no force computed yet
   if (s.el.size() != geom.size() || s.fj_radius <= 0) return 0;
-  const double R2 = s.fj_radius * s.fj_radius;
+  Interface f(s.fj_radius, s.fj_kn, s);
   double e = 0;
-  for (std::size_t ie = 0; ie < geom.size(); ++ie) e += element_energy(s.el[ie], s.fj_kn, s.fj_ks, geom[ie].m.m0 * R2);
+  for (std::size_t ie = 0; ie < geom.size(); ++ie) {
+    const double fn = element_normal(geom[ie], f, s.el[ie].state == Bonded).force;
+    e += element_energy(fn, s.el[ie].fs, s.fj_kn, s.fj_ks, geom[ie].m.m0 * f.R2);
+  }
   return e;
 }
 

@@ -11,15 +11,15 @@
 
 namespace talus {
 
+// What an element carries from step to step. Its normal force and gap follow from the
+// joint's gap and rotation (FlatJointModel::derived_element_fields): not stored.
 struct FlatJointElement {
   std::int32_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
   std::int32_t slip = 0;      // 1 while an unbonded element slides
-  double fn = 0;              // normal force, tension positive
   InPlane fs = {0, 0};        // shear force on piece 2, along fj_t1 and n x fj_t1
-  double gap = 0;             // gap at the centroid
 };
 
-static_assert(sizeof(FlatJointElement) == 40, "an element's size sets a joint's (docs/performance.md)");
+static_assert(sizeof(FlatJointElement) == 24, "an element's size sets a joint's (docs/performance.md)");
 
 // The micro-properties a group of joints usually shares (one set per distinct value,
 // property_table.hpp).
@@ -46,7 +46,7 @@ struct FlatJointState {
   InlineVector<FlatJointElement, 3> el;
 };
 
-static_assert(sizeof(FlatJointState) == 208, "a 1 x 3 joint's whole state, elements included");
+static_assert(sizeof(FlatJointState) == 160, "a 1 x 3 joint's whole state, elements included");
 
 struct FlatJointModel {
   using State = FlatJointState;
@@ -59,6 +59,7 @@ struct FlatJointModel {
   static const std::vector<Field<Shared>>& shared_fields();
   static const std::vector<Field<State>>& fields();
   static const std::vector<Field<Element>>& element_fields();
+  static const std::vector<DerivedElementField<State, Shared>>& derived_element_fields();
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);

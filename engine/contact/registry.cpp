@@ -35,6 +35,8 @@ ModelEntry entry() {
     bytes -= sizeof(std::declval<typename M::State>().el);
     if (sizeof(typename M::Element) != declared_bytes(M::element_fields())) declared = ~std::size_t{0};
   }
+  if constexpr (ContactGroup<M>::kDerivedElements)
+    for (const auto& f : M::derived_element_fields()) element_info.push_back(f.info);
   return {M::name, M::doc, info, element_info, [] { return std::make_unique<ContactGroup<M>>(); }, bytes, declared};
 }
 }  // namespace

@@ -1,10 +1,10 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 3 (N balls, W walls, C contacts of a model):
+// Layout, format_version 4 (N balls, W walls, C contacts of a model):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
-//                     read; formats 1 and 2 held flat-joint fields this one does not
+//                     read; formats 1 to 3 held flat-joint fields this one does not
 //                     keep: skipped, see retired())
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
@@ -556,6 +556,7 @@ void save_all(hid_t file, const Model& m) {
       std::vector<std::string> enames;
       for (std::size_t k = 0; k < efields.size(); ++k) {
         const FieldInfo& f = efields[k];
+        if (f.derived) continue;  // (follows from what is saved)
         require_link_name("element field", f.name);
         enames.emplace_back(f.name);
         std::vector<Vec3> v;
@@ -780,9 +781,11 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
 // Fields (and element fields) that older builds saved and this one no longer keeps,
 // because they repeat or follow from what is kept: skipped when read. Flat joints until
 // 2026-12-15: fj_force and fj_moment (the contact's force and moment) and each element's
-// bending moment mb.
+// bending moment mb; until 2026-12-18 each element's normal force fn and gap (now
+// computed from the joint's gap and rotation when read).
 bool retired(std::string_view model, std::string_view field) {
-  return model == "flatjoint" && (field == "fj_force" || field == "fj_moment" || field == "mb");
+  return model == "flatjoint" &&
+         (field == "fj_force" || field == "fj_moment" || field == "mb" || field == "fn" || field == "gap");
 }
 
 // A field's column of n values (n x 3 for a vector field).
@@ -1027,6 +1030,7 @@ Saved read_all(const Reader& r) {
       for (const auto& ename : r.strings(C + "/element_names"))
         if (!retired(name, ename)) field_index(efields, ename, "element field", "contacts '" + C + "'");
       for (std::size_t k = 0; k < efields.size(); ++k) {
+        if (efields[k].derived) continue;
         cd.elements.emplace_back(
             k, read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
         if (!convert) cd.elements.back().second.compress();

@@ -17,7 +17,7 @@
 // re-attaches a sampler and keeps the data; until then the history is not sampled).
 // Built-in history probes get their sampler rebuilt from the saved spec.
 //
-// Layout (format_version 3; 1 and 2 are still read): root attributes `format` ("talus checkpoint"),
+// Layout (format_version 4; 1 to 3 are still read): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
 // /assignment, /contacts/<model name>, /histories/<index>, /cracks (see checkpoint.cpp).
 // /histories, /cracks and the model attribute energy_bond_break were added later without
@@ -29,7 +29,7 @@ namespace talus {
 
 class Model;
 
-inline constexpr int kCheckpointFormatVersion = 3;
+inline constexpr int kCheckpointFormatVersion = 4;
 
 // Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
 // talus::Error naming the file on failure.

@@ -52,6 +52,8 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
     const PieceLookup none = [](std::string_view) { return std::optional<double>(); };
     const bool joint = std::string(name) == "flatjoint";
     const std::size_t marker = field_index(model, joint ? "fj_gap" : "fn");
+    // the element's shear force: stored, two components in the joint's frame
+    const std::size_t fs = joint ? field_index(G->element_fields(), "fs", "element field", name) : 0;
     for (std::uint32_t i = 0; i < order.size(); ++i) {
       ContactCommon c;
       c.id1 = 10 + i;
@@ -60,7 +62,7 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
       G->set(i, marker, Vec3(0.5 + i, 0, 0));
       if (joint) {
         G->resize_elements(i, i + 1);
-        G->set_element(i, i, 1, Vec3(7.0 + i, 0, 0));  // element field 1 (fn) of the last element
+        G->set_element(i, i, fs, Vec3(7.0 + i, 0, 0));  // the last element's
       }
     }
     G->permute(order);
@@ -72,7 +74,7 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
       CHECK(G->get(k, marker)[0] == 0.5 + order[k]);
       if (joint) {
         REQUIRE(G->element_count(k) == order[k] + 1);
-        CHECK(G->get_element(k, order[k], 1)[0] == 7.0 + order[k]);
+        CHECK(G->get_element(k, order[k], fs)[0] == 7.0 + order[k]);
       }
     }
     if (!joint) continue;
@@ -80,22 +82,21 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
     // across that limit keeps the leading elements, and removing a contact moves the
     // last one (with its elements) into the hole.
     const std::uint32_t big = 0;  // holds the contact of order[0] = 3: four elements
-    G->set_element(big, 1, 1, Vec3(-2.5, 0, 0));
+    G->set_element(big, 1, fs, Vec3(-2.5, 0, 0));
     G->resize_elements(big, 2);
     REQUIRE(G->element_count(big) == 2);
-    CHECK(G->get_element(big, 1, 1)[0] == -2.5);
+    CHECK(G->get_element(big, 1, fs)[0] == -2.5);
     G->resize_elements(big, 5);
-    CHECK(G->get_element(big, 1, 1)[0] == -2.5);
-    CHECK(G->get_element(big, 4, 1)[0] == 0.0);
-    const std::size_t fs = 2;  // the shear force: two components in the joint's frame
+    CHECK(G->get_element(big, 1, fs)[0] == -2.5);
+    CHECK(G->get_element(big, 4, fs)[0] == 0.0);
     G->set_element(big, 4, fs, Vec3(1.5, -0.5, 0));
     CHECK(G->get_element(big, 4, fs) == Vec3(1.5, -0.5, 0));
     const std::uint32_t last = std::uint32_t(G->size() - 1);
     const std::size_t moved = G->element_count(last);
-    const double last_fn = G->get_element(last, moved - 1, 1)[0];
+    const double last_fs = G->get_element(last, moved - 1, fs)[0];
     G->remove(big);
     REQUIRE(G->element_count(big) == moved);
-    CHECK(G->get_element(big, moved - 1, 1)[0] == last_fn);
+    CHECK(G->get_element(big, moved - 1, fs)[0] == last_fs);
   }
 }
 
