@@ -104,6 +104,31 @@ test.case("bending breaks the tensile half first; the compressed half holds", fu
   test.is_true(c:element(3 - broken).fn < 0, "the bonded half is compressed")
 end)
 
+-- An element's fn and gap are not stored but follow from the joint's gap and rotation:
+-- over a bent and pressed 3 x 4 joint, the gaps lie on one plane through fj_gap (their
+-- area-weighted mean is fj_gap, the centroid of the whole disc being its centre) and a
+-- bonded element's fn is -kn times its area times its centroid gap.
+test.case("element gaps and normal forces follow the interface's gap and rotation", function()
+  local m, a, b, c = pair{ fj_nr = 3, fj_nal = 4 }
+  b.vel = {-1e-4, 0, 0}
+  b.spin = {0, 2e-2, 1e-2}
+  m:cycle(50)
+  test.equal(c.fj_nbond, 12, "still bonded")
+  local mean, lo, hi, worst = 0, math.huge, -math.huge, 0
+  for k = 1, 12 do
+    local ring = (k - 1) // 4 + 1  -- annuli of radii (ring - 1) R / 3 .. ring R / 3
+    local area = A * ((ring / 3) ^ 2 - ((ring - 1) / 3) ^ 2) / 4
+    local e = c:element(k)
+    mean = mean + area * e.gap / A
+    lo, hi = math.min(lo, e.gap), math.max(hi, e.gap)
+    worst = math.max(worst, math.abs(e.fn - KN * area * e.gap) / (KN * area))
+  end
+  test.is_true(lo < 0 and hi - lo > 0.5 * -lo, "pressed and bent: the gaps differ (" .. lo .. " to " .. hi .. ")")
+  local scale = math.max(-lo, hi)
+  test.is_true(worst <= 1e-12 * scale, "fn = kn A_e gap_e, off by " .. worst .. " m of gap")
+  test.is_true(math.abs(mean - c.fj_gap) <= 1e-12 * scale, "area-weighted mean gap " .. mean .. " = fj_gap " .. c.fj_gap)
+end)
+
 test.case("a fully broken joint still resists rotation while compressed: M = kn I theta", function()
   local m, a, b, c = pair({ fj_nr = 2, fj_nal = 4 }, false)  -- slit: no bond at all
   b.vel = {-1e-3, 0, 0}
