@@ -5,7 +5,7 @@
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
-//                     keep: skipped, see retired())
+//                     keep or derives: skipped, see retired())
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
 //                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
@@ -781,11 +781,10 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
 // Fields (and element fields) that older builds saved and this one no longer keeps,
 // because they repeat or follow from what is kept: skipped when read. Flat joints until
 // 2026-12-15: fj_force and fj_moment (the contact's force and moment) and each element's
-// bending moment mb; until 2026-12-18 each element's normal force fn and gap (now
-// computed from the joint's gap and rotation when read).
+// bending moment mb. (Element fields a build derives, such as a flat-joint element's fn
+// and gap, saved up to format 3, are known by name and skipped as derived.)
 bool retired(std::string_view model, std::string_view field) {
-  return model == "flatjoint" &&
-         (field == "fj_force" || field == "fj_moment" || field == "mb" || field == "fn" || field == "gap");
+  return model == "flatjoint" && (field == "fj_force" || field == "fj_moment" || field == "mb");
 }
 
 // A field's column of n values (n x 3 for a vector field).
@@ -1030,7 +1029,7 @@ Saved read_all(const Reader& r) {
       for (const auto& ename : r.strings(C + "/element_names"))
         if (!retired(name, ename)) field_index(efields, ename, "element field", "contacts '" + C + "'");
       for (std::size_t k = 0; k < efields.size(); ++k) {
-        if (efields[k].derived) continue;
+        if (efields[k].derived) continue;  // (computed from the rest; older files hold it)
         cd.elements.emplace_back(
             k, read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
         if (!convert) cd.elements.back().second.compress();
