@@ -282,18 +282,20 @@ void Model::narrow_phase() {
   std::vector<std::vector<std::uint32_t>> bb_act(omp_get_max_threads()), bf_act(bb_act.size());
   run_chunks(bb_.size(), [&](std::size_t lo, std::size_t hi, int t) {
     for (std::size_t p = lo; p < hi; ++p) {
+      const std::int32_t c = bb_.contact[p];
+      // a bond stays whatever the distance: most pairs of a bonded sample end here
+      if (c >= 0 && bb_.persistent[p]) continue;
       const std::uint32_t a = bb_.a[p], b = bb_.b[p];
       // gap <= g compared as squared distances: no square root per candidate pair
       const double d2 = (balls.pos[b] - balls.pos[a]).squaredNorm();
       const double rsum = balls.radius[a] + balls.radius[b];
       auto within = [&](double g) { return rsum + g >= 0 && d2 <= (rsum + g) * (rsum + g); };
-      const std::int32_t c = bb_.contact[p];
       const double gap = assignment.rule(bb_.rule[p]).gap;
       if (c < 0) {
         // pebbles of one clump do not touch each other
         if (balls.clump[a] >= 0 && balls.clump[a] == balls.clump[b]) continue;
         if (within(gap)) bb_act[t].push_back(std::uint32_t(p) << 1 | kCreate);
-      } else if (!within(gap) && !bb_.persistent[p] && !groups_[bb_.model[p]]->persistent(c)) {
+      } else if (!within(gap) && !groups_[bb_.model[p]]->persistent(c)) {
         bb_act[t].push_back(std::uint32_t(p) << 1 | kDelete);
       }
     }

@@ -35,8 +35,8 @@ double Model::compute_dt() {
   for (std::size_t s = 0; s < n; ++s) {
     if (balls.flags[s] & kGhost) continue;
     const double kt = balls.k_tran[s], kr = balls.k_rot[s];
-    if (kt > 0) crit = std::min(crit, std::sqrt(balls.mass[s] / kt));
-    if (kr > 0) crit = std::min(crit, std::sqrt(balls.inertia[s] / kr));
+    if (kt > 0) crit = std::min(crit, balls.mass[s] / kt);
+    if (kr > 0) crit = std::min(crit, balls.inertia[s] / kr);
     if (tol > 0) {
       const double v = balls.vel[s].norm();
       const double a =
@@ -51,7 +51,9 @@ double Model::compute_dt() {
   }
   // (a FIRE solve may stretch the stiffness limit, never the kinematic one)
   const double stretch = relaxing_ && timestep.kind == TimestepMode::Auto ? fire_.dt_factor : 1.0;
-  double dt = std::min(timestep.safety * crit * stretch, kin);
+  // crit held the least m/k: its square root is the least sqrt(m/k), to the bit (sqrt is
+  // correctly rounded and monotone), with one square root instead of two per ball
+  double dt = std::min(timestep.safety * std::sqrt(crit) * stretch, kin);
   if (!std::isfinite(dt)) dt = timestep.max;
   dt = std::min(dt, timestep.max);
   if (timestep.kind == TimestepMode::Measure) measured_dt_ = std::min(measured_dt_, dt);
