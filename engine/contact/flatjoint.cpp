@@ -198,9 +198,9 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
     const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
     s.fj_t1 = n.cross(axis).normalized();
   } else {
+    // (the rotation projects into the new plane and keeps the length: t1 stays a unit
+    // vector, to rounding, without normalising it again)
     s.fj_t1 = rotate_into_plane(s.fj_t1, k);
-    s.fj_t1 -= s.fj_t1.dot(n) * n;
-    s.fj_t1.normalize();
   }
   const Vec3 t1 = s.fj_t1, t2 = n.cross(t1);
   const double vn = k.vrel.dot(n), vs1 = k.vrel.dot(t1), vs2 = k.vrel.dot(t2);
