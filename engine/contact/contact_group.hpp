@@ -140,8 +140,10 @@ class ContactGroup final : public ContactGroupBase {
   // index k < shared_count() is shared field k, the others M::fields()[k - shared_count()].
   static constexpr bool kShared = requires { typename M::Shared; };
   using Shared = typename SharedOf<M>::type;
-  // Only bonded models have contacts that outlive their creation gap.
-  static constexpr bool kBondable = requires(State& s) { M::bond(s); };
+  // Only bonded models have contacts that outlive their creation gap. A model with
+  // shared sets bonds in the layout its set gives (the flat joint's elements).
+  static constexpr bool kBondsWithShared = requires(State& s, const Shared& p) { M::bond(s, p); };
+  static constexpr bool kBondable = requires(State& s) { M::bond(s); } || kBondsWithShared;
 
   std::string_view name() const override { return M::name; }
   // Every field: the shared ones first.
@@ -269,7 +271,8 @@ class ContactGroup final : public ContactGroupBase {
   }
   bool can_bond() const override { return kBondable; }
   void bond(std::uint32_t i) override {
-    if constexpr (kBondable) M::bond(state[i]);
+    if constexpr (kBondsWithShared) M::bond(state[i], shared_of(i));
+    else if constexpr (kBondable) M::bond(state[i]);
   }
   void unbond(std::uint32_t i) override {
     if constexpr (kShared) M::unbond(state[i], shared_of(i));

@@ -170,15 +170,15 @@ void FlatJointModel::init(State& s, const Shared& p, const InitContext& c) {
   s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{});
 }
 
-void FlatJointModel::bond(State& s) {
-  for (auto& e : s.el) e = FlatJointElement{Bonded};
+void FlatJointModel::bond(State& s, const Shared& p) {
+  s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{Bonded});
   s.fj_gap = 0;
   s.fj_thetab = {0, 0};
   s.fj_nbond = std::int32_t(s.el.size());
 }
 
 void FlatJointModel::unbond(State& s, const Shared& p) {
-  for (auto& e : s.el) e = FlatJointElement{};
+  s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{});
   s.fj_gap = p.fj_gap0;
   s.fj_thetab = {0, 0};
   s.fj_nbond = 0;

@@ -66,7 +66,10 @@ struct FlatJointModel {
   static bool persistent(const State& s) { return s.fj_nbond > 0; }
   // Bonded type: every element bonded, gap and rotation zero, no stress. Unbonding makes
   // every element unbonded with the interface gap fj_gap0: slit when 0, gapped when > 0.
-  static void bond(State& s);
+  // Both lay the elements out as fj_nr and fj_nal say now (they may have been set since
+  // the joint was made; the next force computation would otherwise start a new layout
+  // unbonded).
+  static void bond(State& s, const Shared& p);
   static void unbond(State& s, const Shared& p);
 };
 

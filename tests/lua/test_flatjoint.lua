@@ -70,6 +70,21 @@ test.case("pure normal load: 1x1, 3x1 and 10x5 layouts give the same elastic res
   test.near(forces[3], forces[1], 1e-12)
 end)
 
+test.case("bonding after the layout changed bonds the new layout: every element carries kn A_e d", function()
+  local m, a, b, c = pair{ fj_nr = 1, fj_nal = 3 }
+  c.fj_nr, c.fj_nal = 2, 4
+  c:bond()
+  test.equal(c:element_count(), 8, "elements laid out 2 x 4 at once")
+  test.equal(c.fj_nbond, 8, "all bonded")
+  b.vel = {1e-3, 0, 0}
+  m:cycle(1000)  -- opens 1e-6 m: only bonded elements carry tension
+  test.equal(c.fj_nbond, 8, "still bonded after cycling")
+  test.near(-c.force.x, KN * A * 1e-6, 1e-9, "tension kn A d over the whole interface")
+  c:unbond()
+  test.equal(c:element_count(), 8, "unbonding keeps the layout")
+  test.equal(c.fj_nbond, 0, "none bonded")
+end)
+
 test.case("shear under constant normal stress fails at (c - sigma tan phi) A", function()
   local coh, fa, sigma = 2e6, 30, -1e6
   local m, a, b, c = pair{ fj_coh = coh, fj_fa = fa, fj_fric = 0.3 }
