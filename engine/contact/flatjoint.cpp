@@ -59,6 +59,9 @@ SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonde
   return integrate_sector(f.R * G.r1, r2, G.phi1, G.phi2, f.kn, f.g0, f.b1, f.b2, true);
 }
 
+// How many elements the joint's layout has now (fj_nr annuli times fj_nal sectors).
+std::size_t element_count(const FlatJointShared& p) { return std::size_t(p.fj_nr * p.fj_nal); }
+
 // Energy in an element's normal and shear springs (stiffnesses per area, element area Ae).
 double element_energy(double fn, const InPlane& fs, double kn, double ks, double Ae) {
   const double fs2 = fs[0] * fs[0] + fs[1] * fs[1];
@@ -167,18 +170,18 @@ void FlatJointModel::init(State& s, const Shared& p, const InitContext& c) {
     s.fj_kn = p.fj_emod / L;
     s.fj_ks = s.fj_kn / p.fj_kratio;
   }
-  s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{});
+  s.el.assign(element_count(p), FlatJointElement{});
 }
 
 void FlatJointModel::bond(State& s, const Shared& p) {
-  s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{Bonded});
+  s.el.assign(element_count(p), FlatJointElement{Bonded});
   s.fj_gap = 0;
   s.fj_thetab = {0, 0};
   s.fj_nbond = std::int32_t(s.el.size());
 }
 
 void FlatJointModel::unbond(State& s, const Shared& p) {
-  s.el.assign(std::size_t(p.fj_nr * p.fj_nal), FlatJointElement{});
+  s.el.assign(element_count(p), FlatJointElement{});
   s.fj_gap = p.fj_gap0;
   s.fj_thetab = {0, 0};
   s.fj_nbond = 0;
@@ -189,7 +192,7 @@ void FlatJointModel::unbond(State& s, const Shared& p) {
 // and t2, so one rotation of t1 per contact turns them all, and the per-element sums are
 // scalars.
 void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, ForceResult& out) {
-  const std::size_t ne = std::size_t(p.fj_nr * p.fj_nal);
+  const std::size_t ne = element_count(p);
   if (s.el.size() != ne) s.el.assign(ne, FlatJointElement{});  // layout changed: fresh, unbonded
   const Vec3& n = k.n;
   const double R = p.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
