@@ -11,7 +11,7 @@ local psd = talus.psd.bentheimer():coarsen(p.cf)
 local v = talus.genesis.vessel{ model = m, shape = "hollow_cylinder", outer_radius = p.outer, inner_radius = p.inner,
                                 height = p.height, modulus = p.emod }
 print(string.format("CF %g: expecting about %d grains", p.cf,
-  math.floor(psd:expected_count(v.volume, talus.psd.bentheimer_porosity))))
+  math.floor(psd:expected_count(v.volume, talus.psd.bentheimer_packed_porosity))))
 local t0 = talus.clock()
 local r = talus.genesis.pack{ model = m, vessel = v, psd = psd, pressure = p.pressure, emod = p.emod,
                               kratio = p.kratio, min_contacts = 3 }

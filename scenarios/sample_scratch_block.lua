@@ -13,8 +13,8 @@ local fine, coarse = base:coarsen(p.cf_fine), base:coarsen(p.cf_coarse)
 local v = talus.genesis.vessel{ model = m, shape = "box", lo = {0, 0, 0}, hi = {p.length, p.width, p.height},
                                 modulus = p.emod }
 local zone_volume = p.length * p.width * p.layer
-local expect = fine:expected_count(zone_volume, talus.psd.bentheimer_porosity)
-  + coarse:expected_count(v.volume - zone_volume, talus.psd.bentheimer_porosity)
+local expect = fine:expected_count(zone_volume, talus.psd.bentheimer_packed_porosity)
+  + coarse:expected_count(v.volume - zone_volume, talus.psd.bentheimer_packed_porosity)
 print(string.format("expecting about %d grains (fine layer %.1f mm at CF %g, CF %g below)", math.floor(expect),
   1e3 * p.layer, p.cf_fine, p.cf_coarse))
 local t0 = talus.clock()

@@ -53,7 +53,7 @@ function bentheimer.pack(t)
   local curve = psd.bentheimer():coarsen(cf)
   local say = t.log and print or function() end
   say(string.format("CF %g: expecting about %d grains", cf,
-    math.floor(curve:expected_count(v.volume, psd.bentheimer_porosity) + 0.5)))
+    math.floor(curve:expected_count(v.volume, psd.bentheimer_packed_porosity) + 0.5)))
   local t0 = clock()
   local pack = genesis.pack{ model = m, vessel = v, psd = curve, pressure = t.pressure or 1e5, emod = emod,
                              kratio = t.kratio or 2.5, min_contacts = 3, log = t.log, fire_dt = t.fire_dt }

@@ -174,14 +174,15 @@ local psd_functions = {
     doc = "A volume log-normal in diameter (ln d normal with mean ln(median) and standard deviation sigma), "
       .. "truncated to [d_min, d_max], renormalised and tabulated at `points` diameters evenly spaced in log(d)." },
   { name = "bentheimer", signature = "talus.psd.bentheimer([{replace_fines = true}]) -> psd",
-    doc = "The built-in Bentheimer sandstone curve: lognormal{median = 0.35 mm, sigma = 0.37, d_min = 18 um, "
+    doc = "The built-in Bentheimer sandstone curve: lognormal{median = 0.252 mm, sigma = 0.16, d_min = 18 um, "
       .. "d_max = 500 um} with its finest 8 % (the grains below 0.2 mm) replaced by 0.2 mm grains, as the thesis did; "
-      .. "{replace_fines = false} gives the curve before the replacement. At porosity 0.22 it fills the 1.5 in x 3 in "
-      .. "core with 5.55 million grains at CF 1 (thesis: 5.6 million); docs/genesis.md says how it was made." },
+      .. "{replace_fines = false} gives the curve before the replacement. Packed, it fills the 1.5 in x 3 in core "
+      .. "with the grains of the thesis's Table 4-5 (258,000 at CF 3, 33,000 at CF 6, to within 2.3 %); "
+      .. "docs/genesis.md says how it was made." },
   { name = "is_psd", signature = "talus.psd.is_psd(x) -> boolean", doc = "Whether x is a PSD." },
 }
 local psd_values = {
-  { name = "bentheimer_porosity", doc = "0.22: the Bentheimer porosity (Al-Yaseri et al. 2014, 21-23 %, same batch as the thesis's cores) at which bentheimer() reproduces the thesis's counts." },
+  { name = "bentheimer_packed_porosity", doc = "0.38: the porosity at which expected_count of bentheimer() predicts the grains of a sample packed by genesis.pack (cloud porosity 0.35, floaters removed), and the thesis's Table 4-5 (the rock itself: 0.21-0.23, Al-Yaseri et al. 2014)." },
 }
 local psd_internal = { _methods = "the method table of PSD objects" }
 local psd_methods = {

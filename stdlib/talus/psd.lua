@@ -227,29 +227,32 @@ end
 -- The thesis (Joodi 2018, Ch. 4.2 and 4.3.3) gives for Bentheimer sandstone (Gildehaus):
 --   grain size 18 to 500 um; typical grain about 0.3 mm (Al-Yaseri et al. 2014, from the
 --   same batch, porosity 21-23 %); the finest 8 % of the measured curve (Figure 4-3, not in
---   the text) were replaced by grains of 0.2 mm, and the core 1.5 in x 3 in at CF 1 then
---   needed 5.6 million grains (Table 4-5).
+--   the text) were replaced by grains of 0.2 mm; Table 4-5 lists the grains of the packed
+--   1.5 in x 3 in core at each CF (258,000 at CF 3, 33,000 at CF 6; 5.6 million at CF 1,
+--   a sample never built, and inconsistent with the other rows, which times CF^3 all give
+--   6.9-7.1 million).
 -- The curve, since Figure 4-3's points are not available:
---   * volume log-normal in diameter: ln d normal with median 0.35 mm and sigma 0.37,
+--   * volume log-normal in diameter: ln d normal with median 0.252 mm and sigma 0.16,
 --     truncated to [18 um, 500 um] and renormalised, tabulated at 64 diameters evenly
 --     spaced in log d (talus.psd.lognormal);
 --   * the two parameters were chosen together so that (a) the 8 % volume quantile of the
---     curve is 0.2 mm (200.6 um): "replace the finest 8 % by 0.2 mm grains" then lifts
---     exactly the grains finer than 0.2 mm to 0.2 mm, and (b) the expected count for the
---     core, radius 0.01905 m and height 0.0762 m, at porosity 0.22 (the middle of
---     Al-Yaseri's 21-23 %) is 5.6 million after that replacement: it comes to
---     5.55 million (-0.9 %);
---   * what it reproduces besides: d50 = 0.324 mm (the "typical grain of about 0.3 mm"),
---     d10 = 0.21 mm, d90 = 0.45 mm; at CF 3 the count is 5.55e6 / 27 = 206,000 (the thesis
---     built 258,000 at CF 3: -20 %; its Table 4-5 falls more slowly than CF^-3 above CF 1).
+--     curve is 0.2 mm (200.8 um): "replace the finest 8 % by 0.2 mm grains" then lifts
+--     exactly the grains finer than 0.2 mm to 0.2 mm, so the finest grain is 0.2 mm, the
+--     D_min of the thesis's installation gap; and (b) the core packed by genesis.pack
+--     (cloud porosity 0.35, floaters removed) has the grains of Table 4-5's coarser rows:
+--     32,544 at CF 6 measured with median 0.2511 mm (33,000 in the thesis), so about
+--     258,000 at CF 3;
+--   * what it reproduces besides: d50 = 0.252 mm (the "typical grain of about 0.3 mm" is
+--     the looser figure), d10 = 0.205 mm, d90 = 0.310 mm: a well-sorted sand.
 -- psd.bentheimer() returns the curve after the replacement (what the thesis generated);
--- psd.bentheimer{replace_fines = false} the log-normal before it.
-psd.bentheimer_porosity = 0.22
+-- psd.bentheimer{replace_fines = false} the log-normal before it. expected_count at
+-- psd.bentheimer_packed_porosity predicts the grains of a packed sample.
+psd.bentheimer_packed_porosity = 0.38
 
 function psd.bentheimer(opts)
   opts = opts or {}
   options.check(opts, "talus.psd.bentheimer", { "replace_fines" })
-  local curve = psd.lognormal{ median = 0.35e-3, sigma = 0.37, d_min = 18e-6, d_max = 500e-6, points = 64 }
+  local curve = psd.lognormal{ median = 0.252e-3, sigma = 0.16, d_min = 18e-6, d_max = 500e-6, points = 64 }
   if opts.replace_fines == false then return curve end
   return curve:replace_fines(0.08, 0.2e-3)
 end

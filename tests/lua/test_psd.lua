@@ -188,7 +188,8 @@ test.case("from_csv reads what write_csv writes, and a hand-written file", funct
     test.equal(d2[i], d1[i], "diameter " .. i)
     test.near(p2[i], p1[i], 1e-13, "passing " .. i)
   end
-  test.equal(back:expected_count(CORE_VOLUME, 0.22), b:expected_count(CORE_VOLUME, 0.22), "same count")
+  -- (the file holds percentages: x 100 and / 100 again may round the last bit)
+  test.near(back:expected_count(CORE_VOLUME, 0.22), b:expected_count(CORE_VOLUME, 0.22), 1e-13, "same count")
   local f = assert(io.open(path, "w"))
   f:write("size (m); passing (%)\n\n# a comment\n1e-4; 0\n2e-4;\t50\n 4e-4 ; 100 \n")
   f:close()
@@ -259,24 +260,31 @@ test.case("the same uniform generator seed gives the same sample", function()
   for i = 1, 100 do test.equal(s1[i], s2[i], "sample(n) radius " .. i) end
 end)
 
-test.case("bentheimer(): 5.6 million grains at CF 1 and about 258,000 at CF 3 (Table 4-5)", function()
+test.case("bentheimer(): the thesis's packed cores, about 258,000 grains at CF 3 and 33,000 at CF 6 (Table 4-5)", function()
   local b = P.bentheimer()
-  local n = P.bentheimer_porosity
-  test.equal(n, 0.22, "porosity used for the counts")
+  local n = P.bentheimer_packed_porosity
+  test.equal(n, 0.38, "porosity of a packed sample, for the counts")
   local n1 = b:expected_count(CORE_VOLUME, n)
   local n3 = b:coarsen(3):expected_count(CORE_VOLUME, n)
-  print(string.format("      expected count at porosity %.2f: CF 1 %.0f (%+.1f %% of 5.6e6), CF 3 %.0f "
-    .. "(%+.1f %% of 5.6e6/27, %+.1f %% of the thesis's 258,000)", n, n1, 100 * (n1 / 5.6e6 - 1), n3,
-    100 * (n3 / (5.6e6 / 27) - 1), 100 * (n3 / 258000 - 1)))
-  test.near(n1, 5.6e6, 0.10, "CF 1 count")
-  test.near(n3, 5.6e6 / 27, 0.10, "CF 3 count against CF^-3")
-  test.near(n3, 258000, 0.35, "CF 3 count against the thesis's 258,000")
+  local n6 = b:coarsen(6):expected_count(CORE_VOLUME, n)
+  print(string.format("      expected count at porosity %.2f: CF 3 %.0f (%+.1f %% of the thesis's 258,000), CF 6 %.0f "
+    .. "(%+.1f %% of 33,000), CF 1 %.0f (%+.1f %% of its 5.6e6)", n, n3, 100 * (n3 / 258000 - 1), n6,
+    100 * (n6 / 33000 - 1), n1, 100 * (n1 / 5.6e6 - 1)))
+  test.near(n3, 258000, 0.02, "CF 3 count against the thesis's 258,000")
+  test.near(n6, 33000, 0.05, "CF 6 count against the thesis's 33,000")
+  -- Table 4-5's CF 1 row is 5.6 million; its other rows times CF^3 give 6.9-7.1 million
+  for cf, count in pairs({ [1.4] = 2.5e6, [2] = 863000, [4] = 110000, [5] = 57000 }) do
+    local nc = b:coarsen(cf):expected_count(CORE_VOLUME, n)
+    test.near(nc, count, 0.06, "CF " .. cf .. " count against Table 4-5's " .. count)
+  end
   -- what the curve was built to honour
   local raw = P.bentheimer{ replace_fines = false }
   local lo, hi = raw:range()
   test.near(lo, 18e-6, 1e-12, "finest grain 18 um")
   test.near(hi, 500e-6, 1e-12, "coarsest grain 500 um")
-  test.near(raw:quantile(0.08), 0.2e-3, 0.01, "the finest 8 % are the grains below 0.2 mm")
-  test.near(b:d50(), 0.3e-3, 0.1, "typical grain about 0.3 mm")
+  test.is_true(raw:quantile(0.08) >= 0.2e-3, "the finest 8 % are the grains below 0.2 mm")
+  test.near(raw:quantile(0.08), 0.2e-3, 0.01, "and no more")
+  test.equal((b:range()), 0.2e-3, "the finest grain after the replacement is the thesis's D_min, 0.2 mm")
+  test.is_true(b:d50() > 0.2e-3 and b:d50() < 0.3e-3, "typical grain under about 0.3 mm")
   test.near(b:passing(0.2e-3), 0.08, 1e-12, "8 % at 0.2 mm")
 end)
