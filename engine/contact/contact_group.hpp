@@ -329,6 +329,18 @@ class ContactGroup final : public ContactGroupBase {
   template <bool kEnergy>
   void loop(ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
+  // The loop waits on the second ball's data (its slot is anywhere in the arrays; the
+  // first ball's follow the contact order): start those loads kAhead contacts early.
+  static constexpr std::size_t kAhead = 8;
+  static void prefetch_pieces(const ContactCommon& c, const ForceContext& x) {
+    if (c.type != ContactType::BallBall) return;
+    const std::uint32_t b = x.bb.b[c.pair];
+    __builtin_prefetch(&x.balls.pos[b]);
+    __builtin_prefetch(&x.balls.vel[b]);
+    __builtin_prefetch(&x.balls.spin[b]);
+    __builtin_prefetch(&x.balls.radius[b]);
+    __builtin_prefetch(&x.balls.mass[b]);
+  }
   template <class S>
   static S declared_defaults(const std::vector<Field<S>>& fs) {
     S d{};
@@ -391,6 +403,7 @@ template <bool kEnergy>
     auto& mine = sink[omp_get_thread_num()];
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
+      if (i + kAhead < n) prefetch_pieces(common[i + kAhead], x);
       ContactCommon& cc = common[i];
       const std::uint32_t p = cc.pair;
       Kinematics k;
