@@ -48,6 +48,18 @@ test.case("the Bentheimer builders check their options (sample takes those of pa
   test.raises(function() talus.bentheimer.bond{ model = talus.model{}, cf = 40 } end, "missing option 'vessel'")
 end)
 
+test.case("a packed Bentheimer core holds the grains expected_count predicts at the packed porosity", function()
+  -- (measured: CF 3 259,915 against 257,986 expected, CF 6 32,340 against 32,248)
+  local m = talus.model{ seed = 1 }
+  local pack, v = talus.bentheimer.pack{ model = m, cf = 16,
+    vessel = { shape = "cylinder", radius = 0.01905, height = 0.0762 } }
+  local expected = talus.psd.bentheimer():coarsen(16):expected_count(v.volume, talus.psd.bentheimer_packed_porosity)
+  print(string.format("      CF 16 core: %d grains packed, %.0f expected (%+.1f %%)", pack.balls, expected,
+    100 * (pack.balls / expected - 1)))
+  test.is_true(pack.converged, "the packing converged")
+  test.near(pack.balls, expected, 0.05, "packed against expected")
+end)
+
 test.case("finalising bonds the grains within the installation gap, with the slit fraction, and records it", function()
   local m, v = pack(5)
   local f = talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.05, slit = 0.25,
