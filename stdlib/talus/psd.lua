@@ -240,8 +240,8 @@ end
 --     exactly the grains finer than 0.2 mm to 0.2 mm, so the finest grain is 0.2 mm, the
 --     D_min of the thesis's installation gap; and (b) the core packed by genesis.pack
 --     (cloud porosity 0.35, floaters removed) has the grains of Table 4-5's coarser rows:
---     32,544 at CF 6 measured with median 0.2511 mm (33,000 in the thesis), so about
---     258,000 at CF 3;
+--     with median 0.252 mm the packed CF 6 core has 32,340 grains (33,000 in the thesis)
+--     and the CF 3 core 259,915 (258,000);
 --   * what it reproduces besides: d50 = 0.252 mm (the "typical grain of about 0.3 mm" is
 --     the looser figure), d10 = 0.205 mm, d90 = 0.310 mm: a well-sorted sand.
 -- psd.bentheimer() returns the curve after the replacement (what the thesis generated);
