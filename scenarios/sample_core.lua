@@ -5,7 +5,7 @@
 --   talus run scenarios/sample_core.lua [cf=3] [pressure=1e5] [slit=0] [scatter=0] [--out DIR] [--threads N]
 -- scatter=0.2 redraws fj_ten and fj_coh within +-20 % (the thesis's samples C and D).
 -- cf=3 gives about 258,000 grains (the thesis's Table 4-5: docs/genesis.md), cf=6 about
--- 32,500, cf=8 about 13,600 for a quick look.
+-- 32,300, cf=8 about 13,600 for a quick look.
 local talus = require "talus"
 local p = talus.param_table{ cf = 3, pressure = 1e5, seed = 1, slit = 0.0, scatter = 0.0 }
 
