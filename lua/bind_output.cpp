@@ -79,6 +79,34 @@ int t_restore(lua_State* L) {
   return 1;
 }
 
+// talus.checkpoint_meta(path) -> {key = value, ...}: a checkpoint's metadata, read
+// without restoring the model.
+int t_checkpoint_meta(lua_State* L) {
+  const auto md = checkpoint_metadata(check_string(L, 1, "talus.checkpoint_meta: path"));
+  lua_createtable(L, 0, int(md.size()));
+  for (const auto& [k, v] : md) {
+    lua_pushlstring(L, v.data(), v.size());
+    lua_setfield(L, -2, k.c_str());
+  }
+  return 1;
+}
+
+// m:restore(path): this model takes the checkpoint's whole state in place, so that the
+// handles a script holds to it, its balls and its walls (by id) stay valid: a resumed lab
+// test carries on with the platens it placed. Everything is read and checked before the
+// model changes. The thread count and the contact event callbacks carry over; hooks,
+// wall controllers and Lua-function history samplers are dropped, as by talus.restore.
+int m_restore(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  const std::string path = check_string(L, 2, "model:restore: path");
+  auto m = std::make_unique<Model>();
+  restore_checkpoint(*m, path);
+  m->set_threads(lm.model->threads());
+  m->on_contact_events = std::move(lm.model->on_contact_events);
+  lm.model = std::move(m);
+  return 0;
+}
+
 // m:history{name = "z", probe = "ball 1 pos z", every = 10}
 // m:history{name = "e", fn = function(m) return ... end, every = 10}
 int m_history(lua_State* L) {
@@ -228,6 +256,10 @@ const std::vector<Method> kModelOutputMethods = {
     {"save", guarded<m_save>, "m:save(path)",
      "Writes a checkpoint (HDF5, atomically); talus.restore continues bit-identically. Callbacks, "
      "controllers and Lua-function histories are code, not data: attach them again after restoring."},
+    {"restore", guarded<m_restore>, "m:restore(path)",
+     "Replaces this model's state by a checkpoint's, in place: handles to the model, its balls and walls stay "
+     "valid. The thread count and m:on callbacks carry over; hooks, wall controllers and Lua-function histories "
+     "are dropped (attach them again)."},
     {"meta", guarded<m_meta>, "m:meta([key [, value]])",
      "Named text kept with the model and in checkpoints (the parameters a sample was made with): m:meta(key) "
      "reads, m:meta(key, value) sets (a number as text, a float with every digit it needs to read back exactly; "
@@ -249,6 +281,8 @@ const std::vector<Method> kModelOutputMethods = {
 const std::vector<Method>& output_module_functions() {
   static const std::vector<Method> f = {
       {"restore", guarded<t_restore>, "talus.restore(path) -> model", "Restores a model saved with m:save."},
+      {"checkpoint_meta", guarded<t_checkpoint_meta>, "talus.checkpoint_meta(path) -> {key = value, ...}",
+       "The metadata (m:meta) of a checkpoint file, read without restoring the model."},
       {"snapshots", guarded<t_snapshots>, "talus.snapshots{dir = path [, name = \"snapshot\"]} -> snaps",
        "A ParaView snapshot series: each snaps:write(m) adds dir/name_NNNNN.h5 and rewrites dir/name.xdmf "
        "(open the .xdmf in ParaView). snaps.count and snaps.xdmf read back."},

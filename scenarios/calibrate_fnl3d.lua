@@ -8,7 +8,8 @@
 -- calibration_cf<CF>_gap<G>.txt (gap_ratio=G, 0.7: joints within G times the smallest
 -- grain radius; with scatter=S, strengths within +-S as in the thesis's samples C and D,
 -- calibration_cf<CF>_gap<G>_scatter<S>.txt; FNL3D-A's are uniform), so the run can be
--- stopped and started again at any time. Each stage is a secant least-squares search
+-- stopped and started again at any time; the trial under way goes on from its last
+-- checkpoint (saved every checkpoint_every=600 seconds). Each stage is a secant least-squares search
 -- (talus.optimize.least_squares) that ends when its targets are met to rtol (2 %: the
 -- coarse resolution's own scatter; about 1 % at CF 3) or after max_evals trials. The
 -- coarse pre-calibration is cf=6; the refinement on the real resolution is cf=3 started
@@ -19,7 +20,7 @@
 --   talus run scenarios/calibrate_fnl3d.lua cf=3 rtol=0.01 start=1.5e10,2.1e6,2.4e7 --out out/calibration
 local talus = require "talus"
 local p = talus.param_table{ cf = 6, rate = 1.0, seed = 1, start = "", rtol = 0.02, max_evals = 12, scatter = 0.0,
-                              gap_ratio = 0.7 }
+                              gap_ratio = 0.7, checkpoint_every = 600 }
 local a = talus.bentheimer.fnl3d_a
 local start = { a.fj_emod, a.fj_ten, a.fj_coh }
 if p.start ~= "" then
@@ -56,17 +57,50 @@ local function bonded(x, record)
   return m
 end
 
+-- A trial's two tests are resumable (talus.lab.checkpoint: a CF 3 UCS test runs for
+-- hours): each saves its progress every checkpoint_every seconds under a name of the
+-- trial's micro-properties, and a finished test's numbers are kept in a small file beside
+-- it, so a run stopped in the middle of a trial goes on inside that trial.
+local function trial_file(x, what)
+  return talus.out(string.format("trial_cf%g_%.10g_%.10g_%.10g_%s", p.cf, x.fj_emod, x.fj_ten, x.fj_coh, what))
+end
+
+local function kept(path, run)
+  local f = io.open(path)
+  if f then
+    local t = load("return " .. f:read("a"), "=" .. path, "t", {})()
+    f:close()
+    return t
+  end
+  local t = run()
+  local parts = {}
+  for k, v in pairs(t) do parts[#parts + 1] = string.format("%s = %.17g", k, v) end
+  table.sort(parts)
+  require("talus.files").write_atomic(path, "{ " .. table.concat(parts, ", ") .. " }\n", "calibrate_fnl3d")
+  return t
+end
+
 local function evaluate(x)
   local t0 = talus.clock()
   local m = bonded(x)
   local path = talus.out(string.format("calibration_trial_cf%g.h5", p.cf))
   m:save(path)
-  local u = talus.lab.ucs{ model = m, rate = p.rate, every = 50, platen = { emod = x.fj_emod } }
-  local d = talus.lab.direct_tension{ model = talus.restore(path), rate = p.rate, every = 50 }
+  local u = kept(trial_file(x, "ucs.txt"), function()
+    local r = talus.lab.ucs{ model = m, rate = p.rate, every = 50, platen = { emod = x.fj_emod },
+                             checkpoint = trial_file(x, "ucs"), checkpoint_every = p.checkpoint_every }
+    return { ucs = r.ucs, E = r.E, nu = r.nu or 0 }
+  end)
+  local d = kept(trial_file(x, "tension.txt"), function()
+    local r = talus.lab.direct_tension{ model = talus.restore(path), rate = p.rate, every = 50,
+                                        checkpoint = trial_file(x, "tension"), checkpoint_every = p.checkpoint_every }
+    return { strength = r.strength }
+  end)
   os.remove(path)
+  os.remove(trial_file(x, "ucs.txt"))
+  os.remove(trial_file(x, "tension.txt"))
   print(string.format("  fj_emod %.4g, fj_ten %.4g, fj_coh %.4g -> UCS %.4g MPa, E %.4g GPa, T %.4g MPa (%.0f s)",
     x.fj_emod, x.fj_ten, x.fj_coh, u.ucs * 1e-6, u.E * 1e-9, d.strength * 1e-6, talus.clock() - t0))
-  return { ucs = u.ucs, E = u.E, T = d.strength, nu = u.nu or 0 }
+  return { ucs = u.ucs, E = u.E, T = d.strength, nu = u.nu }
 end
 
 local r = talus.calibrate.run{

@@ -1284,19 +1284,14 @@ void save_checkpoint(const Model& model, const std::string& path) {
   });
 }
 
-void restore_checkpoint(Model& model, const std::string& path) {
-  const std::string where = "checkpoint '" + path + "'";
-  if (model.balls.size() > 0 || !model.walls.empty() || model.contact_count() > 0 ||
-      !model.histories.empty() || !model.cracks.empty())
-    throw Error(where + ": restore needs a freshly constructed model (this one has " +
-                std::to_string(model.balls.size()) + " balls, " +
-                std::to_string(model.walls.size()) + " walls, " +
-                std::to_string(model.histories.size()) + " histories and " +
-                std::to_string(model.cracks.size()) + " crack records)");
+namespace {
+
+// Opens the checkpoint at `path`, checks that it is one and hands a reader to `read`.
+template <class Read>
+void read_checkpoint(const std::string& path, const std::string& where, Read read) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(where + ": cannot open: " + (ec ? ec.message() : std::string("no such file")));
-  Saved saved;
   try {
     QuietHdf5 quiet;
     const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
@@ -1308,10 +1303,36 @@ void restore_checkpoint(Model& model, const std::string& path) {
     if (!r.has_attr("/", "format") || r.attr<std::string>("/", "format") != kFormatName)
       throw Error(std::string("not a Talus checkpoint (no '") + kFormatName +
                   "' format attribute)");
-    saved = read_all(r);
+    read(r);
   } catch (const Error& e) {
     throw Error(where + ": " + e.what());
   }
+}
+
+}  // namespace
+
+std::map<std::string, std::string> checkpoint_metadata(const std::string& path) {
+  std::map<std::string, std::string> md;
+  read_checkpoint(path, "checkpoint '" + path + "'", [&](const Reader& r) {
+    if (!r.exists("/metadata")) return;
+    const auto keys = r.strings("/metadata/keys");
+    const auto values = r.strings("/metadata/values", keys.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) md[keys[k]] = values[k];
+  });
+  return md;
+}
+
+void restore_checkpoint(Model& model, const std::string& path) {
+  const std::string where = "checkpoint '" + path + "'";
+  if (model.balls.size() > 0 || !model.walls.empty() || model.contact_count() > 0 ||
+      !model.histories.empty() || !model.cracks.empty())
+    throw Error(where + ": restore needs a freshly constructed model (this one has " +
+                std::to_string(model.balls.size()) + " balls, " +
+                std::to_string(model.walls.size()) + " walls, " +
+                std::to_string(model.histories.size()) + " histories and " +
+                std::to_string(model.cracks.size()) + " crack records)");
+  Saved saved;
+  read_checkpoint(path, where, [&](const Reader& r) { saved = read_all(r); });
   try {
     apply(model, saved);
   } catch (const Error& e) {

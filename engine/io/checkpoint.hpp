@@ -23,6 +23,7 @@
 // /histories, /cracks and the model attribute energy_bond_break were added later without
 // a version change: files without them restore with no histories, no crack records and
 // no bond-break energy.
+#include <map>
 #include <string>
 
 namespace talus {
@@ -42,5 +43,9 @@ void save_checkpoint(const Model& model, const std::string& path);
 // field, or an invalid crack record. Everything is read and checked before the model is changed; should applying
 // still fail (a saved ball or wall that no longer validates), discard the model.
 void restore_checkpoint(Model& model, const std::string& path);
+
+// The metadata of a checkpoint, read without restoring the rest (a lab test's progress is
+// checked against the test before the model is replaced). Throws as restore_checkpoint.
+std::map<std::string, std::string> checkpoint_metadata(const std::string& path);
 
 }  // namespace talus

@@ -70,6 +70,61 @@ test.case("UCS on a flat-jointed sample: a peak, E and nu agree between sphere a
   end
 end)
 
+-- A test stopped half way (here by a callback raising an error, as a killed run would
+-- stop) and run again with the same checkpoint path ends as if it had never stopped
+-- (saving after every record, one per 100 steps, to keep the test short).
+local function resumed(run, curve_keys, name)
+  local path = test.out_dir("lab") .. "/" .. name .. "_checkpoint"
+  os.remove(path .. ".h5")
+  local whole = run(bar(), nil)
+  local m = bar()
+  m:every(1000, function(mm) if mm.step >= 1000 * math.floor(whole.steps / 2000) then error("stopped here") end end)
+  local ok, err = pcall(run, m, path)
+  test.is_true(not ok and tostring(err):find("stopped here", 1, true) ~= nil, "the first run stopped half way")
+  test.is_true(io.open(path .. ".h5") ~= nil, "and left its checkpoint")
+  local again = run(bar(), path)
+  test.equal(again.steps, whole.steps)
+  for _, k in ipairs(curve_keys) do
+    test.equal(#again.curve[k], #whole.curve[k], k .. " records")
+    for i = 1, #whole.curve[k] do test.equal(again.curve[k][i], whole.curve[k][i], k .. "[" .. i .. "]") end
+  end
+  test.is_true(io.open(path .. ".h5") == nil, "the finished test removed its checkpoint")
+  return whole, again
+end
+
+test.case("a UCS test stopped half way resumes from its checkpoint and ends bit-identically", function()
+  local whole, again = resumed(function(m, path)
+    return lab.ucs{ model = m, rate = 5, platen = { emod = 1e8 }, area = L * L, every = 100,
+                    checkpoint = path, checkpoint_every = 0 }
+  end, require("talus.lab.ucs").COLUMNS, "ucs")
+  test.equal(again.ucs, whole.ucs)
+  test.equal(again.E, whole.E)
+  test.equal(again.cracks.total, whole.cracks.total)
+  test.is_true(whole.cracks.total > 0, "cracks before and after the stop")
+end)
+
+test.case("a direct tension test resumes from its checkpoint; a checkpoint of another sample is refused", function()
+  local whole, again = resumed(function(m, path)
+    return lab.direct_tension{ model = m, rate = 2, every = 100, checkpoint = path, checkpoint_every = 0 }
+  end, { "time", "strain", "stress", "cracks" }, "tension")
+  test.equal(again.strength, whole.strength)
+  -- a checkpoint left by a test on the bar, offered to a test on the lattice
+  local path = test.out_dir("lab") .. "/other_checkpoint"
+  local m = bar()
+  m:every(200, function() error("stopped here") end)
+  pcall(lab.direct_tension, { model = m, rate = 2, checkpoint = path, checkpoint_every = 0 })
+  local other = lattice()
+  local n = other.ball_count
+  test.raises(function() lab.ucs{ model = other, rate = 10, platen = { emod = 1e8 }, checkpoint = path } end,
+              "belongs to another test or sample")
+  test.equal(other.ball_count, n, "the model is left as it was")
+  os.remove(path .. ".h5")
+  test.raises(function() lab.ucs{ model = other, platen = { emod = 1e8 }, checkpoint = 5 } end,
+              "checkpoint must be a file path")
+  test.raises(function() lab.ucs{ model = other, platen = { emod = 1e8 }, checkpoint = path, checkpoint_every = -1 } end,
+              "checkpoint_every must be a number")
+end)
+
 test.case("Brazilian test: sigma_t = 2P/(pi D t) of the peak load, from the disc's own size", function()
   local m = sample{ shape = "cylinder", radius = 0.01, height = 0.005 }
   local r = lab.brazilian{ model = m, rate = 5, platen = { emod = 1e8 } }

@@ -6,6 +6,7 @@ local platens = require "talus.lab.platens"
 local loading = require "talus.lab.loading"
 local report = require "talus.lab.report"
 local options = require "talus.options"
+local checkpoint = require "talus.lab.checkpoint"
 
 local brazilian = {}
 
@@ -14,17 +15,19 @@ local COLUMNS = { "time", "closure", "load", "stress", "cracks" }
 -- Options: model, group ("grains"), axis (loading direction, "x"), disc_axis ("z"), rate
 -- (platen closure per second as a fraction of the diameter, 0.1), platen = {emod, ...},
 -- diameter and thickness (default: the sample's extent along axis and disc_axis), stop
--- (0.7), every (20), ramp, max_steps, out (path prefix), label.
+-- (0.7), every (20), ramp, max_steps, out (path prefix), label, checkpoint and
+-- checkpoint_every (a resumable test: talus.lab.checkpoint).
 function brazilian.run(t)
   local fn = "lab.brazilian"
-  options.check(t, fn, { "model", "group", "axis", "disc_axis", "rate", "platen", "diameter", "thickness", "stop",
-                         "every", "ramp", "max_steps", "out", "label", "progress",
-                         "min_cracks" })
+  options.check(t, fn, checkpoint.with_options{ "model", "group", "axis", "disc_axis", "rate", "platen", "diameter",
+                                                 "thickness", "stop", "every", "ramp", "max_steps", "out", "label",
+                                                 "progress", "min_cracks" })
   local m = options.need(t, "model", fn)
   local group = t.group or "grains"
   local a, d = platens.axis(t.axis or "x", fn), platens.axis(t.disc_axis or "z", fn)
   if a == d then error(fn .. ": the loading axis must lie in the disc's plane (axis ~= disc_axis)", 2) end
   local rate = loading.check(t, fn)
+  local ck = checkpoint.open(t, fn, m)
   local g = platens.geometry(m, group, a)
   local D, thick = t.diameter or g.length, t.thickness or 2 * g.half_width[d]
   local p = platens.place(m, g, options.need(t, "platen", fn), fn)
@@ -39,7 +42,9 @@ function brazilian.run(t)
     return P
   end
   local run = loading.run{ model = m, test = t, geometry = g,
-                           speed = function(f) platens.move(p, f * rate * D) end, record = record }
+                           speed = function(f) platens.move(p, f * rate * D) end, record = record, fn = fn,
+                           checkpoint = ck, progress = function() return { c = c } end,
+                           resume = function(s) c = s.c end }
   platens.remove(p)
   local r = { strength = analysis.brazilian_strength(math.max(0, run.peak), D, thick), peak_load = run.peak,
               diameter = D, thickness = thick, stopped = run.stopped, steps = run.steps, curve = c,

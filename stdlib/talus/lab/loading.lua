@@ -2,6 +2,8 @@
 -- start sends no shock through the sample), cycle `every` steps, record, track the peak
 -- of the recorded stress, and stop once it has fallen below `stop` times the peak (armed
 -- after the ramp and the first crack), when the test says it is done, or at max_steps.
+-- With a checkpoint it saves the model and the progress every so often and picks up from
+-- the last save when run again (talus.lab.checkpoint).
 local loading = {}
 
 local EVERY, STOP, RATE = 20, 0.7, 0.1  -- defaults: steps between records, post-peak fraction, 1/s
@@ -11,7 +13,10 @@ local EVERY, STOP, RATE = 20, 0.7, 0.1  -- defaults: steps between records, post
 -- post-peak stop waits for this many cracks; 0 for unbonded samples), ramp (default:
 -- loading.default_ramp of the geometry)), geometry (platens.geometry), speed(fraction)
 -- (sets the loading speed to that fraction of full), record() -> stress (the value
--- whose peak is tracked), done() (optional: true ends the test).
+-- whose peak is tracked), done() (optional: true ends the test), fn (the test's name, for
+-- messages), checkpoint (from talus.lab.checkpoint.open, or nil), progress() -> table
+-- and resume(table) (what the test needs saved in the checkpoint besides the model, and
+-- how it takes that back; needed with a checkpoint).
 -- Returns {stopped = "post-peak" | "done" | "max_steps",
 -- steps, peak, ipeak (record index of the peak), cracks = {total, tension, shear} (the
 -- bond failures during the loading)}.
@@ -23,6 +28,12 @@ function loading.run(o)
   local peak, ipeak, steps, i = -math.huge, 0, 0, 0
   local cracks0, t0, min_cracks = m.crack_count, m.time, t.min_cracks or 1
   local stopped
+  local ck = o.checkpoint
+  local saved = ck and ck:resume()
+  if saved then
+    peak, ipeak, steps, i = saved.peak, saved.ipeak, saved.steps, saved.i
+    o.resume(saved.test)
+  end
   while true do
     if steps < ramp then o.speed(math.min(1, (steps + every) / ramp)) end
     m:cycle(every)
@@ -38,7 +49,9 @@ function loading.run(o)
     if armed and peak > 0 and i > ipeak and stress < stop * peak then stopped = "post-peak"; break end
     if o.done and o.done() then stopped = "done"; break end
     if steps >= max_steps then stopped = "max_steps"; break end
+    if ck then ck:maybe_save{ peak = peak, ipeak = ipeak, steps = steps, i = i, test = o.progress() } end
   end
+  if ck then ck:finish() end
   o.speed(0)
   local cracks = { total = m.crack_count - cracks0, tension = #m:cracks{ mode = "tension", from = t0 },
                    shear = #m:cracks{ mode = "shear", from = t0 } }

@@ -6,6 +6,7 @@ local platens = require "talus.lab.platens"
 local loading = require "talus.lab.loading"
 local report = require "talus.lab.report"
 local options = require "talus.options"
+local checkpoint = require "talus.lab.checkpoint"
 local range = require("talus.core").range
 
 local tension = {}
@@ -15,15 +16,17 @@ local COLUMNS = { "time", "strain", "stress", "cracks" }
 -- Options: model, group ("grains"), rate (grip separation per second as a fraction of
 -- the length, 0.1), grip (thickness of each grip layer, 1.5 mean grain diameters),
 -- sphere_radius (0.8 of the smaller of the radius and a quarter of the length, clear of
--- the grips), stop (0.7), every (20), ramp, max_steps, out (path prefix), label. The
--- sample's axis is z.
+-- the grips), stop (0.7), every (20), ramp, max_steps, out (path prefix), label,
+-- checkpoint and checkpoint_every (a resumable test: talus.lab.checkpoint). The sample's
+-- axis is z.
 function tension.run(t)
   local fn = "lab.direct_tension"
-  options.check(t, fn, { "model", "group", "rate", "grip", "sphere_radius", "stop", "every", "ramp", "max_steps",
-                         "out", "label", "progress", "min_cracks" })
+  options.check(t, fn, checkpoint.with_options{ "model", "group", "rate", "grip", "sphere_radius", "stop", "every",
+                                                 "ramp", "max_steps", "out", "label", "progress", "min_cracks" })
   local m = options.need(t, "model", fn)
   local group = t.group or "grains"
   local rate = loading.check(t, fn)
+  local ck = checkpoint.open(t, fn, m)
   local g = platens.geometry(m, group, 3)
   local grip = t.grip or 3 * g.mean_radius
   if not (type(grip) == "number" and grip > 0 and 2 * grip < g.length) then
@@ -55,8 +58,9 @@ function tension.run(t)
     local v = 0.5 * f * rate * L0
     m:set("vel", { 0, 0, v }, "lab.grip.top"); m:set("vel", { 0, 0, -v }, "lab.grip.bottom")
   end
-  local run = loading.run{ model = m, test = t, geometry = g, speed = speed,
-                           record = record }
+  local run = loading.run{ model = m, test = t, geometry = g, speed = speed, record = record, fn = fn,
+                           checkpoint = ck, progress = function() return { c = c } end,
+                           resume = function(s) c = s.c end }
   m:free("vel", "lab.grip.top"); m:free("vel", "lab.grip.bottom")
   local r = { strength = run.peak, stopped = run.stopped, steps = run.steps, grip = grip, curve = c,
               cracks = run.cracks }

@@ -10,6 +10,7 @@ local loading = require "talus.lab.loading"
 local report = require "talus.lab.report"
 local gauge = require "talus.gauge"
 local options = require "talus.options"
+local checkpoint = require "talus.lab.checkpoint"
 
 local ucs = {}
 
@@ -49,8 +50,9 @@ local UCS_OPTIONS = { "model", "group", "rate", "platen", "area", "stop", "max_s
                       "out", "max_steps", "label", "ramp", "progress", "min_cracks", "window" }
 ucs.OPTIONS = UCS_OPTIONS
 
--- The axial loading stage, shared with the confined test (t: its options, with fn, and fit
--- and window from ucs.window): platens p (already placed)
+-- The axial loading stage, shared with the confined test (t: its options, with fn, fit
+-- and window from ucs.window, and resumable, the UCS test's checkpoint: the confined test
+-- has none, its membrane is not in checkpoints): platens p (already placed)
 -- close at t.rate; the stress is the platen load over `area`; `confining` (0 for UCS) is
 -- subtracted to give the deviatoric stress that E and nu are read from. Strains start
 -- from zero here.
@@ -88,7 +90,14 @@ function ucs.axial(m, t, g, p, area, confining)
   end
   local run = loading.run{ model = m, test = t, geometry = g,
                            speed = function(f) platens.move(p, f * speed) end, record = record,
-                           done = function() return c.strain_platen[#c.time] >= max_strain end }
+                           done = function() return c.strain_platen[#c.time] >= max_strain end, fn = t.fn,
+                           checkpoint = t.resumable,
+                           progress = function()
+                             return { c = c, ea = ea, el = el, last_t = last_t, last_rate = last_rate }
+                           end,
+                           resume = function(s)
+                             c, ea, el, last_t, last_rate = s.c, s.ea, s.el, s.last_t, s.last_rate
+                           end }
 
   local r = { peak = run.peak, stopped = run.stopped, steps = run.steps, area = area, length = g.length,
               radius = g.radius, curve = c, modulus = {}, poisson = {}, confining = confining,
@@ -114,15 +123,17 @@ end
 -- smaller of the radius and half the length), window ({0.4, 0.6}: E and nu are the slopes
 -- over the points between these fractions of the peak; secant E to the window's middle),
 -- ramp (steps over which the platens speed up), max_steps, out (path prefix for
--- .csv/.png/.txt; nil: no files), label.
+-- .csv/.png/.txt; nil: no files), label, checkpoint and checkpoint_every (a resumable
+-- test: talus.lab.checkpoint).
 function ucs.run(t)
   local fn = "lab.ucs"
-  options.check(t, fn, UCS_OPTIONS)
+  options.check(t, fn, checkpoint.with_options(UCS_OPTIONS))
   local fit, window = ucs.window(t, fn)
   local m = options.need(t, "model", fn)
+  local ck = checkpoint.open(t, fn, m)
   local g = platens.geometry(m, t.group or "grains", 3)
   local p = platens.place(m, g, options.need(t, "platen", fn), fn)
-  local o = setmetatable({ fn = fn, fit = fit, window = window }, { __index = t })
+  local o = setmetatable({ fn = fn, fit = fit, window = window, resumable = ck }, { __index = t })
   local r = ucs.axial(m, o, g, p, t.area or math.pi * g.radius ^ 2, 0)
   platens.remove(p)
   r.ucs = r.peak
