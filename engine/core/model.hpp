@@ -157,6 +157,10 @@ class Model {
   int add_pressure_layer(PressureLayer p);
   void remove_pressure_layer(int id);
   const std::vector<PressureLayer>& pressure_layers() const { return pressure_layers_; }
+  // For checkpoints: the layers as saved (ids, unit axes) and the next id, not applied
+  // (the balls' applied forces are restored with them).
+  int next_pressure_layer_id() const { return next_pressure_layer_id_; }
+  void restore_pressure_layers(std::vector<PressureLayer> layers, int next_id);
 
   // ---- groups
   GroupNames group_names;

@@ -30,6 +30,9 @@
 //   /histories        attr count; /histories/<k>: attrs name, probe ("" for a custom
 //                     sampler), every; datasets steps (uint64), times, values (S each).
 //                     Optional: files written before histories existed lack it.
+//   /pressure_layers  attrs count, next_id; datasets group (uint64), point, axis (K x 3),
+//                     stress, arc, height (K), lo_wall, hi_wall (uint32), id (int32).
+//                     Optional: files written before membranes were kept lack it.
 //   /cracks           attr count; datasets models (the contact-model names of the build
 //                     that wrote it), time, step (uint64), pos (K x 3), normal (K x 3),
 //                     size, mode (uint8), type (uint8), ball1 (uint64), piece2 (uint64),
@@ -631,6 +634,24 @@ void save_all(hid_t file, const Model& m) {
     w.column_of(C + "/damp", cs, [](const Clump& c) { return c.damp; });
   }
 
+  // ---- pressure layers (membranes), in order
+  {
+    const std::string P = "/pressure_layers";
+    const auto& ps = m.pressure_layers();
+    w.group(P);
+    w.attr(P, "count", std::uint64_t(ps.size()));
+    w.attr(P, "next_id", std::int64_t(m.next_pressure_layer_id()));
+    w.column_of(P + "/group", ps, [](const PressureLayer& p) { return p.group; });
+    w.column_of(P + "/point", ps, [](const PressureLayer& p) { return p.point; });
+    w.column_of(P + "/axis", ps, [](const PressureLayer& p) { return p.axis; });
+    w.column_of(P + "/stress", ps, [](const PressureLayer& p) { return p.stress; });
+    w.column_of(P + "/arc", ps, [](const PressureLayer& p) { return p.arc; });
+    w.column_of(P + "/height", ps, [](const PressureLayer& p) { return p.height; });
+    w.column_of(P + "/lo_wall", ps, [](const PressureLayer& p) { return p.lo_wall; });
+    w.column_of(P + "/hi_wall", ps, [](const PressureLayer& p) { return p.hi_wall; });
+    w.column_of(P + "/id", ps, [](const PressureLayer& p) { return std::int32_t(p.id); });
+  }
+
   // ---- crack records, in order; models by name (an index into this build's names)
   const std::string K = "/cracks";
   const auto& ks = m.cracks;
@@ -744,6 +765,8 @@ struct Saved {
   std::map<std::string, std::string> metadata;
   std::vector<Crack> cracks;       // models mapped to this build's indices
   std::vector<Clump> clumps;
+  std::vector<PressureLayer> pressure_layers;
+  int next_pressure_layer_id = 1;
 };
 
 std::uint8_t find_model(const std::string& name, const std::string& item) {
@@ -1115,6 +1138,28 @@ Saved read_all(const Reader& r) {
       throw Error("dataset '/balls/clump': ball " + std::to_string(s.balls.id[i]) + " names clump " +
                   std::to_string(s.balls.clump[i]) + ", but the file has " + std::to_string(s.clumps.size()));
 
+  // ---- pressure layers (absent from files written before they were kept)
+  if (r.exists("/pressure_layers")) {
+    const std::string P = "/pressure_layers";
+    const std::size_t np = r.attr<std::uint64_t>(P, "count");
+    s.next_pressure_layer_id = int(r.attr<std::int64_t>(P, "next_id"));
+    const auto group = r.column<std::uint64_t>(P + "/group", np);
+    const auto point = r.vectors(P + "/point", np);
+    const auto axis = r.vectors(P + "/axis", np);
+    const auto stress = r.column<double>(P + "/stress", np);
+    const auto arc = r.column<double>(P + "/arc", np);
+    const auto height = r.column<double>(P + "/height", np);
+    const auto lo = r.column<std::uint32_t>(P + "/lo_wall", np);
+    const auto hi = r.column<std::uint32_t>(P + "/hi_wall", np);
+    const auto id = r.column<std::int32_t>(P + "/id", np);
+    for (std::size_t k = 0; k < np; ++k) {
+      PressureLayer p;
+      p.group = group[k], p.point = point[k], p.axis = axis[k], p.stress = stress[k];
+      p.arc = arc[k], p.height = height[k], p.lo_wall = lo[k], p.hi_wall = hi[k], p.id = id[k];
+      s.pressure_layers.push_back(p);
+    }
+  }
+
   // ---- crack records (absent from files written before they existed)
   if (r.exists("/cracks")) {
     const std::string K = "/cracks";
@@ -1267,6 +1312,7 @@ void apply(Model& m, Saved& s) {
   if (s.rebuild_pending) m.rules_changed();
   m.cracks = std::move(s.cracks);
   m.clumps = std::move(s.clumps);
+  m.restore_pressure_layers(std::move(s.pressure_layers), s.next_pressure_layer_id);
   // After the walls, so that walls named in probes resolve to their ids.
   m.histories.restore(m, std::move(s.histories));
   m.metadata = std::move(s.metadata);

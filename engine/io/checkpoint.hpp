@@ -9,7 +9,8 @@
 // travel since), every wall, the contact-model assignment (defaults and rules, models
 // and fields by name), every contact with its common data and all declared fields of its
 // model, every history (name, probe spec, every, and the steps, times and values sampled
-// so far), and every crack record (Model::cracks, in order; its contact model by name).
+// so far), every pressure layer (membrane), and every crack record (Model::cracks, in
+// order; its contact model by name).
 //
 // Not saved, because they are code rather than data: wall controllers, hooks, the contact
 // event callback, the samplers of custom histories and the thread count. Set them again

@@ -23,6 +23,17 @@ int Model::add_pressure_layer(PressureLayer p) {
   return p.id;
 }
 
+void Model::restore_pressure_layers(std::vector<PressureLayer> layers, int next_id) {
+  for (const PressureLayer& p : layers) {
+    for (WallId w : {p.lo_wall, p.hi_wall})
+      if (w != 0) wall(w);
+    if (p.id <= 0 || p.id >= next_id)
+      throw Error("pressure layer " + std::to_string(p.id) + ": id out of range (next id " + std::to_string(next_id) + ")");
+  }
+  pressure_layers_ = std::move(layers);
+  next_pressure_layer_id_ = next_id;
+}
+
 void Model::remove_pressure_layer(int id) {
   auto it = std::find_if(pressure_layers_.begin(), pressure_layers_.end(),
                          [id](const PressureLayer& p) { return p.id == id; });

@@ -35,7 +35,8 @@ local stdlib = {
     doc = "Sensor balls and gauge grains: the balls nearest to points or to a regular grid. On the result g: "
       .. "g:ball(i), g:displacement(i) (since placing), g:axial_strain(i, j) ((L - L0)/L0, tension positive), "
       .. "and for grids g:grid_strain(axis) (first to last row along axis 1, 2 or 3, averaged) and "
-      .. "g:volumetric_strain()." },
+      .. "g:volumetric_strain(). g:state() is the gauge as plain numbers (ids, initial positions) for a checkpoint; "
+      .. "talus.gauge.from_state(m, state) makes the same gauge on m (a restored copy)." },
   { name = "genesis", signature = "talus.genesis.vessel{model, shape, ...} / talus.genesis.pack{model, vessel, psd, pressure, ...} / talus.genesis.pressure(m, vessel) / talus.genesis.vessel_in(m, vessel)",
     doc = "Material genesis by grain scaling: a vessel of frictionless walls (shape \"cylinder\": radius, height, base; "
       .. "\"box\": lo, hi; \"hollow_cylinder\": inner_radius, outer_radius, height; modulus gives the wall contact "
@@ -78,7 +79,8 @@ local stdlib = {
       .. "balls (membrane = {radius, emod}) pushed towards the axis with confining times each ball's share of the "
       .. "lateral area (or confinement = \"walls\": rigid servo walls, walls = {count, emod}), platens servoed to a "
       .. "hydrostatic state (settle_steps, 20000), then axial loading as ucs; "
-      .. "adds confining, deviator_peak, confining_measured, settled. envelope{model | sample, confining = {...}, "
+      .. "adds confining, deviator_peak, confining_measured, settled. ucs, triaxial (with the membrane), brazilian and "
+      .. "direct_tension take checkpoint = path and checkpoint_every (seconds, 600): resumable from the last save. envelope{model | sample, confining = {...}, "
       .. "platen, tension}: UCS and confined tests from one stored sample, Mohr-Coulomb and Hoek-Brown fits, UCS/T. "
       .. "brazilian: a disc (disc_axis "
       .. "\"z\") squeezed along axis (\"x\"); returns {strength = 2P/(pi D t), peak_load, diameter, thickness, "

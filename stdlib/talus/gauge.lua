@@ -4,6 +4,8 @@
 --   local g = talus.gauge.sensors(m, { {0, 0, 0.03}, {0, 0, -0.03} })
 --   ... m:cycle(...) ...
 --   print(g:axial_strain(1, 2))   -- change of length / initial length, tension positive
+local core = require "talus.core"
+
 local gauge = {}
 gauge.__index = gauge
 
@@ -43,6 +45,16 @@ function gauge.grid(m, lo, hi, n, range)
   local g = gauge.sensors(m, pts, range)
   g.n = n
   return g
+end
+
+-- The gauge as plain numbers (ball ids and initial positions), for a test's checkpoint
+-- (talus.lab.checkpoint); gauge.from_state(m, s) makes the same gauge on model m.
+function gauge:state() return { ids = self.ids, x0 = self.x0, n = self.n } end
+
+function gauge.from_state(m, s)
+  local x0 = {}
+  for i, x in ipairs(s.x0) do x0[i] = setmetatable({ x[1], x[2], x[3] }, core.vec_metatable) end
+  return setmetatable({ model = m, ids = s.ids, x0 = x0, n = s.n }, gauge)
 end
 
 function gauge:ball(i)

@@ -249,6 +249,46 @@ TEST_CASE("restore is bit-identical with clumps falling among the balls") {
   CHECK(end.ball_contacts > 100);
 }
 
+TEST_CASE("restore is bit-identical with a pressure layer pushing balls towards an axis") {
+  // A membrane (motion/pressure_layer.hpp) on a third of the balls, its loaded height
+  // bounded by the lid: the layer is data, kept in the checkpoint with its id.
+  auto with_layer = [](Model& m) {
+    build(m);
+    const GroupMask g = m.group_names.mask("membrane");
+    for (std::size_t s = 0; s < m.balls.size(); s += 3) m.balls.groups[s] |= g;
+    PressureLayer p;
+    p.group = g, p.point = Vec3(8e-3, 8e-3, 0), p.axis = Vec3(0, 0, 2), p.stress = 50;
+    p.arc = 1e-3, p.height = 1e-3, p.hi_wall = m.wall("box.zmax").id;
+    m.add_pressure_layer(p);
+    m.remove_pressure_layer(m.add_pressure_layer(p));  // ids are not reused
+    p.stress = 20, p.hi_wall = 0;
+    m.add_pressure_layer(p);
+  };
+  check_restart(with_layer, 300, 300, nullptr);
+  TempDir dir("ckpt_layer");
+  Model a;
+  with_layer(a);
+  save_checkpoint(a, dir.file("layer.h5"));
+  Model b;
+  restore_checkpoint(b, dir.file("layer.h5"));
+  REQUIRE(b.pressure_layers().size() == 2);
+  CHECK(b.next_pressure_layer_id() == 4);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const PressureLayer &x = a.pressure_layers()[k], &y = b.pressure_layers()[k];
+    CHECK(y.id == x.id);
+    CHECK(y.group == x.group);
+    CHECK(y.point == x.point);
+    CHECK(y.axis == x.axis);
+    CHECK(y.stress == x.stress);
+    CHECK(y.arc == x.arc);
+    CHECK(y.height == x.height);
+    CHECK(y.lo_wall == x.lo_wall);
+    CHECK(y.hi_wall == x.hi_wall);
+  }
+  CHECK(b.pressure_layers()[1].id == 3);
+  CHECK(b.pressure_layers()[0].hi_wall == b.wall("box.zmax").id);
+}
+
 TEST_CASE("restore is bit-identical in Measure time-step mode and with a pending rebuild") {
   auto small = [](Model& m) {
     build(m, 80, 99);

@@ -31,6 +31,38 @@ test.case("confined test between rigid servo walls: the confinement holds within
   test.equal(m.wall_count, 0, "walls and platens removed")
 end)
 
+test.case("a confined test stopped in its axial stage resumes without the hydrostatic stage, bit-identically", function()
+  local file = test.out_dir("lab") .. "/confined_sample.h5"
+  sample{ shape = "cylinder", radius = 0.008, height = 0.03 }:save(file)
+  local path = test.out_dir("lab") .. "/confined_checkpoint"
+  os.remove(path .. ".h5")
+  local function run(m, ck)
+    return lab.triaxial{ model = m, confining = 2e5, rate = 2, platen = { emod = 1e8 }, max_strain = 0.002,
+                         settle_steps = 3000, every = 100, checkpoint = ck, checkpoint_every = 0 }
+  end
+  local whole = run(talus.restore(file), nil)
+  local m = talus.restore(file)
+  local stop = m.step + whole.settle_steps + 100 * (whole.steps // 200)
+  m:every(100, function(mm) if mm.step >= stop then error("stopped here") end end)
+  local ok, err = pcall(run, m, path)
+  test.is_true(not ok and tostring(err):find("stopped here", 1, true) ~= nil, "the first run stopped half way")
+  test.is_true(io.open(path .. ".h5") ~= nil, "and left its checkpoint")
+  local again = run(talus.restore(file), path)
+  test.equal(again.steps, whole.steps)
+  test.equal(again.settle_steps, whole.settle_steps, "the hydrostatic stage's numbers come from the checkpoint")
+  test.equal(again.confining_measured, whole.confining_measured)
+  for _, k in ipairs(require("talus.lab.ucs").COLUMNS) do
+    test.equal(#again.curve[k], #whole.curve[k], k .. " records")
+    for i = 1, #whole.curve[k] do test.equal(again.curve[k][i], whole.curve[k][i], k .. "[" .. i .. "]") end
+  end
+  test.equal(again.E, whole.E)
+  test.is_true(io.open(path .. ".h5") == nil, "the finished test removed its checkpoint")
+  test.raises(function()
+    lab.triaxial{ model = talus.restore(file), confining = 2e5, confinement = "walls", platen = { emod = 1e8 },
+                  checkpoint = path }
+  end, "checkpoint needs the membrane")
+end)
+
 test.case("failure envelope: UCS and a confined test from one stored sample, Mohr-Coulomb, Hoek-Brown, UCS/T", function()
   local m = sample{ shape = "cylinder", radius = 0.008, height = 0.03 }
   local prefix = test.out_dir("lab") .. "/envelope"

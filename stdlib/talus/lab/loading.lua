@@ -32,6 +32,7 @@ function loading.run(o)
   local saved = ck and ck:resume()
   if saved then
     peak, ipeak, steps, i = saved.peak, saved.ipeak, saved.steps, saved.i
+    cracks0, t0 = saved.cracks0, saved.t0
     o.resume(saved.test)
   end
   while true do
@@ -49,7 +50,9 @@ function loading.run(o)
     if armed and peak > 0 and i > ipeak and stress < stop * peak then stopped = "post-peak"; break end
     if o.done and o.done() then stopped = "done"; break end
     if steps >= max_steps then stopped = "max_steps"; break end
-    if ck then ck:maybe_save{ peak = peak, ipeak = ipeak, steps = steps, i = i, test = o.progress() } end
+    if ck then
+      ck:maybe_save{ peak = peak, ipeak = ipeak, steps = steps, i = i, cracks0 = cracks0, t0 = t0, test = o.progress() }
+    end
   end
   if ck then ck:finish() end
   o.speed(0)

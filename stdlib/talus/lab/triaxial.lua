@@ -7,6 +7,7 @@ local platens = require "talus.lab.platens"
 local membrane = require "talus.lab.membrane"
 local confining_walls = require "talus.lab.confining_walls"
 local ucs = require "talus.lab.ucs"
+local checkpoint = require "talus.lab.checkpoint"
 local options = require "talus.options"
 
 local triaxial = {}
@@ -14,17 +15,26 @@ local triaxial = {}
 -- Options: those of lab.ucs, plus confining (sigma3, Pa, required), confinement
 -- ("membrane", or "walls": rigid servo walls, lab/confining_walls.lua), membrane =
 -- {radius (0.5 of the mean grain radius), emod (the platens')}, walls = {count (16), emod},
--- settle_steps (most steps for the hydrostatic stage, 20000). Returns what lab.ucs returns with peak (sigma1 at failure),
+-- settle_steps (most steps for the hydrostatic stage, 20000), checkpoint and
+-- checkpoint_every (a resumable test with the membrane: talus.lab.checkpoint; saved
+-- during the axial stage, a resume skips the hydrostatic one). Returns what lab.ucs returns with peak (sigma1 at failure),
 -- confining, deviator_peak, confining_measured (the mean lateral stress over the
 -- sample's cross-section at the end of the hydrostatic stage), settled (the stage met
 -- its criteria) and settle_steps.
 function triaxial.run(t)
   local fn = "lab.triaxial"
   local allowed = { "confining", "membrane", "settle_steps", "confinement", "walls" }
-  for _, k in ipairs(ucs.OPTIONS) do allowed[#allowed + 1] = k end
+  for _, k in ipairs(checkpoint.with_options(ucs.OPTIONS)) do allowed[#allowed + 1] = k end
   options.check(t, fn, allowed)
   local fit, window = ucs.window(t, fn)
   local m = options.need(t, "model", fn)
+  -- The rigid walls' servos are code (m:every), not kept in a checkpoint; the membrane's
+  -- pressure layer is.
+  if t.checkpoint ~= nil and t.confinement == "walls" then
+    error(fn .. ": checkpoint needs the membrane (confinement = \"membrane\"): the walls' servos are not saved", 2)
+  end
+  local ck = checkpoint.open(t, fn, m)
+  local before = ck and ck.saved and ck.saved.test.before
   local sigma3 = options.need(t, "confining", fn)
   if not (type(sigma3) == "number" and sigma3 > 0 and sigma3 < math.huge) then
     error(fn .. ": confining must be a positive stress (Pa)", 2)
@@ -69,7 +79,8 @@ function triaxial.run(t)
   local section = { cylinder = { base = { c[1], c[2], g.lo + 0.2 * g.length }, top = { c[1], c[2], g.hi - 0.2 * g.length },
                                  radius = g.radius } }
   local settle, steps, good, lateral = t.settle_steps or 20000, 0, 0, 0
-  while steps < settle and good < 2 do
+  if before then steps, good, lateral = before.steps, before.good, before.lateral end
+  while not before and steps < settle and good < 2 do
     m:cycle(500)
     steps = steps + 500
     local s = m:measure(section).stress
@@ -87,7 +98,8 @@ function triaxial.run(t)
   end
   p.top:servo(nil); p.bottom:servo(nil)
 
-  local o = setmetatable({ fn = fn, fit = fit, window = window }, { __index = t })
+  local o = setmetatable({ fn = fn, fit = fit, window = window, resumable = ck,
+                           before = { steps = steps, good = good, lateral = lateral } }, { __index = t })
   local r = ucs.axial(m, o, g, p, area, sigma3)
   platens.remove(p)
   side.remove(m, mb)

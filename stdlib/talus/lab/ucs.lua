@@ -51,8 +51,8 @@ local UCS_OPTIONS = { "model", "group", "rate", "platen", "area", "stop", "max_s
 ucs.OPTIONS = UCS_OPTIONS
 
 -- The axial loading stage, shared with the confined test (t: its options, with fn, fit
--- and window from ucs.window, and resumable, the UCS test's checkpoint: the confined test
--- has none, its membrane is not in checkpoints): platens p (already placed)
+-- and window from ucs.window, resumable, the test's checkpoint, and before, what the test
+-- did before this stage, saved in the checkpoint with it): platens p (already placed)
 -- close at t.rate; the stress is the platen load over `area`; `confining` (0 for UCS) is
 -- subtracted to give the deviatoric stress that E and nu are read from. Strains start
 -- from zero here.
@@ -92,11 +92,15 @@ function ucs.axial(m, t, g, p, area, confining)
                            speed = function(f) platens.move(p, f * speed) end, record = record,
                            done = function() return c.strain_platen[#c.time] >= max_strain end, fn = t.fn,
                            checkpoint = t.resumable,
+                           -- the sensors, strain and crack origins too: a confined test
+                           -- resumes without redoing its hydrostatic stage
                            progress = function()
-                             return { c = c, ea = ea, el = el, last_t = last_t, last_rate = last_rate }
+                             return { c = c, ea = ea, el = el, last_t = last_t, last_rate = last_rate,
+                                      sensors = s:state(), cracks0 = cracks0, strain0 = strain0, before = t.before }
                            end,
-                           resume = function(s)
-                             c, ea, el, last_t, last_rate = s.c, s.ea, s.el, s.last_t, s.last_rate
+                           resume = function(v)
+                             c, ea, el, last_t, last_rate = v.c, v.ea, v.el, v.last_t, v.last_rate
+                             s, cracks0, strain0 = gauge.from_state(m, v.sensors), v.cracks0, v.strain0
                            end }
 
   local r = { peak = run.peak, stopped = run.stopped, steps = run.steps, area = area, length = g.length,
