@@ -61,23 +61,9 @@ end
 -- hours): each saves its progress every checkpoint_every seconds under a name of the
 -- trial's micro-properties, and a finished test's numbers are kept in a small file beside
 -- it, so a run stopped in the middle of a trial goes on inside that trial.
+local kept = talus.lab.kept
 local function trial_file(x, what)
   return talus.out(string.format("trial_cf%g_%.10g_%.10g_%.10g_%s", p.cf, x.fj_emod, x.fj_ten, x.fj_coh, what))
-end
-
-local function kept(path, run)
-  local f = io.open(path)
-  if f then
-    local t = load("return " .. f:read("a"), "=" .. path, "t", {})()
-    f:close()
-    return t
-  end
-  local t = run()
-  local parts = {}
-  for k, v in pairs(t) do parts[#parts + 1] = string.format("%s = %.17g", k, v) end
-  table.sort(parts)
-  require("talus.files").write_atomic(path, "{ " .. table.concat(parts, ", ") .. " }\n", "calibrate_fnl3d")
-  return t
 end
 
 local function evaluate(x)
@@ -85,19 +71,19 @@ local function evaluate(x)
   local m = bonded(x)
   local path = talus.out(string.format("calibration_trial_cf%g.h5", p.cf))
   m:save(path)
-  local u = kept(trial_file(x, "ucs.txt"), function()
+  local u = kept(trial_file(x, "ucs.result"), function()
     local r = talus.lab.ucs{ model = m, rate = p.rate, every = 50, platen = { emod = x.fj_emod },
                              checkpoint = trial_file(x, "ucs"), checkpoint_every = p.checkpoint_every }
     return { ucs = r.ucs, E = r.E, nu = r.nu or 0 }
   end)
-  local d = kept(trial_file(x, "tension.txt"), function()
+  local d = kept(trial_file(x, "tension.result"), function()
     local r = talus.lab.direct_tension{ model = talus.restore(path), rate = p.rate, every = 50,
                                         checkpoint = trial_file(x, "tension"), checkpoint_every = p.checkpoint_every }
     return { strength = r.strength }
   end)
   os.remove(path)
-  os.remove(trial_file(x, "ucs.txt"))
-  os.remove(trial_file(x, "tension.txt"))
+  os.remove(trial_file(x, "ucs.result"))
+  os.remove(trial_file(x, "tension.result"))
   print(string.format("  fj_emod %.4g, fj_ten %.4g, fj_coh %.4g -> UCS %.4g MPa, E %.4g GPa, T %.4g MPa (%.0f s)",
     x.fj_emod, x.fj_ten, x.fj_coh, u.ucs * 1e-6, u.E * 1e-9, d.strength * 1e-6, talus.clock() - t0))
   return { ucs = u.ucs, E = u.E, T = d.strength, nu = u.nu }

@@ -6,6 +6,7 @@
 -- model's metadata, so the file is written atomically in one piece by m:save. A finished
 -- test removes its checkpoint.
 local core = require "talus.core"
+local files = require "talus.files"
 
 local checkpoint = {}
 
@@ -113,6 +114,23 @@ end
 
 -- The test is over: its checkpoint goes.
 function checkpoint:finish() os.remove(self.path) end
+
+-- The result of run() (a table of numbers, strings and booleans), kept in the file
+-- `path` as Lua text, written atomically, once run() has returned: a later call with the
+-- same path reads it back, bit for bit, instead of running again. A study made of
+-- several tests (an envelope, a calibration trial) keeps each finished one this way and
+-- resumes the unfinished one from its checkpoint.
+function checkpoint.kept(path, run)
+  local f = io.open(path)
+  if f then
+    local text = f:read("a")
+    f:close()
+    return assert(load(text, "=" .. path, "t", {}))()
+  end
+  local v = run()
+  files.write_atomic(path, serialise(v) .. "\n", "lab.checkpoint")
+  return v
+end
 
 checkpoint.OPTIONS = { "checkpoint", "checkpoint_every" }
 

@@ -6,17 +6,21 @@ local ucs = require "talus.lab.ucs"
 local triaxial = require "talus.lab.triaxial"
 local tension = require "talus.lab.tension"
 local report = require "talus.lab.report"
+local checkpoint = require "talus.lab.checkpoint"
 local options = require "talus.options"
 
 -- Options: model (saved once to a checkpoint) or sample (a checkpoint path), confining
 -- ({sigma3, ...}, Pa), platen, rate, every, settle_steps, max_strain, membrane, progress
 -- (passed to each test), tension (true: also a direct tension test), out (path prefix:
--- each test's files and prefix_summary.csv/.txt). Returns {points = {{sigma3, sigma1},
+-- each test's files and prefix_summary.csv/.txt), checkpoint (a path prefix: each test is
+-- resumable, its checkpoint prefix_<test>.h5, and a finished test's result is kept in
+-- prefix_<test>.result until the envelope is done, so a stopped envelope goes on where it
+-- was) and checkpoint_every. Returns {points = {{sigma3, sigma1},
 -- ...}, ucs, E, nu, tensile, ucs_t, mohr_coulomb, hoek_brown, tests = {...}}.
 return function(t)
   local fn = "lab.envelope"
   options.check(t, fn, { "model", "sample", "confining", "platen", "rate", "every", "settle_steps", "max_strain",
-                         "membrane", "progress", "tension", "out" })
+                         "membrane", "progress", "tension", "out", "checkpoint", "checkpoint_every" })
   local levels = options.need(t, "confining", fn)
   if type(levels) ~= "table" or #levels < 1 then error(fn .. ": confining must list at least one stress", 2) end
   local path = t.sample
@@ -34,11 +38,20 @@ return function(t)
     for k, v in pairs(extra) do o[k] = v end
     return o
   end
-  local tests = { ucs.run(with{ model = restore(path), out = out("ucs") }) }
+  local kept = {}
+  local function run(name, test, o)
+    if not t.checkpoint then return test(o) end
+    local prefix = t.checkpoint .. "_" .. name
+    o.checkpoint, o.checkpoint_every = prefix, t.checkpoint_every
+    kept[#kept + 1] = prefix .. ".result"
+    return checkpoint.kept(kept[#kept], function() return test(o) end)
+  end
+  local tests = { run("ucs", ucs.run, with{ model = restore(path), out = out("ucs") }) }
   local points = { { 0, tests[1].peak } }
   for _, s3 in ipairs(levels) do
-    local r = triaxial.run(with{ model = restore(path), confining = s3, settle_steps = t.settle_steps,
-                                 membrane = t.membrane, out = out(string.format("confined_%g", s3)) })
+    local r = run(string.format("confined_%g", s3), triaxial.run,
+                  with{ model = restore(path), confining = s3, settle_steps = t.settle_steps, membrane = t.membrane,
+                        out = out(string.format("confined_%g", s3)) })
     tests[#tests + 1] = r
     points[#points + 1] = { s3, r.peak }
   end
@@ -48,12 +61,13 @@ return function(t)
     res.hoek_brown = analysis.fit_hoek_brown(points)
   end
   if t.tension then
-    local r = tension.run{ model = restore(path), rate = t.rate, every = t.every, progress = t.progress,
-                           out = out("tension") }
+    local r = run("tension", tension.run, { model = restore(path), rate = t.rate, every = t.every,
+                                            progress = t.progress, out = out("tension") })
     res.tensile, res.ucs_t = r.strength, res.ucs / r.strength
     res.tension_test = r
   end
   if not t.sample then os.remove(path) end
+  for _, f in ipairs(kept) do os.remove(f) end
   if t.out then
     local cols = { confining = {}, peak = {}, E = {}, nu = {} }
     for i, r in ipairs(tests) do
