@@ -1,6 +1,7 @@
 -- require "talus": the engine bindings (talus.core, C++) plus the parts best written in
 -- Lua: vectors, the run's parameters and output directory, help() and printing.
 local core = require "talus.core"
+local sorted_keys = require "talus.keys"
 local run = package.loaded["talus.run"] or { out_dir = "out", params = {}, script = "" }
 
 local talus = {}
@@ -89,12 +90,7 @@ local function repr(v, depth, seen)
   local parts, n = {}, #v
   for i = 1, math.min(n, 10) do parts[#parts + 1] = repr(v[i], depth + 1, seen) end
   if n > 10 then parts[#parts + 1] = string.format("... (%d items)", n) end
-  local keys = {}
-  for k in pairs(v) do
-    if not (math.type(k) == "integer" and k >= 1 and k <= n) then keys[#keys + 1] = k end
-  end
-  table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
-  for _, k in ipairs(keys) do
+  for _, k in ipairs(sorted_keys(v)) do
     local key = type(k) == "string" and k:match("^[%a_][%w_]*$") and k or "[" .. repr(k, depth + 1, seen) .. "]"
     parts[#parts + 1] = key .. " = " .. repr(v[k], depth + 1, seen)
   end

@@ -7,6 +7,7 @@
 -- test removes its checkpoint.
 local core = require "talus.core"
 local files = require "talus.files"
+local sorted_keys = require "talus.keys"
 
 local checkpoint = {}
 
@@ -26,14 +27,8 @@ local function dump(v, out)
   elseif t == "boolean" then out[#out + 1] = tostring(v)
   elseif t == "table" then
     out[#out + 1] = "{"
-    local n = #v
-    for i = 1, n do dump(v[i], out); out[#out + 1] = "," end
-    local keys = {}
-    for k in pairs(v) do
-      if not (math.type(k) == "integer" and k >= 1 and k <= n) then keys[#keys + 1] = k end
-    end
-    table.sort(keys, function(a, b) return tostring(a) < tostring(b) end)
-    for _, k in ipairs(keys) do
+    for i = 1, #v do dump(v[i], out); out[#out + 1] = "," end
+    for _, k in ipairs(sorted_keys(v)) do
       out[#out + 1] = "["; dump(k, out); out[#out + 1] = "]="; dump(v[k], out); out[#out + 1] = ","
     end
     out[#out + 1] = "}"
