@@ -38,20 +38,26 @@ return function(t)
     for k, v in pairs(extra) do o[k] = v end
     return o
   end
+  -- Each test on its own copy of the sample, its files named after it; with a
+  -- checkpoint, a result kept from an earlier run is read back without restoring the
+  -- sample at all.
   local kept = {}
   local function run(name, test, o)
-    if not t.checkpoint then return test(o) end
+    local function go()
+      o.model, o.out = restore(path), out(name)
+      return test(o)
+    end
+    if not t.checkpoint then return go() end
     local prefix = t.checkpoint .. "_" .. name
     o.checkpoint, o.checkpoint_every = prefix, t.checkpoint_every
     kept[#kept + 1] = prefix .. ".result"
-    return checkpoint.kept(kept[#kept], function() return test(o) end)
+    return checkpoint.kept(kept[#kept], go)
   end
-  local tests = { run("ucs", ucs.run, with{ model = restore(path), out = out("ucs") }) }
+  local tests = { run("ucs", ucs.run, with{}) }
   local points = { { 0, tests[1].peak } }
   for _, s3 in ipairs(levels) do
     local r = run(string.format("confined_%g", s3), triaxial.run,
-                  with{ model = restore(path), confining = s3, settle_steps = t.settle_steps, membrane = t.membrane,
-                        out = out(string.format("confined_%g", s3)) })
+                  with{ confining = s3, settle_steps = t.settle_steps, membrane = t.membrane })
     tests[#tests + 1] = r
     points[#points + 1] = { s3, r.peak }
   end
@@ -61,8 +67,7 @@ return function(t)
     res.hoek_brown = analysis.fit_hoek_brown(points)
   end
   if t.tension then
-    local r = run("tension", tension.run, { model = restore(path), rate = t.rate, every = t.every,
-                                            progress = t.progress, out = out("tension") })
+    local r = run("tension", tension.run, { rate = t.rate, every = t.every, progress = t.progress })
     res.tensile, res.ucs_t = r.strength, res.ucs / r.strength
     res.tension_test = r
   end
