@@ -106,7 +106,14 @@ const std::vector<Property<ContactHandle>> kContactProps = {
      },
      nullptr},
     CONTACT_VEC("normal", normal, "-", "Unit normal from piece 1 to piece 2."),
-    CONTACT_VEC("point", point, "m", "Contact point."),
+    {"point", "m", "Contact point: on the normal from piece 1's centre, half-way through the gap (or overlap).",
+     [](lua_State* L, ContactHandle& h) {
+       const ContactCommon& c = common(L, h);
+       const Balls& B = h.lm->model->balls;
+       const std::uint32_t s1 = B.slot(c.id1);
+       push_vec3(L, contact_point(c, B.pos[s1], B.radius[s1]));
+     },
+     nullptr},
     {"gap", "m", "Surface gap (negative when overlapping).",
      [](lua_State* L, ContactHandle& h) { lua_pushnumber(L, common(L, h).gap); }, nullptr},
     CONTACT_VEC("force", force, "N", "Contact force on piece 2 (minus on piece 1)."),

@@ -16,13 +16,22 @@ struct ContactCommon {
   std::uint16_t rule = 0;   // the assignment rule that created it
   std::uint32_t pair = 0;   // index into the current pair list of its type
   Vec3 normal = Vec3::UnitX();
-  Vec3 point = Vec3::Zero();
   double gap = 0;
   Vec3 force = Vec3::Zero();   // on piece 2
   Vec3 moment = Vec3::Zero();  // pure moment on piece 2
 };
 
-static_assert(sizeof(ContactCommon) == 128, "two cache lines per contact: keep the small members together");
+static_assert(sizeof(ContactCommon) == 104, "keep the small members together: every byte is paid per contact");
+
+// The contact point is not stored (24 bytes a contact): the force law puts it on the
+// normal from piece 1's centre, half-way through the gap or overlap. From the centre of
+// its ball of radius r, piece 1 (or piece 2 of a ball-ball contact: `second`):
+inline Vec3 contact_arm(const ContactCommon& c, double r, bool second = false) {
+  const double a = r + 0.5 * c.gap;
+  return second ? Vec3(-a * c.normal) : Vec3(a * c.normal);
+}
+// and in space, from piece 1's centre x1 and radius r1.
+inline Vec3 contact_point(const ContactCommon& c, const Vec3& x1, double r1) { return x1 + contact_arm(c, r1); }
 
 // A contact's stiffnesses for the automatic time step, side by side because the gather
 // reads both for every contact of a ball.

@@ -103,7 +103,7 @@ class ContactGroupBase {
   virtual void set_element(std::uint32_t i, std::size_t e, std::size_t field, const Vec3& v) = 0;
   virtual void resize_elements(std::uint32_t i, std::size_t n) = 0;
 
-  // Per contact: pieces, geometry and, after a compute, its force, moment and point.
+  // Per contact: pieces, geometry and, after a compute, its force and moment.
   std::vector<ContactCommon> common;
   // Bond failures of the last compute, in contact order.
   std::vector<BondBreak> breaks;
@@ -297,7 +297,7 @@ class ContactGroup final : public ContactGroupBase {
     Vec3 out = Vec3::Zero();
     if constexpr (kHasElements) {
       const std::size_t stored = M::element_fields().size();
-      if (k < stored) read_member(state[i].el[e], M::element_fields()[k].member, out);
+      if (k < stored) read_member(M::element(state[i], e), M::element_fields()[k].member, out);
       if constexpr (kDerivedElements)
         if (k >= stored) out.x() = M::derived_element_fields()[k - stored].get(state[i], shared_of(i), e);
     }
@@ -308,7 +308,9 @@ class ContactGroup final : public ContactGroupBase {
       if (k >= M::element_fields().size())
         throw Error("element field '" + std::string(element_fields()[k].name) +
                     "' follows from the joint's state and cannot be set");
-      write_member(state[i].el[e], M::element_fields()[k].member, v);
+      typename M::Element el = M::element(state[i], e);
+      write_member(el, M::element_fields()[k].member, v);
+      M::set_element(state[i], e, el);
     }
   }
   void resize_elements(std::uint32_t i, std::size_t n) override {
@@ -456,7 +458,6 @@ template <bool kEnergy>
         (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
       cc.fresh = false;
       cc.normal = k.n;
-      cc.point = k.point;
       cc.gap = k.gap;
       cc.force = out.force;
       cc.moment = out.moment;

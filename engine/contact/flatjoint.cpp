@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "core/error.hpp"
 
 namespace talus {
 
@@ -151,7 +154,7 @@ const std::vector<DerivedElementField<FlatJointState, FlatJointShared>>& FlatJoi
                       const ElementGeometry* G = stored_geometry(s, p, e);
                       if (!G) return 0.0;
                       Interface f(s.fj_radius, s.fj_kn, s);
-                      return element_normal(*G, f, s.el[e].state == Bonded).force;
+                      return element_normal(*G, f, s.el.state(e) == Bonded).force;
                     }),
       derived<S, P>("gap", "m", "gap at the centroid (from the joint's gap and rotation)",
                     [](const S& s, const P& p, std::size_t e) {
@@ -164,24 +167,38 @@ const std::vector<DerivedElementField<FlatJointState, FlatJointShared>>& FlatJoi
   return f;
 }
 
+FlatJointElement FlatJointModel::element(const State& s, std::size_t e) {
+  return {s.el.state(e), s.el.slip(e) ? 1 : 0, s.el.fs(e)};
+}
+
+void FlatJointModel::set_element(State& s, std::size_t e, const Element& v) {
+  if (!FlatJointElements::valid_state(v.state))
+    throw Error("flat-joint element state " + std::to_string(v.state) +
+                " is not one of 0 (unbonded), 1 (broken in tension), 2 (broken in shear), 3 (bonded)");
+  if (v.slip != 0 && v.slip != 1)
+    throw Error("flat-joint element slip flag " + std::to_string(v.slip) + " is not 0 or 1");
+  s.el.set(e, v.state, v.slip == 1);
+  s.el.fs(e) = v.fs;
+}
+
 void FlatJointModel::init(State& s, const Shared& p, const InitContext& c) {
   if (p.fj_emod > 0) {
     const double L = c.type == ContactType::BallFacet ? c.r1 : c.r1 + c.r2;
     s.fj_kn = p.fj_emod / L;
     s.fj_ks = s.fj_kn / p.fj_kratio;
   }
-  s.el.assign(element_count(p), FlatJointElement{});
+  s.el.assign(element_count(p), Unbonded);
 }
 
 void FlatJointModel::bond(State& s, const Shared& p) {
-  s.el.assign(element_count(p), FlatJointElement{Bonded});
+  s.el.assign(element_count(p), Bonded);
   s.fj_gap = 0;
   s.fj_thetab = {0, 0};
   s.fj_nbond = std::int32_t(s.el.size());
 }
 
 void FlatJointModel::unbond(State& s, const Shared& p) {
-  s.el.assign(element_count(p), FlatJointElement{});
+  s.el.assign(element_count(p), Unbonded);
   s.fj_gap = p.fj_gap0;
   s.fj_thetab = {0, 0};
   s.fj_nbond = 0;
@@ -193,7 +210,7 @@ void FlatJointModel::unbond(State& s, const Shared& p) {
 // scalars.
 void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, ForceResult& out) {
   const std::size_t ne = element_count(p);
-  if (s.el.size() != ne) s.el.assign(ne, FlatJointElement{});  // layout changed: fresh, unbonded
+  if (s.el.size() != ne) s.el.assign(ne, Unbonded);  // layout changed: fresh, unbonded
   const Vec3& n = k.n;
   const double R = p.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
   s.fj_radius = R;
@@ -226,18 +243,19 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   const auto& geom = layout(p.fj_nr, p.fj_nal);
   for (std::size_t ie = 0; ie < ne; ++ie) {
     const ElementGeometry& G = geom[ie];
-    FlatJointElement& E = s.el[ie];
+    std::int32_t state = s.el.state(ie);
     const double Ae = G.m.m0 * f.R2;
     const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
-    const bool was_bonded = E.state == Bonded;
+    const bool was_bonded = state == Bonded;
     SectorIntegral I = element_normal(G, f, was_bonded);
     double fn = I.force;
     // shear displacement at the centroid: sliding plus the twist's n x xe
     const double du1 = (vs1 - wt * xc2) * k.dt, du2 = (vs2 + wt * xc1) * k.dt;
-    double& f1 = E.fs[0];
-    double& f2 = E.fs[1];
-    const std::int32_t slip0 = E.slip;
-    E.slip = 0;
+    InPlane& fs = s.el.fs(ie);
+    double& f1 = fs[0];
+    double& f2 = fs[1];
+    const bool slip0 = s.el.slip(ie);
+    bool slip = false;
     if (was_bonded) {
       element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
       // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
@@ -248,8 +266,8 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
       if (mode != Bonded) {
         if (out.breaks)
           out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xc1 * t1 + xc2 * t2,
-                                 std::sqrt(Ae / kPi), element_energy(fn, E.fs, kn, ks, Ae)});
-        E.state = mode;
+                                 std::sqrt(Ae / kPi), element_energy(fn, fs, kn, ks, Ae)});
+        state = mode;
         I = element_normal(G, f, false);  // it keeps only its compressed part
         fn = I.force;
         // and its shear force is limited by friction from now on
@@ -258,16 +276,17 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
         if (mag > limit) {
           f1 *= limit / mag;
           f2 *= limit / mag;
-          E.slip = 1;
+          slip = true;
         }
       } else {
         ++nbond;
       }
     } else {
-      const double cohres = (E.state == BrokenTension || E.state == BrokenShear) ? p.fj_cohres * Ae : 0;
-      E.slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
+      const double cohres = (state == BrokenTension || state == BrokenShear) ? p.fj_cohres * Ae : 0;
+      slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
     }
-    slip_changed = slip_changed || E.slip != slip0;
+    s.el.set(ie, state, slip);
+    slip_changed = slip_changed || slip != slip0;
     sum_fn += fn;
     sum_fs1 += f1;
     sum_fs2 += f2;
@@ -292,8 +311,8 @@ double FlatJointModel::strain_energy(const State& s, const Shared& p, const Cont
   Interface f(s.fj_radius, s.fj_kn, s);
   double e = 0;
   for (std::size_t ie = 0; ie < geom.size(); ++ie) {
-    const double fn = element_normal(geom[ie], f, s.el[ie].state == Bonded).force;
-    e += element_energy(fn, s.el[ie].fs, s.fj_kn, s.fj_ks, geom[ie].m.m0 * f.R2);
+    const double fn = element_normal(geom[ie], f, s.el.state(ie) == Bonded).force;
+    e += element_energy(fn, s.el.fs(ie), s.fj_kn, s.fj_ks, geom[ie].m.m0 * f.R2);
   }
   return e;
 }

@@ -5,21 +5,20 @@
 // compressed part of its area, with friction), so a joint can be partly broken and still
 // resists rotation while compressed (physics.md, "Flat joint").
 #include "contact/field.hpp"
+#include "contact/flatjoint_elements.hpp"
 #include "contact/model_api.hpp"
 #include "contact/sector_integral.hpp"
-#include "core/inline_vector.hpp"
 
 namespace talus {
 
-// What an element carries from step to step. Its normal force and gap follow from the
-// joint's gap and rotation (FlatJointModel::derived_element_fields): not stored.
+// What an element carries from step to step, as the checkpoints and Lua read and write
+// it (a joint stores it packed: FlatJointElements). Its normal force and gap follow from
+// the joint's gap and rotation (FlatJointModel::derived_element_fields): not stored.
 struct FlatJointElement {
   std::int32_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
   std::int32_t slip = 0;      // 1 while an unbonded element slides
   InPlane fs = {0, 0};        // shear force on piece 2, along fj_t1 and n x fj_t1
 };
-
-static_assert(sizeof(FlatJointElement) == 24, "an element's size sets a joint's (docs/performance.md)");
 
 // The micro-properties a group of joints usually shares (one set per distinct value,
 // property_table.hpp).
@@ -43,10 +42,10 @@ struct FlatJointState {
   Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
   double fj_radius = 0;            // interface radius
   // fj_nr * fj_nal elements, annulus-major; the thesis's 1 x 3 layout needs no allocation
-  InlineVector<FlatJointElement, 3> el;
+  FlatJointElements el;
 };
 
-static_assert(sizeof(FlatJointState) == 160, "a 1 x 3 joint's whole state, elements included");
+static_assert(sizeof(FlatJointState) == 136, "a 1 x 3 joint's whole state, elements included");
 
 struct FlatJointModel {
   using State = FlatJointState;
@@ -60,6 +59,10 @@ struct FlatJointModel {
   static const std::vector<Field<State>>& fields();
   static const std::vector<Field<Element>>& element_fields();
   static const std::vector<DerivedElementField<State, Shared>>& derived_element_fields();
+  // Element e unpacked, and packed back (a state outside 0-3 or a slip flag other than 0
+  // or 1 is an error).
+  static Element element(const State& s, std::size_t e);
+  static void set_element(State& s, std::size_t e, const Element& v);
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);

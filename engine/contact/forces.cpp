@@ -24,12 +24,12 @@ void Model::gather(bool stiffness) {
   for (std::size_t s = 0; s < n; ++s) {
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0, load = 0;
-    const Vec3& x = balls.pos[s];
+    const double r = balls.radius[s];
     for_each_listed_contact(std::uint32_t(s), [&](std::uint8_t g, std::uint32_t c, bool second) {
       const ContactGroupBase& G = *groups_[g];
       const ContactCommon& cc = G.common[c];
       const Vec3& f = cc.force;
-      const Vec3 arm = cc.point - x;
+      const Vec3 arm = contact_arm(cc, r, second);
       if (second) {
         F += f;
         M += arm.cross(f) + cc.moment;
@@ -60,7 +60,8 @@ void Model::gather(bool stiffness) {
     const std::uint32_t c = std::uint32_t(bf_.contact[p]);
     const ContactCommon& cc = G.common[c];
     w.force += cc.force;
-    w.moment += (cc.point - w.pivot).cross(cc.force) + cc.moment;
+    const std::uint32_t s = bf_.ball[p];
+    w.moment += (contact_point(cc, balls.pos[s], balls.radius[s]) - w.pivot).cross(cc.force) + cc.moment;
     w.stiffness += G.stiffness[c].tran;
   }
 }

@@ -1,7 +1,7 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 4 (N balls, W walls, C contacts of a model):
+// Layout, format_version 5 (N balls, W walls, C contacts of a model):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -22,7 +22,7 @@
 //                     value_data (K x 3)
 //   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
 //                     the common data, slip_changed (older files also hold e_strain,
-//                     de_slip, de_dashpot: not read),
+//                     de_slip, de_dashpot, and before format 5 point: not read),
 //                     field_names, fields/<field> (C, or C x 3 for vectors); models with
 //                     elements (flat joints) add element_count (C), element_names and
 //                     elements/<field>, flattened in contact order
@@ -501,13 +501,13 @@ void save_all(hid_t file, const Model& m) {
     std::vector<std::uint8_t> type(n), fresh(n);
     std::vector<std::uint16_t> rule(n);
     std::vector<std::uint32_t> pair(n);
-    std::vector<Vec3> normal(n), point(n), force(n), moment(n);
+    std::vector<Vec3> normal(n), force(n), moment(n);
     std::vector<double> gap(n);
     for (std::size_t i = 0; i < n; ++i) {
       const ContactCommon& c = G.common[i];
       id1[i] = c.id1, piece2[i] = c.piece2, type[i] = std::uint8_t(c.type);
       rule[i] = c.rule, pair[i] = c.pair, fresh[i] = c.fresh ? 1 : 0;
-      normal[i] = c.normal, point[i] = c.point, gap[i] = c.gap;
+      normal[i] = c.normal, gap[i] = c.gap;
       force[i] = c.force, moment[i] = c.moment;
     }
     w.column(C + "/id1", id1);
@@ -517,7 +517,6 @@ void save_all(hid_t file, const Model& m) {
     w.column(C + "/pair", pair);
     w.column(C + "/fresh", fresh);
     w.column(C + "/normal", normal);
-    w.column(C + "/point", point);
     w.column(C + "/gap", gap);
     w.column(C + "/force", force);
     w.column(C + "/moment", moment);
@@ -1012,7 +1011,6 @@ Saved read_all(const Reader& r) {
     const auto pair = r.column<std::uint32_t>(C + "/pair", nc);
     const auto fresh = r.column<std::uint8_t>(C + "/fresh", nc);
     const auto normal = r.vectors(C + "/normal", nc);
-    const auto point = r.vectors(C + "/point", nc);
     const auto gap = r.column<double>(C + "/gap", nc);
     const auto force = r.vectors(C + "/force", nc);
     const auto moment = r.vectors(C + "/moment", nc);
@@ -1028,7 +1026,7 @@ Saved read_all(const Reader& r) {
                     " names rule " + std::to_string(rule[i]) + ", which does not exist");
       c.id1 = id1[i], c.piece2 = piece2[i], c.type = ContactType(type[i]);
       c.rule = rule[i], c.pair = pair[i], c.fresh = fresh[i] != 0;
-      c.normal = normal[i], c.point = point[i], c.gap = gap[i];
+      c.normal = normal[i], c.gap = gap[i];
       c.force = force[i], c.moment = moment[i];
     }
     cd.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");

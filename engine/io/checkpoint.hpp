@@ -18,7 +18,8 @@
 // re-attaches a sampler and keeps the data; until then the history is not sampled).
 // Built-in history probes get their sampler rebuilt from the saved spec.
 //
-// Layout (format_version 4; 1 to 3 are still read): root attributes `format` ("talus checkpoint"),
+// Layout (format_version 5; 1 to 4 are still read, 4 and older with a contact point per
+// contact, now derived from the normal and gap): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
 // /assignment, /contacts/<model name>, /histories/<index>, /cracks (see checkpoint.cpp).
 // /histories, /cracks and the model attribute energy_bond_break were added later without
@@ -31,7 +32,7 @@ namespace talus {
 
 class Model;
 
-inline constexpr int kCheckpointFormatVersion = 4;
+inline constexpr int kCheckpointFormatVersion = 5;
 
 // Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
 // talus::Error naming the file on failure.

@@ -121,7 +121,7 @@ void SnapshotWriter::write(const Model& m) {
     for (const ContactCommon& c : G.common) {
       const auto s1 = B.find(c.id1);
       if (!s1) continue;
-      Vec3 p2 = c.point;
+      Vec3 p2 = contact_point(c, B.pos[*s1], B.radius[*s1]);
       if (c.type == ContactType::BallBall) {
         const auto s2 = B.find(c.piece2);
         if (!s2) continue;

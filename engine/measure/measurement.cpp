@@ -83,10 +83,10 @@ Measurement measure(const Model& m, const Region& r) {
         ++touching[s1];
         if (c.type == ContactType::BallBall) ++touching[B.slot(BallId(c.piece2))];
       }
-      if (!r.contains(c.point)) continue;
+      if (!r.contains(contact_point(c, B.pos[s1], B.radius[s1]))) continue;
       ++out.contacts;
       const Vec3 L = c.type == ContactType::BallBall ? Vec3(B.pos[B.slot(BallId(c.piece2))] - B.pos[s1])
-                                                     : Vec3(c.point - B.pos[s1]);
+                                                     : contact_arm(c, B.radius[s1]);
       out.stress -= c.force * L.transpose();
     }
   out.stress /= out.volume;

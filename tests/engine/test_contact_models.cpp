@@ -6,8 +6,11 @@
 #include <string>
 
 #include "contact/contact_group.hpp"
+#include "support.hpp"
 
 using namespace talus;
+using talus::test::contains;
+using talus::test::error_of;
 
 TEST_CASE("every contact model declares all of its state, with valid defaults") {
   const auto& models = contact_models();
@@ -97,6 +100,39 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
     G->remove(big);
     REQUIRE(G->element_count(big) == moved);
     CHECK(G->get_element(big, moved - 1, fs)[0] == last_fs);
+  }
+}
+
+TEST_CASE("a flat joint's element state and slip flag share a byte: each reads back, bad values are refused") {
+  const std::uint8_t model = model_index("flatjoint");
+  auto G = contact_models()[model].make();
+  ContactRule rule;
+  rule.model = model;
+  const InitContext ic{1e-3, 1e-3, 1e-5, 1e-5, ContactType::BallBall};
+  const PieceLookup none = [](std::string_view) { return std::optional<double>(); };
+  REQUIRE(G->create(ContactCommon{}, rule, ic, none, none) == 0);
+  const auto& ef = G->element_fields();
+  const std::size_t state = field_index(ef, "state", "element field", "flatjoint"),
+                    slip = field_index(ef, "slip", "element field", "flatjoint"),
+                    fs = field_index(ef, "fs", "element field", "flatjoint");
+  for (std::size_t n : {3, 8}) {  // inside the joint, and on the heap
+    CAPTURE(n);
+    G->resize_elements(0, n);
+    for (std::size_t e = 0; e < n; ++e) {
+      G->set_element(0, e, state, Vec3(double(e % 4), 0, 0));
+      G->set_element(0, e, slip, Vec3(double(e % 2), 0, 0));
+      G->set_element(0, e, fs, Vec3(0.25 * double(e), -1.0 * double(e), 0));
+    }
+    for (std::size_t e = 0; e < n; ++e) {
+      CAPTURE(e);
+      CHECK(G->get_element(0, e, state)[0] == double(e % 4));
+      CHECK(G->get_element(0, e, slip)[0] == double(e % 2));
+      CHECK(G->get_element(0, e, fs) == Vec3(0.25 * double(e), -1.0 * double(e), 0));
+    }
+    CHECK(contains(error_of([&] { G->set_element(0, 1, state, Vec3(4, 0, 0)); }), "element state 4"));
+    CHECK(contains(error_of([&] { G->set_element(0, 1, slip, Vec3(2, 0, 0)); }), "slip flag 2"));
+    CHECK(G->get_element(0, 1, state)[0] == 1.0);  // unchanged by the refused writes
+    CHECK(G->get_element(0, 1, slip)[0] == 1.0);
   }
 }
 
