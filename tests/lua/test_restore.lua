@@ -91,7 +91,7 @@ test.case("save in one process, restore in another: bit-identical continuation",
   write(s1, first)
   write(s2, second)
   os.remove(ckpt)
-  local args = "path=" .. quote(ckpt) .. " n=700 more=500"
+  local args = "path=" .. quote(ckpt) .. " n=1000 more=200"  -- (saved once the pile has settled into contact)
   local out1, ok1 = run(s1, args)
   test.is_true(ok1, "first run succeeded: " .. out1)
   local f = io.open(ckpt, "rb")

@@ -72,10 +72,13 @@ function checkpoint.open(t, fn, m)
     local text = core.checkpoint_meta(ck.path)[KEY]
     if not text then error(fn .. ": " .. ck.path .. " is not a lab test checkpoint", 3) end
     local saved = assert(load(text, "=" .. ck.path, "t", {}))()
-    for k, v in pairs(ck.id) do
+    for _, k in ipairs(sorted_keys(ck.id)) do
+      local v = ck.id[k]
       if saved.id[k] ~= v then
+        -- (all the digits: a sample remade by another build of Talus can differ in the last ones)
         error(string.format("%s: checkpoint %s belongs to another test or sample (%s %s there, %s here): remove "
-          .. "it or give this test another path", fn, ck.path, k, tostring(saved.id[k]), tostring(v)), 3)
+          .. "it or give this test another path", fn, ck.path, k, serialise(saved.id[k]):sub(8),
+          serialise(v):sub(8)), 3)
       end
     end
     ck.saved = saved.progress
