@@ -23,15 +23,19 @@ struct ContactCommon {
 
 static_assert(sizeof(ContactCommon) == 104, "keep the small members together: every byte is paid per contact");
 
-// The contact point is not stored (24 bytes a contact): the force law puts it on the
-// normal from piece 1's centre, half-way through the gap or overlap. From the centre of
-// its ball of radius r, piece 1 (or piece 2 of a ball-ball contact: `second`):
+// The contact point: on the normal n from piece 1's centre x1 (radius r1), half-way
+// through the gap or overlap. The force law puts it there; it is not stored (24 bytes a
+// contact) but derived the same way wherever it is needed.
+inline Vec3 contact_point(const Vec3& x1, double r1, const Vec3& n, double gap) { return x1 + (r1 + 0.5 * gap) * n; }
+inline Vec3 contact_point(const ContactCommon& c, const Vec3& x1, double r1) {
+  return contact_point(x1, r1, c.normal, c.gap);
+}
+// From the centre of its ball of radius r, piece 1 (or piece 2 of a ball-ball contact:
+// `second`).
 inline Vec3 contact_arm(const ContactCommon& c, double r, bool second = false) {
   const double a = r + 0.5 * c.gap;
   return second ? Vec3(-a * c.normal) : Vec3(a * c.normal);
 }
-// and in space, from piece 1's centre x1 and radius r1.
-inline Vec3 contact_point(const ContactCommon& c, const Vec3& x1, double r1) { return x1 + contact_arm(c, r1); }
 
 // A contact's stiffnesses for the automatic time step, side by side because the gather
 // reads both for every contact of a ball.

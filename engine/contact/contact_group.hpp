@@ -416,7 +416,7 @@ template <bool kEnergy>
         const double dist = d.norm();
         k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
         k.gap = dist - B.radius[a] - B.radius[b];
-        k.point = B.pos[a] + (B.radius[a] + 0.5 * k.gap) * k.n;
+        k.point = contact_point(B.pos[a], B.radius[a], k.n, k.gap);
         v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
         v2c = B.vel[b] + B.spin[b].cross(k.point - B.pos[b]);
         k.wrel = B.spin[b] - B.spin[a];
@@ -432,7 +432,7 @@ template <bool kEnergy>
         const double dist = d.norm();
         k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
         k.gap = dist - B.radius[s];
-        k.point = B.pos[s] + (B.radius[s] + 0.5 * k.gap) * k.n;
+        k.point = contact_point(B.pos[s], B.radius[s], k.n, k.gap);
         v1c = B.vel[s] + B.spin[s].cross(k.point - B.pos[s]);
         v2c = w.velocity_at(k.point);
         k.wrel = w.spin - B.spin[s];

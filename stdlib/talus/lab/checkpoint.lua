@@ -37,11 +37,13 @@ local function dump(v, out)
   end
 end
 
-local function serialise(v)
-  local out = { "return " }
+-- v as a Lua literal, and as a chunk returning it
+local function literal(v)
+  local out = {}
   dump(v, out)
   return table.concat(out)
 end
+local function serialise(v) return "return " .. literal(v) end
 
 -- The test's identity: a checkpoint is only taken up by the same test on the same
 -- sample, as far as these cheap numbers tell (give each test its own path).
@@ -77,8 +79,7 @@ function checkpoint.open(t, fn, m)
       if saved.id[k] ~= v then
         -- (all the digits: a sample remade by another build of Talus can differ in the last ones)
         error(string.format("%s: checkpoint %s belongs to another test or sample (%s %s there, %s here): remove "
-          .. "it or give this test another path", fn, ck.path, k, serialise(saved.id[k]):sub(8),
-          serialise(v):sub(8)), 3)
+          .. "it or give this test another path", fn, ck.path, k, literal(saved.id[k]), literal(v)), 3)
       end
     end
     ck.saved = saved.progress
