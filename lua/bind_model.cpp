@@ -75,28 +75,65 @@ TimestepMode read_timestep(lua_State* L, int idx, TimestepMode t) {
   return t;
 }
 
+const char* condition_name(const Domain& d, int axis) {
+  return d.periodic[axis] ? "periodic" : d.condition == Domain::Stop ? "stop" : "destroy";
+}
+
 void push_domain(lua_State* L, const Domain& d) {
   if (!d.active) return lua_pushnil(L);
   lua_createtable(L, 0, 3);
   set_vec3(L, "lo", d.lo);
   set_vec3(L, "hi", d.hi);
-  lua_pushstring(L, d.condition == Domain::Stop ? "stop" : "destroy");
+  if (d.periodic[0] == d.periodic[1] && d.periodic[1] == d.periodic[2]) {
+    lua_pushstring(L, condition_name(d, 0));
+  } else {
+    lua_createtable(L, 3, 0);
+    for (int k = 0; k < 3; ++k) {
+      lua_pushstring(L, condition_name(d, k));
+      lua_rawseti(L, -2, k + 1);
+    }
+  }
   lua_setfield(L, -2, "condition");
 }
 
-// {lo = p, hi = q [, condition = "destroy" | "stop"]}, or nil / false for none.
+// {lo = p, hi = q [, condition = c | {cx, cy, cz}]}, c one of "destroy", "stop",
+// "periodic" (one of destroy and stop for the axes that are not periodic), or nil /
+// false for none.
 Domain read_domain(lua_State* L, int idx) {
   Domain d;
   if (lua_isnoneornil(L, idx) || (lua_isboolean(L, idx) && !lua_toboolean(L, idx))) return d;
+  idx = lua_absindex(L, idx);
   check_keys(L, idx, "domain", {"lo", "hi", "condition"});
   d.lo = req_vec3(L, idx, "lo", "domain");
   d.hi = req_vec3(L, idx, "hi", "domain");
   if (!((d.hi.array() > d.lo.array()).all()))
     raise(L, "domain: hi " + format_value(d.hi) + " must exceed lo " + format_value(d.lo) + " in every component");
-  const std::string c = opt_string(L, idx, "condition", "destroy");
-  if (c == "destroy") d.condition = Domain::Destroy;
-  else if (c == "stop") d.condition = Domain::Stop;
-  else raise(L, "domain: condition must be \"destroy\" or \"stop\", got \"" + c + "\"");
+  std::array<std::string, 3> c{"destroy", "destroy", "destroy"};
+  lua_getfield(L, idx, "condition");
+  if (lua_type(L, -1) == LUA_TSTRING) {
+    c.fill(lua_tostring(L, -1));
+  } else if (lua_istable(L, -1)) {
+    if (lua_rawlen(L, -1) != 3) raise(L, "domain: condition as a table needs 3 entries (x, y, z)");
+    for (int k = 0; k < 3; ++k) {
+      lua_rawgeti(L, -1, k + 1);
+      if (lua_type(L, -1) != LUA_TSTRING)
+        raise(L, std::string("domain: condition[") + char('1' + k) + "] must be a string, got " + luaL_typename(L, -1));
+      c[k] = lua_tostring(L, -1);
+      lua_pop(L, 1);
+    }
+  } else if (!lua_isnil(L, -1)) {
+    raise(L, std::string("domain: condition must be a string or a table of 3, got ") + luaL_typename(L, -1));
+  }
+  lua_pop(L, 1);
+  bool stop = false, destroy = false;
+  for (int k = 0; k < 3; ++k) {
+    if (c[k] == "periodic") d.periodic[k] = true;
+    else if (c[k] == "stop") stop = true;
+    else if (c[k] == "destroy") destroy = true;
+    else raise(L, "domain: condition must be \"destroy\", \"stop\" or \"periodic\", got \"" + c[k] + "\"");
+  }
+  if (stop && destroy) raise(L, "domain: the axes that are not periodic take one condition, \"destroy\" or \"stop\", not both");
+  d.condition = stop ? Domain::Stop : Domain::Destroy;
   d.active = true;
   return d;
 }
@@ -122,9 +159,15 @@ const std::vector<MP> kModelProps = {
     {"gravity", "m/s^2", "Gravitational acceleration.",
      [](lua_State* L, ModelBox& b) { push_vec3(L, mb(b).gravity); },
      [](lua_State* L, ModelBox& b, int i) { mb(b).gravity = check_vec3(L, i, "gravity"); }},
-    {"domain", "m", "{lo = p, hi = q, condition = \"destroy\" | \"stop\"}: balls leaving it are deleted or stop the run (nil: none).",
+    {"domain", "m",
+     "{lo = p, hi = q, condition = c | {cx, cy, cz}}, c \"destroy\" (default), \"stop\" or \"periodic\": balls "
+     "leaving it are deleted or stop the run, or along a periodic axis come back in through the opposite face, with "
+     "contacts to the nearest image (nil: none). Walls are not periodic.",
      [](lua_State* L, ModelBox& b) { push_domain(L, mb(b).domain); },
-     [](lua_State* L, ModelBox& b, int i) { mb(b).domain = read_domain(L, i); }},
+     [](lua_State* L, ModelBox& b, int i) {
+       mb(b).domain = read_domain(L, i);
+       mb(b).geometry_changed();  // pairs through periodic faces are found again
+     }},
     {"timestep", "s", "\"auto\" (critical step times safety), a fixed number, or {mode = \"measure\", steps = n}.",
      [](lua_State* L, ModelBox& b) { push_timestep(L, mb(b).timestep); },
      [](lua_State* L, ModelBox& b, int i) { mb(b).timestep = read_timestep(L, i, mb(b).timestep); }},

@@ -19,6 +19,7 @@
 #include "core/balls.hpp"
 #include "core/det_sum.hpp"
 #include "core/error.hpp"
+#include "core/periodic.hpp"
 #include "core/wall.hpp"
 #include "detect/pairs.hpp"
 
@@ -31,6 +32,7 @@ struct ForceContext {
   BallFacetPairs& bf;
   double dt;
   bool energy;  // keep the dissipation increments (energy tracking)
+  PeriodicCell cell;  // ball-ball branch vectors go to the nearest image
 };
 
 // Reads or writes a declared member (a number or a vector) of a struct as a Vec3.
@@ -412,13 +414,15 @@ template <bool kEnergy>
       Vec3 v1c, v2c;
       if (cc.type == ContactType::BallBall) {
         const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
-        const Vec3 d = B.pos[b] - B.pos[a];
+        Vec3 xb = B.pos[b];  // piece 2, or its image nearest to piece 1
+        if (x.cell.any) xb += x.cell.image_shift(xb - B.pos[a]);
+        const Vec3 d = xb - B.pos[a];
         const double dist = d.norm();
         k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
         k.gap = dist - B.radius[a] - B.radius[b];
         k.point = contact_point(B.pos[a], B.radius[a], k.n, k.gap);
         v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
-        v2c = B.vel[b] + B.spin[b].cross(k.point - B.pos[b]);
+        v2c = B.vel[b] + B.spin[b].cross(k.point - xb);
         k.wrel = B.spin[b] - B.spin[a];
         k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
         k.r1 = B.radius[a];

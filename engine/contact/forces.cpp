@@ -7,7 +7,7 @@
 namespace talus {
 
 void Model::compute_forces(double dt) {
-  ForceContext ctx{balls, walls, bb_, bf_, dt, energy_tracking};
+  ForceContext ctx{balls, walls, bb_, bf_, dt, energy_tracking, domain.cell()};
   for (auto& g : groups_) g->compute(ctx);
   collect_breaks();
   if (energy_tracking) {

@@ -243,6 +243,22 @@ void Model::one_step() {
 }
 
 void Model::apply_domain() {
+  if (const PeriodicCell cell = domain.cell(); cell.any) {
+    // Through a periodic face: back in at the other. A clump goes by its centre of mass,
+    // its pebbles with it (they may stick out of the cell; distances take the nearest
+    // image anyway).
+    const std::size_t n = balls.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t s = 0; s < n; ++s)
+      if (balls.clump[s] < 0) balls.pos[s] = cell.wrap(balls.pos[s]);
+    for (Clump& c : clumps) {
+      if (c.pebbles.empty()) continue;
+      const Vec3 shift = cell.wrap(c.pos) - c.pos;
+      if (shift.squaredNorm() == 0) continue;
+      c.pos += shift;
+      for (BallId id : c.pebbles) balls.pos[balls.slot(id)] += shift;
+    }
+  }
   std::vector<BallId> out;
   for (std::uint32_t s = 0; s < balls.size(); ++s)
     if (!domain.contains(balls.pos[s])) out.push_back(balls.id[s]);

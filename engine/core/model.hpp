@@ -4,6 +4,7 @@
 // motion -> detection if the skin is used up -> contacts created or deleted -> hooks
 // before forces -> force laws per model -> gather per ball and wall -> hooks after forces
 // -> contact events -> histories sampled.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -17,6 +18,7 @@
 #include "core/balls.hpp"
 #include "core/clump.hpp"
 #include "core/groups.hpp"
+#include "core/periodic.hpp"
 #include "core/wall.hpp"
 #include "detect/broad_phase.hpp"
 #include "detect/pairs.hpp"
@@ -37,15 +39,29 @@ struct TimestepMode {
   double max = 1e-3;             // Auto: cap when nothing limits the step
 };
 
-// The model domain (PFC's domain extent): balls whose centre leaves the box are deleted
-// (Destroy) or stop the run with an error naming the ball (Stop). Inactive by default.
+// The model domain (PFC's domain extent): along its periodic axes a ball leaving through
+// one face comes back through the other; along the others a ball whose centre leaves the
+// box is deleted (Destroy) or stops the run with an error naming the ball (Stop).
+// Inactive by default.
 struct Domain {
   enum Condition : std::uint8_t { Destroy = 0, Stop = 1 };
   bool active = false;
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  Condition condition = Destroy;
+  Condition condition = Destroy;   // the axes that are not periodic
+  std::array<bool, 3> periodic{};  // x, y, z
+  // Inside along the axes that are not periodic (a periodic axis has no outside).
   bool contains(const Vec3& p) const {
-    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+    for (int k = 0; k < 3; ++k)
+      if (!periodic[k] && (p[k] < lo[k] || p[k] > hi[k])) return false;
+    return true;
+  }
+  PeriodicCell cell() const {
+    PeriodicCell c;
+    if (!active) return c;
+    c.lo = lo;
+    for (int k = 0; k < 3; ++k)
+      if (periodic[k]) c.length[k] = hi[k] - lo[k], c.any = true;
+    return c;
   }
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
 #include "detect/triangle.hpp"
 
 namespace talus {
@@ -46,6 +47,19 @@ std::uint64_t BroadPhase::key_of(std::int64_t i, std::int64_t j, std::int64_t k)
   return ((std::uint64_t(i) & m) << 42) | ((std::uint64_t(j) & m) << 21) | (std::uint64_t(k) & m);
 }
 
+std::int64_t BroadPhase::Level::coord(double x, int axis) const {
+  if (cells[axis] == 0) return cell_coord(x, h);
+  const std::int64_t c = std::int64_t(std::floor((x - lo[axis]) / size[axis])) % cells[axis];
+  return c < 0 ? c + cells[axis] : c;
+}
+
+std::int64_t BroadPhase::Level::offset(std::int64_t c, int o, int axis) const {
+  c += o;
+  if (cells[axis] == 0) return c;
+  c %= cells[axis];
+  return c < 0 ? c + cells[axis] : c;
+}
+
 std::int64_t BroadPhase::Level::find(std::uint64_t key) const {
   if (table.empty()) return -1;
   for (std::uint64_t h = hash64(key, shift);; h = (h + 1) & mask) {
@@ -78,7 +92,8 @@ std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::row(std::uint64_t fir
   return {cell_start[lo], cell_start[hi + 1]};
 }
 
-void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double margin) {
+void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double margin,
+                       const PeriodicCell& cell) {
   margin_ = margin;
   const std::size_t n = balls.size();
   pairs_.clear();
@@ -99,11 +114,23 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
   for (Level& L : levels_) {
     if (L.balls.empty()) continue;
     L.h = 2 * L.rmax + margin;
+    L.lo = cell.lo;
+    for (int k = 0; k < 3; ++k) {
+      if (cell.length[k] == 0) continue;
+      // Three cells at least: the 27 around a ball are then distinct, and no pair is
+      // within reach through two images.
+      L.cells[k] = std::int64_t(std::floor(cell.length[k] / L.h));
+      if (L.cells[k] < 3)
+        throw Error("periodic domain: its length along " + std::string(1, "xyz"[k]) + " (" +
+                    format_value(cell.length[k]) + " m) must be at least 3 times the largest diameter plus the "
+                    "detection reach, " + format_value(L.h) + " m (diameter " + format_value(2 * L.rmax) +
+                    " m, reach " + format_value(margin) + " m)");
+      L.size[k] = cell.length[k] / double(L.cells[k]);
+    }
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(L.balls.size());
     for (std::size_t i = 0; i < L.balls.size(); ++i) {
       const Vec3& x = pos[L.balls[i]];
-      keyed[i] = {key_of(cell_coord(x.x(), L.h), cell_coord(x.y(), L.h), cell_coord(x.z(), L.h)),
-                  L.balls[i]};
+      keyed[i] = {key_of(L.coord(x.x(), 0), L.coord(x.y(), 1), L.coord(x.z(), 2)), L.balls[i]};
     }
     std::sort(keyed.begin(), keyed.end());
     L.cell_key.clear();
@@ -140,8 +167,7 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
           for (int l = 0; l <= li; ++l) {
             const Level& L = levels_[l];
             if (L.balls.empty()) continue;
-            const std::int64_t ci = cell_coord(x.x(), L.h), cj = cell_coord(x.y(), L.h),
-                               ck = cell_coord(x.z(), L.h);
+            const std::int64_t ci = L.coord(x.x(), 0), cj = L.coord(x.y(), 1), ck = L.coord(x.z(), 2);
             auto visit = [&](std::pair<std::uint32_t, std::uint32_t> range) {
               for (std::uint32_t q = range.first; q < range.second; ++q) {
                 const std::uint32_t t = L.balls[q];
@@ -149,18 +175,19 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
                 // from the finer ball (the coarse one does not probe finer levels).
                 if (l == li && t <= s) continue;
                 const double reach = ri + balls.radius[t] + margin;
-                if ((pos[t] - x).squaredNorm() <= reach * reach) found.push_back(t);
+                if (cell.nearest(pos[t] - x).squaredNorm() <= reach * reach) found.push_back(t);
               }
             };
             // The 27 cells around, as 9 rows along z. (Their keys are distinct: offsets of
             // at most 2 never alias in 21 bits.)
             for (int di = -1; di <= 1; ++di)
               for (int dj = -1; dj <= 1; ++dj) {
-                const std::uint64_t k0 = key_of(ci + di, cj + dj, ck - 1), k1 = key_of(ci + di, cj + dj, ck),
-                                    k2 = key_of(ci + di, cj + dj, ck + 1);
+                const std::int64_t i = L.offset(ci, di, 0), j = L.offset(cj, dj, 1);
+                const std::uint64_t k0 = key_of(i, j, L.offset(ck, -1, 2)), k1 = key_of(i, j, ck),
+                                    k2 = key_of(i, j, L.offset(ck, 1, 2));
                 if (k1 == k0 + 1 && k2 == k1 + 1) {
                   visit(L.row(k0));
-                } else {  // the row wraps in z's 21 bits
+                } else {  // the row wraps in z's 21 bits, or through a periodic face
                   visit(L.cell(k0)), visit(L.cell(k1)), visit(L.cell(k2));
                 }
               }
@@ -209,9 +236,12 @@ std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
             const double e = L.rmax + margin;
             std::int64_t lo3[3], hi3[3];
             double cells = 1;
+            // (along a periodic axis the facet's box in unwrapped cells, wrapped per cell
+            // below; walls themselves are not periodic)
             for (int d = 0; d < 3; ++d) {
-              lo3[d] = cell_coord(blo[d] - e, L.h);
-              hi3[d] = cell_coord(bhi[d] + e, L.h);
+              const double h = L.cells[d] ? L.size[d] : L.h, o = L.cells[d] ? L.lo[d] : 0;
+              lo3[d] = cell_coord(blo[d] - e - o, h);
+              hi3[d] = cell_coord(bhi[d] + e - o, h);
               cells *= double(hi3[d] - lo3[d] + 1);
             }
             if (cells > double(L.balls.size()) || cells > double(1u << 30)) {
@@ -221,7 +251,7 @@ std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
             for (std::int64_t i = lo3[0]; i <= hi3[0]; ++i)
               for (std::int64_t j = lo3[1]; j <= hi3[1]; ++j)
                 for (std::int64_t k = lo3[2]; k <= hi3[2]; ++k) {
-                  auto [bb, be] = L.cell(key_of(i, j, k));
+                  auto [bb, be] = L.cell(key_of(L.offset(i, 0, 0), L.offset(j, 0, 1), L.offset(k, 0, 2)));
                   for (std::uint32_t t = bb; t < be; ++t) test(L.balls[t]);
                 }
           }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/balls.hpp"
+#include "core/periodic.hpp"
 #include "core/wall.hpp"
 
 namespace talus {
@@ -16,7 +17,8 @@ class BroadPhase {
  public:
   // Finds every pair of balls with |x_a - x_b| <= R_a + R_b + margin, as slots (a, b)
   // with id[a] < id[b], in an order that depends only on the input.
-  void build(const Balls& balls, const std::vector<Vec3>& pos, double margin);
+  // Along the cell's periodic axes distances are to the nearest image, and the grid wraps.
+  void build(const Balls& balls, const std::vector<Vec3>& pos, double margin, const PeriodicCell& cell = {});
   const std::vector<std::array<std::uint32_t, 2>>& ball_pairs() const { return pairs_; }
 
   // Ball-facet candidates (ball slot, wall index, facet) within R + margin, sorted.
@@ -28,6 +30,13 @@ class BroadPhase {
  private:
   struct Level {
     double h = 0, rmax = 0;
+    // Periodic axes: cells per cell length (0 along the other axes) and their size, at
+    // least h, so that a whole number of cells spans the length.
+    std::array<std::int64_t, 3> cells{};
+    Vec3 lo = Vec3::Zero(), size = Vec3::Zero();
+    // Grid coordinate of x along an axis, and the neighbour at offset o of coordinate c.
+    std::int64_t coord(double x, int axis) const;
+    std::int64_t offset(std::int64_t c, int o, int axis) const;
     std::vector<std::uint32_t> balls;          // sorted by cell
     std::vector<std::uint64_t> cell_key;       // unique cells
     std::vector<std::uint32_t> cell_start;     // into balls, size cells + 1

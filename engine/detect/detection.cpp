@@ -52,9 +52,10 @@ bool Model::rebuild_needed() const {
   const double half = 0.5 * skin_;
   double ball_max = 0;
   const std::size_t n = balls.size();
+  const PeriodicCell cell = domain.cell();  // a ball that went through a periodic face moved little
 #pragma omp parallel for reduction(max : ball_max)
   for (std::size_t s = 0; s < n; ++s)
-    ball_max = std::max(ball_max, (balls.pos[s] - ref_pos_[s]).squaredNorm());
+    ball_max = std::max(ball_max, cell.nearest(balls.pos[s] - ref_pos_[s]).squaredNorm());
   ball_max = std::sqrt(ball_max);
   const double wall_max =
       wall_travel_.empty() ? 0.0 : *std::max_element(wall_travel_.begin(), wall_travel_.end());
@@ -98,7 +99,7 @@ void Model::rebuild(bool restoring) {
   // run had (balls added since have no reference yet: a rebuild is pending for them).
   const std::vector<Vec3>& at = restoring && ref_pos_.size() == balls.size() ? ref_pos_ : balls.pos;
   const double margin = skin_ + assignment.max_gap();
-  broad_.build(balls, at, margin);
+  broad_.build(balls, at, margin, domain.cell());
 
   const auto& raw = broad_.ball_pairs();
   bb_.resize(raw.size());
@@ -279,6 +280,7 @@ void Model::narrow_phase() {
   // contact's rule (match_rules keeps them equal), so the creation gap that ends a
   // contact is read from the pair, not from the contact's storage.
   enum : std::uint32_t { kCreate = 0, kDelete = 1 };
+  const PeriodicCell cell = domain.cell();
   std::vector<std::vector<std::uint32_t>> bb_act(omp_get_max_threads()), bf_act(bb_act.size());
   run_chunks(bb_.size(), [&](std::size_t lo, std::size_t hi, int t) {
     for (std::size_t p = lo; p < hi; ++p) {
@@ -287,7 +289,7 @@ void Model::narrow_phase() {
       if (c >= 0 && bb_.persistent[p]) continue;
       const std::uint32_t a = bb_.a[p], b = bb_.b[p];
       // gap <= g compared as squared distances: no square root per candidate pair
-      const double d2 = (balls.pos[b] - balls.pos[a]).squaredNorm();
+      const double d2 = cell.nearest(balls.pos[b] - balls.pos[a]).squaredNorm();
       const double rsum = balls.radius[a] + balls.radius[b];
       auto within = [&](double g) { return rsum + g >= 0 && d2 <= (rsum + g) * (rsum + g); };
       const double gap = assignment.rule(bb_.rule[p]).gap;

@@ -7,7 +7,7 @@
 //                     read; formats 1 to 3 held flat-joint fields this one does not
 //                     keep or derives: skipped, see retired())
 //   /model            attrs: settings (gravity, timestep_*, skin, energy_tracking,
-//                     reorder_every, domain_*), state (time, step, dt, effective_skin, rebuild_count,
+//                     reorder_every, domain_* with its periodic axes), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
 //                     energy_bond_break is optional: older files lack it, read as 0)
 //                     datasets rng (string), group_names (strings),
@@ -385,6 +385,7 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "domain_lo", m.domain.lo);
   w.attr(M, "domain_hi", m.domain.hi);
   w.attr(M, "domain_condition", std::int32_t(m.domain.condition));
+  w.attr(M, "domain_periodic", std::int32_t(m.domain.periodic[0] | m.domain.periodic[1] << 1 | m.domain.periodic[2] << 2));
   w.attr(M, "time", m.time());
   w.attr(M, "step", std::uint64_t(m.step()));
   w.attr(M, "dt", m.dt());
@@ -882,6 +883,11 @@ Saved read_all(const Reader& r) {
     if (c != Domain::Destroy && c != Domain::Stop)
       throw Error("attribute 'domain_condition' of '/model': invalid value " + std::to_string(c));
     s.domain.condition = Domain::Condition(c);
+    if (r.has_attr(M, "domain_periodic")) {  // bits x, y, z; older checkpoints have none
+      const std::int32_t p = r.attr<std::int32_t>(M, "domain_periodic");
+      if (p < 0 || p > 7) throw Error("attribute 'domain_periodic' of '/model': invalid value " + std::to_string(p));
+      for (int k = 0; k < 3; ++k) s.domain.periodic[k] = (p >> k) & 1;
+    }
   }
   s.time = r.attr<double>(M, "time");
   s.step = r.attr<std::uint64_t>(M, "step");

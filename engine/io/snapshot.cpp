@@ -125,7 +125,7 @@ void SnapshotWriter::write(const Model& m) {
       if (c.type == ContactType::BallBall) {
         const auto s2 = B.find(c.piece2);
         if (!s2) continue;
-        p2 = B.pos[*s2];
+        p2 = B.pos[*s2] + m.domain.cell().image_shift(B.pos[*s2] - B.pos[*s1]);  // the image nearest piece 1
       }
       cp.push_back(B.pos[*s1]);
       cp.push_back(p2);

@@ -67,10 +67,13 @@ Measurement measure(const Model& m, const Region& r) {
   Measurement out;
   out.volume = r.volume();
   const Balls& B = m.balls;
+  const PeriodicCell cell = m.domain.cell();
+  const Vec3 centre = r.center();
+  auto at = [&](const Vec3& p) { return cell.any ? Vec3(centre + cell.nearest(p - centre)) : p; };
   // balls inside (by centre), in slot order
   std::vector<std::uint32_t> inside;
   for (std::uint32_t s = 0; s < B.size(); ++s)
-    if (r.contains(B.pos[s])) inside.push_back(s);
+    if (r.contains(at(B.pos[s]))) inside.push_back(s);
   out.balls = inside.size();
 
   // stress and coordination from the contacts
@@ -83,9 +86,9 @@ Measurement measure(const Model& m, const Region& r) {
         ++touching[s1];
         if (c.type == ContactType::BallBall) ++touching[B.slot(BallId(c.piece2))];
       }
-      if (!r.contains(contact_point(c, B.pos[s1], B.radius[s1]))) continue;
+      if (!r.contains(at(contact_point(c, B.pos[s1], B.radius[s1])))) continue;
       ++out.contacts;
-      const Vec3 L = c.type == ContactType::BallBall ? Vec3(B.pos[B.slot(BallId(c.piece2))] - B.pos[s1])
+      const Vec3 L = c.type == ContactType::BallBall ? cell.nearest(B.pos[B.slot(BallId(c.piece2))] - B.pos[s1])
                                                      : contact_arm(c, B.radius[s1]);
       out.stress -= c.force * L.transpose();
     }
@@ -99,12 +102,12 @@ Measurement measure(const Model& m, const Region& r) {
   // strain rate: least-squares velocity gradient about the means
   if (inside.size() >= 4) {
     Vec3 xm = Vec3::Zero(), vm = Vec3::Zero();
-    for (auto s : inside) xm += B.pos[s], vm += B.vel[s];
+    for (auto s : inside) xm += at(B.pos[s]), vm += B.vel[s];
     xm /= double(inside.size());
     vm /= double(inside.size());
     Eigen::Matrix3d VX = Eigen::Matrix3d::Zero(), XX = Eigen::Matrix3d::Zero();
     for (auto s : inside) {
-      const Vec3 x = B.pos[s] - xm, v = B.vel[s] - vm;
+      const Vec3 x = at(B.pos[s]) - xm, v = B.vel[s] - vm;
       VX += v * x.transpose();
       XX += x * x.transpose();
     }
@@ -123,7 +126,7 @@ Measurement measure(const Model& m, const Region& r) {
   double solid = 0;
   std::vector<double> frac(B.size(), 0.0);
   for (std::uint32_t s = 0; s < B.size(); ++s) {
-    const double v = sphere_sphere_overlap(B.pos[s], B.radius[s], r.a, r.radius);
+    const double v = sphere_sphere_overlap(at(B.pos[s]), B.radius[s], r.a, r.radius);
     if (v > 0) frac[s] = v / sphere_volume(B.radius[s]);
     solid += v;
   }
@@ -134,7 +137,8 @@ Measurement measure(const Model& m, const Region& r) {
       // The lens lies within both balls: wholly outside when either ball is, wholly
       // inside when either ball is wholly inside.
       if (frac[s1] == 0 || frac[s2] == 0) continue;
-      const double lens = sphere_sphere_overlap(B.pos[s1], B.radius[s1], B.pos[s2], B.radius[s2]);
+      const double lens = sphere_sphere_overlap(B.pos[s1], B.radius[s1],
+                                                B.pos[s2] + cell.image_shift(B.pos[s2] - B.pos[s1]), B.radius[s2]);
       if (lens == 0) continue;
       const bool whole = frac[s1] >= 1 - 1e-15 || frac[s2] >= 1 - 1e-15;
       solid -= lens * (whole ? 1.0 : 0.5 * (frac[s1] + frac[s2]));

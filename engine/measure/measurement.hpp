@@ -20,6 +20,7 @@ struct Region {
   static Region cylinder(const Vec3& base, const Vec3& top, double radius);
   double volume() const;
   bool contains(const Vec3& p) const;
+  Vec3 center() const { return kind == Sphere ? a : Vec3(0.5 * (a + b)); }
 };
 
 struct Measurement {
@@ -40,6 +41,9 @@ struct Measurement {
   double porosity = 0;
 };
 
+// In a periodic domain each ball, contact and lens is taken at its image nearest to the
+// region's centre: a region may cross a periodic face, and a box that is the whole cell
+// measures the cell's average stress.
 Measurement measure(const Model& m, const Region& r);
 
 // Volume of a sphere (centre c, radius r) inside a sphere region (centre C, radius R).
