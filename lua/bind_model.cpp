@@ -11,6 +11,7 @@
 #include "handle_type.hpp"
 #include "lua_util.hpp"
 #include "core/random.hpp"
+#include "core/suggest.hpp"
 
 namespace talus::lua {
 
@@ -130,7 +131,7 @@ Domain read_domain(lua_State* L, int idx) {
     if (c[k] == "periodic") d.periodic[k] = true;
     else if (c[k] == "stop") stop = true;
     else if (c[k] == "destroy") destroy = true;
-    else raise(L, "domain: condition must be \"destroy\", \"stop\" or \"periodic\", got \"" + c[k] + "\"");
+    else throw_unknown("condition", c[k], "domain", {"destroy", "stop", "periodic"});
   }
   if (stop && destroy) raise(L, "domain: the axes that are not periodic take one condition, \"destroy\" or \"stop\", not both");
   d.condition = stop ? Domain::Stop : Domain::Destroy;

@@ -1,7 +1,8 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 5 (N balls, W walls, C contacts of a model):
+// Layout, format_version 6 (N balls, W walls, C contacts of a model; format 6 added
+// domain_periodic, so a build that cannot run a periodic cell refuses its files):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not

@@ -32,7 +32,7 @@ namespace talus {
 
 class Model;
 
-inline constexpr int kCheckpointFormatVersion = 5;
+inline constexpr int kCheckpointFormatVersion = 6;
 
 // Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
 // talus::Error naming the file on failure.

@@ -40,7 +40,8 @@ local stdlib = {
   { name = "genesis", signature = "talus.genesis.vessel{model, shape, ...} / talus.genesis.pack{model, vessel, psd, pressure, ...} / talus.genesis.pressure(m, vessel) / talus.genesis.vessel_in(m, vessel)",
     doc = "Material genesis by grain scaling: a vessel of frictionless walls (shape \"cylinder\": radius, height, base; "
       .. "\"box\": lo, hi; \"hollow_cylinder\": inner_radius, outer_radius, height; modulus gives the wall contact "
-      .. "stiffness), then pack: a cloud at cloud_porosity (0.35) drawn by volume from psd:sample_volume, frictionless "
+      .. "stiffness; or \"periodic\": lo, hi, no walls, the model's domain becomes a periodic cell and the region the "
+      .. "whole cell), then pack: a cloud at cloud_porosity (0.35) drawn by volume from psd:sample_volume, frictionless "
       .. "rearrangement, and uniform radius scaling (Newton steps with the affine pressure stiffness, at most 3 %) "
       .. "until the isotropic pressure in the vessel's measurement region is within tolerance (0.05) of pressure and the "
       .. "mean force ratio below ratio (1e-3); each equilibrium is an m:solve with method (\"fire\", its time step growing to "

@@ -13,7 +13,9 @@ local clock = require("talus.core").clock
 
 -- A vessel: frictionless walls in group "vessel", with a linear ball-facet contact whose
 -- stiffness follows from the vessel modulus. shape: "cylinder" (radius, height, base),
--- "box" (lo, hi) or "hollow_cylinder" (inner_radius, outer_radius, height, base).
+-- "box" (lo, hi), "hollow_cylinder" (inner_radius, outer_radius, height, base), or
+-- "periodic" (lo, hi): no walls, the model's domain becomes a periodic cell on every
+-- axis, and the region is the whole cell (its stress is the cell's: no wall effect).
 function genesis.vessel(t)
   local fn = "genesis.vessel"
   check_options(t, fn, { "model", "shape", "radius", "height", "base", "lo", "hi", "inner_radius",
@@ -49,13 +51,18 @@ function genesis.vessel(t)
     end
     v.region = { cylinder = { base = {base[1], base[2], base[3] + 0.1 * h}, top = {base[1], base[2], base[3] + 0.9 * h},
                               radius = 0.8 * R } }
-  elseif shape == "box" then
+  elseif shape == "box" or shape == "periodic" then
     local lo, hi = need(t, "lo", fn), need(t, "hi", fn)
-    local box = m:wall_box{ name = "vessel", lo = lo, hi = hi, group = "vessel" }
+    local periodic = shape == "periodic"
     v.walls = {}
-    for _, w in pairs(box) do v.walls[#v.walls + 1] = w end
+    if periodic then
+      m.domain = { lo = lo, hi = hi, condition = "periodic" }
+    else
+      for _, w in pairs(m:wall_box{ name = "vessel", lo = lo, hi = hi, group = "vessel" }) do v.walls[#v.walls + 1] = w end
+    end
     v.volume = (hi[1] - lo[1]) * (hi[2] - lo[2]) * (hi[3] - lo[3])
     function v.inside(p, r)
+      if periodic then r = 0 end  -- a grain may stick out through a face
       for a = 1, 3 do if p[a] < lo[a] + r or p[a] > hi[a] - r then return false end end
       return true
     end
@@ -64,12 +71,15 @@ function genesis.vessel(t)
     end
     local c, d = {}, {}
     for a = 1, 3 do c[a] = 0.5 * (lo[a] + hi[a]); d[a] = 0.4 * (hi[a] - lo[a]) end
-    v.region = { box = { lo = {c[1] - d[1], c[2] - d[2], c[3] - d[3]}, hi = {c[1] + d[1], c[2] + d[2], c[3] + d[3]} } }
+    v.region = { box = periodic and { lo = lo, hi = hi }
+                       or { lo = {c[1] - d[1], c[2] - d[2], c[3] - d[3]}, hi = {c[1] + d[1], c[2] + d[2], c[3] + d[3]} } }
   else
-    error(fn .. ": unknown shape '" .. tostring(shape) .. "' (cylinder, box or hollow_cylinder)", 2)
+    error(fn .. ": unknown shape '" .. tostring(shape) .. "' (cylinder, box, hollow_cylinder or periodic)", 2)
   end
-  m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear", emod = E,
-                  kratio = 1, fric = 0 }
+  if #v.walls > 0 then
+    m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear", emod = E,
+                    kratio = 1, fric = 0 }
+  end
   return v
 end
 
@@ -319,7 +329,7 @@ function genesis.finalise(t)
   m:contact_rules_clear()
   m:contact_rule(rule)
   local function vessel_rule()
-    if t.vessel then m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear",
+    if t.vessel and #t.vessel.walls > 0 then m:contact_rule{ name = "grain-vessel", type = "ball-facet", groups = "vessel", model = "linear",
                                      emod = 1e9, kratio = 1, fric = 0 } end
   end
   vessel_rule()

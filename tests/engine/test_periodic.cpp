@@ -131,3 +131,58 @@ TEST_CASE("the periodic axes go into checkpoints") {
   CHECK(r.domain.condition == Domain::Stop);
   CHECK(r.domain.cell().length == Vec3(2, 0, 2));
 }
+
+TEST_CASE("a periodic gas: the same bits on 1 and 2 threads, momentum kept, balls through the faces") {
+  struct Run {
+    std::vector<Vec3> pos, vel;
+    Vec3 momentum0, momentum;
+    std::size_t crossed = 0, most_contacts = 0;
+  };
+  auto run = [](int threads) {
+    Model m(7);
+    m.set_threads(threads);
+    m.reorder_every = 2;  // storage reordered often, to show it changes nothing
+    const double L = 0.01;
+    m.domain = periodic_cube(L);
+    m.assignment.set_default(ContactType::BallBall, "linear",
+                             {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.5}});
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        for (int k = 0; k < 6; ++k)
+          m.add_ball(ball_at(Vec3(i + 0.5, j + 0.5, k + 0.5) * (L / 6), 0.5e-3 + 0.3e-3 * u(m.rng), 2000,
+                             Vec3(u(m.rng) - 0.5, u(m.rng) - 0.5, u(m.rng) - 0.5) * 0.2));
+    auto momentum = [&] {
+      Vec3 p = Vec3::Zero();
+      for (std::uint32_t s = 0; s < m.balls.size(); ++s) p += m.balls.mass[s] * m.balls.vel[s];
+      return p;
+    };
+    Run r;
+    r.momentum0 = momentum();
+    const std::vector<Vec3> start = m.balls.pos;  // ids 1.. in slot order before any step
+    m.add_hook(Model::HookPoint::AfterForces,
+               [&](Model& x) { r.most_contacts = std::max(r.most_contacts, x.contact_count()); });
+    m.cycle(3000);
+    REQUIRE(m.rebuild_count() > 4);
+    // by id, so storage order does not matter
+    for (BallId id = 1; id <= m.balls.size(); ++id) {
+      const std::uint32_t s = m.balls.slot(id);
+      r.pos.push_back(m.balls.pos[s]);
+      r.vel.push_back(m.balls.vel[s]);
+      // went through a face: where it is differs from where it started plus its travel
+      if ((m.balls.pos[s] - (start[id - 1] + m.balls.disp[s])).norm() > L / 2) ++r.crossed;
+      CHECK(m.domain.contains(m.balls.pos[s]));
+      CHECK(((m.balls.pos[s].array() >= 0) && (m.balls.pos[s].array() < L)).all());
+    }
+    r.momentum = momentum();
+    return r;
+  };
+  const Run a = run(1), b = run(2);
+  CHECK(a.pos == b.pos);
+  CHECK(a.vel == b.vel);
+  CHECK(a.most_contacts == b.most_contacts);
+  CHECK(a.most_contacts > 0);
+  CHECK(a.crossed > 0);
+  // no walls, no gravity, no damping: only pair forces, equal and opposite
+  CHECK((a.momentum - a.momentum0).norm() <= 1e-12 * a.momentum0.norm() + 1e-15);
+}

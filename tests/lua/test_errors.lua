@@ -159,3 +159,19 @@ test.case("scenario parameters from the command line", function()
     fails_here(function() talus.param_table{steps = 10, codes = "1,2"} end, "unknown parameter 'stpes'", "codes, steps")
   end)
 end)
+
+test.case("bad domain condition", function()
+  local m = talus.model{}
+  local box = { lo = {0, 0, 0}, hi = {1, 1, 1} }
+  local function with(c) return { lo = box.lo, hi = box.hi, condition = c } end
+  fails_here(function() m.domain = with("perodic") end, "unknown condition 'perodic' for domain", "did you mean 'periodic'")
+  fails_here(function() talus.model{ domain = with({"periodic", "periodic"}) } end, "condition as a table needs 3 entries")
+  fails_here(function() m.domain = with({"periodic", "stop", "destroy"}) end, "one condition, \"destroy\" or \"stop\", not both")
+  fails_here(function() m.domain = with(3) end, "condition must be a string or a table of 3, got number")
+  test.equal(m.domain, nil, "no domain set")
+  m.domain = with({"periodic", "periodic", "stop"})
+  test.equal(m.domain.condition[3], "stop", "per-axis conditions read back")
+  test.equal(m.domain.condition[1], "periodic")
+  m.domain = with("periodic")
+  test.equal(m.domain.condition, "periodic", "one condition for all three axes reads back as one")
+end)

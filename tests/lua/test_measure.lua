@@ -1,6 +1,7 @@
 -- Measurement regions (m:measure): porosity with exact overlap volumes, strain rate of
 -- an affine velocity field, average stress against the load on a lattice and the wall
--- stress of a hydrostatically packed sample, coordination.
+-- stress of a hydrostatically packed sample, between walls and in a periodic cell,
+-- coordination.
 local talus = require "talus"
 local test = require "talus.test"
 local pi = math.pi
@@ -116,4 +117,30 @@ test.case("in a hydrostatically packed sample the vessel's stress is the wall st
   test.is_true(sphere.balls > 1000, sphere.balls .. " grains in the sphere")
   test.near(pressure(sphere), wall, 0.07, "the central sphere reads the wall stress")
   for a = 1, 3 do test.near(-sphere.stress[a][a], wall, 0.09, "sigma_" .. a .. a) end
+end)
+
+test.case("in a periodic cell packed hydrostatically a measurement sphere reads the applied stress within 2 %", function()
+  -- The same grains as above (seed 4, 15 grain diameters) packed in a periodic cell: no
+  -- walls, so no wall layer, and the stress the cell carries is the applied one. A
+  -- sphere then reads it up to the scatter of the force network alone (measured over
+  -- seeds 1 to 5, spheres of 0.45 L at the centre, at the corner and off-centre: -1.9 to
+  -- +0.8 %, RMS 0.9 %; between walls the same sphere reads +2 to +5 % too much).
+  local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
+  local L = 0.03
+  local m = talus.model{ seed = 4 }
+  local v = talus.genesis.vessel{ model = m, shape = "periodic", lo = {0, 0, 0}, hi = {L, L, L} }
+  local r = talus.genesis.pack{ model = m, vessel = v, psd = fixtures.uniform_psd, pressure = 1e5, emod = 1e8,
+                                ratio = 1e-4 }
+  test.is_true(r.converged, "packed to the target pressure")
+  test.is_true(r.balls > 3500, r.balls .. " grains")
+  local function pressure(x) local s = x.stress; return -(s[1][1] + s[2][2] + s[3][3]) / 3 end
+  local cell = m:measure(v.region)
+  test.near(pressure(cell), 1e5, 0.05, "the cell's stress is the packing's")
+  test.equal(cell.balls, r.balls, "the cell's box holds every grain")
+  -- at the centre, and at the corner, where the sphere reaches through all six faces
+  for _, c in ipairs{ {L / 2, L / 2, L / 2}, {0, 0, 0} } do
+    local sphere = m:measure{ sphere = { center = c, radius = 0.45 * L } }
+    test.is_true(sphere.balls > 1400, sphere.balls .. " grains in the sphere")
+    test.near(pressure(sphere), pressure(cell), 0.02, "the sphere at {" .. table.concat(c, ", ") .. "} reads the applied stress")
+  end
 end)
