@@ -277,7 +277,7 @@ class ContactGroup final : public ContactGroupBase {
     else if constexpr (kBondable) M::bond(state[i]);
   }
   void unbond(std::uint32_t i) override {
-    if constexpr (kShared) M::unbond(state[i], shared_of(i));
+    if constexpr (requires(State& s, const Shared& p) { M::unbond(s, p); }) M::unbond(state[i], shared_of(i));
     else if constexpr (requires(State& s) { M::unbond(s); }) M::unbond(state[i]);
   }
   const std::vector<FieldInfo>& element_fields() const override {

@@ -12,35 +12,49 @@
 
 namespace talus {
 
-struct LinearState {
-  // properties
-  double kn = 0, ks = 0, fric = 0, rgap = 0;
-  std::int64_t lin_mode = 0;
-  double dp_nratio = 0, dp_sratio = 0;
+// The properties a group of contacts usually shares (one set per distinct value,
+// property_table.hpp): 4 bytes a contact instead of 56.
+struct LinearShared {
+  double fric = 0, rgap = 0, dp_nratio = 0, dp_sratio = 0, emod = 0, kratio = 1;
   std::int64_t dp_mode = 0;
-  double emod = 0, kratio = 1;
+};
+
+// (compared and hashed as bytes: no padding)
+static_assert(sizeof(LinearShared) == 7 * 8);
+
+struct LinearState {
+  std::uint32_t shared = 0;        // its LinearShared set
+  // per contact: a bond switches its contact's normal force to incremental
+  std::int32_t lin_mode = 0;
+  std::int64_t slip = 0;           // 1 while sliding
+  // the stiffnesses, per contact: from emod and the pieces' radii, or set or inherited
+  double kn = 0, ks = 0;
   // state
   double fn = 0;                   // normal spring force, compression positive
   Vec3 fs = Vec3::Zero();          // shear spring force on piece 2
   Vec3 fd = Vec3::Zero();          // dashpot force on piece 2
-  std::int64_t slip = 0;           // 1 while sliding
 };
+
+static_assert(sizeof(LinearState) == 88, "every byte is paid per contact");
 
 struct LinearModel {
   using State = LinearState;
+  using Shared = LinearShared;
   static constexpr std::string_view name = "linear";
   static constexpr std::string_view doc =
       "Linear springs with Coulomb friction and optional dashpots (PFC's linear model).";
+  static const std::vector<Field<Shared>>& shared_fields();
   static const std::vector<Field<State>>& fields();
-  static void init(State& s, const InitContext& c);
-  static void force(State& s, const Kinematics& k, ForceResult& out);
-  static double strain_energy(const State& s, const ContactGeometry&);
+  static void init(State& s, const Shared& p, const InitContext& c);
+  static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const Shared& p, const ContactGeometry&);
   static bool persistent(const State&) { return false; }
 };
 
 // The linear part, shared by the models built on it (rolling resistance, bonds).
+const std::vector<Field<LinearShared>>& linear_shared_fields();
 const std::vector<Field<LinearState>>& linear_fields();
-void linear_init(LinearState& s, const InitContext& c);
+void linear_init(LinearState& s, const LinearShared& p, const InitContext& c);
 
 // Converts a base model's field table to a derived State (models that extend another).
 template <class D, class B>
@@ -122,12 +136,13 @@ void disengage(S& s, ForceResult& out) {
 // The linear force law (PFC's linear model); inline so that every model built on it
 // compiles it into its own contact loop (always: the flattened loop alone comes out 0.6 %
 // longer in instructions).
-[[gnu::always_inline]] inline void linear_force(LinearState& s, const Kinematics& k, ForceResult& out) {
+[[gnu::always_inline]] inline void linear_force(LinearState& s, const LinearShared& p, const Kinematics& k,
+                                                ForceResult& out) {
   const double vn = k.vrel.dot(k.n);  // > 0 while separating
   const Vec3 vs = k.vrel - vn * k.n;
-  const double gs = k.gap - s.rgap;
-  out.k_tran = std::max(dashpot_timestep_stiffness(s.kn, s.dp_nratio),
-                        dashpot_timestep_stiffness(s.ks, s.dp_sratio));
+  const double gs = k.gap - p.rgap;
+  out.k_tran = std::max(dashpot_timestep_stiffness(s.kn, p.dp_nratio),
+                        dashpot_timestep_stiffness(s.ks, p.dp_sratio));
   if (gs >= 0) return disengage(s, out);
   if (s.lin_mode == 0)
     s.fn = -s.kn * gs;
@@ -135,9 +150,9 @@ void disengage(S& s, ForceResult& out) {
     s.fn = std::max(0.0, s.fn - s.kn * vn * k.dt);
 
   const std::int64_t was_slipping = s.slip;
-  s.slip = shear_with_friction(s.fs, k, vs * k.dt, s.ks, s.fric * s.fn, out);
+  s.slip = shear_with_friction(s.fs, k, vs * k.dt, s.ks, p.fric * s.fn, out);
   out.slip_changed = s.slip != was_slipping;
-  s.fd = dashpot_force(s.fn, s.kn, s.ks, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
+  s.fd = dashpot_force(s.fn, s.kn, s.ks, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
   out.force = s.fn * k.n + s.fs + s.fd;
 }
 

@@ -20,8 +20,8 @@ void clear_bond(LinearPBondState& s) {
 struct Disc {
   double R, A, I, J;
 };
-Disc disc(const LinearPBondState& s, double r1, double r2, ContactType t) {
-  const double R = s.pb_rmul * (t == ContactType::BallFacet ? r1 : std::min(r1, r2));
+Disc disc(const LinearPBondShared& p, double r1, double r2, ContactType t) {
+  const double R = p.pb_rmul * (t == ContactType::BallFacet ? r1 : std::min(r1, r2));
   const double R2 = R * R;
   return {R, kPi * R2, kPi * R2 * R2 / 4, kPi * R2 * R2 / 2};
 }
@@ -35,21 +35,33 @@ double bond_energy(const LinearPBondState& s, const Disc& d) {
 
 }  // namespace
 
+const std::vector<Field<LinearPBondShared>>& LinearPBondModel::shared_fields() {
+  using P = LinearPBondShared;
+  static const std::vector<Field<P>> f = [] {
+    auto v = derived_fields<P>(linear_shared_fields());
+    const std::vector<Field<P>> bond = {
+        prop(&P::pb_rmul, "pb_rmul", "-", 1, 1e-6, kInf, "bond radius multiplier: Rbar = pb_rmul min(R1, R2)"),
+        prop(&P::pb_emod, "pb_emod", "Pa", 0, 0, kInf,
+             "bond modulus E*; when > 0, pb_kn = E*/L (L = R1 + R2, facet: R) and pb_ks = pb_kn/pb_kratio"),
+        prop(&P::pb_kratio, "pb_kratio", "-", 1, 1e-12, kInf, "bond normal-to-shear stiffness ratio"),
+        prop(&P::pb_mcf, "pb_mcf", "-", 1, 0, 1, "moment contribution factor of the edge stresses"),
+        prop(&P::pb_ten, "pb_ten", "Pa", 0, 0, kInf, "tensile strength"),
+        prop(&P::pb_coh, "pb_coh", "Pa", 0, 0, kInf, "cohesion of the shear strength c - sigma tan(phi)"),
+        prop(&P::pb_fa, "pb_fa", "deg", 0, 0, 89.999, "friction angle of the shear strength"),
+    };
+    v.insert(v.end(), bond.begin(), bond.end());
+    return v;
+  }();
+  return f;
+}
+
 const std::vector<Field<LinearPBondState>>& LinearPBondModel::fields() {
   using S = LinearPBondState;
   static const std::vector<Field<S>> f = [] {
     auto v = derived_fields<S>(linear_fields());
     const std::vector<Field<S>> bond = {
-        prop(&S::pb_rmul, "pb_rmul", "-", 1, 1e-6, kInf, "bond radius multiplier: Rbar = pb_rmul min(R1, R2)"),
         prop(&S::pb_kn, "pb_kn", "Pa/m", 0, 0, kInf, "bond normal stiffness per area"),
         prop(&S::pb_ks, "pb_ks", "Pa/m", 0, 0, kInf, "bond shear stiffness per area"),
-        prop(&S::pb_emod, "pb_emod", "Pa", 0, 0, kInf,
-             "bond modulus E*; when > 0, pb_kn = E*/L (L = R1 + R2, facet: R) and pb_ks = pb_kn/pb_kratio"),
-        prop(&S::pb_kratio, "pb_kratio", "-", 1, 1e-12, kInf, "bond normal-to-shear stiffness ratio"),
-        prop(&S::pb_mcf, "pb_mcf", "-", 1, 0, 1, "moment contribution factor of the edge stresses"),
-        prop(&S::pb_ten, "pb_ten", "Pa", 0, 0, kInf, "tensile strength"),
-        prop(&S::pb_coh, "pb_coh", "Pa", 0, 0, kInf, "cohesion of the shear strength c - sigma tan(phi)"),
-        prop(&S::pb_fa, "pb_fa", "deg", 0, 0, 89.999, "friction angle of the shear strength"),
         state_int(&S::pb_state, "pb_state", "0 unbonded, 1 broken in tension, 2 broken in shear, 3 bonded"),
         state(&S::pb_fn, "pb_fn", "N", "bond normal force, compression positive"),
         state_vec(&S::pb_fs, "pb_fs", "N", "bond shear force on piece 2"),
@@ -64,16 +76,16 @@ const std::vector<Field<LinearPBondState>>& LinearPBondModel::fields() {
   return f;
 }
 
-void LinearPBondModel::init(State& s, const InitContext& c) {
-  linear_init(s, c);
-  if (s.pb_emod > 0) {
+void LinearPBondModel::init(State& s, const Shared& p, const InitContext& c) {
+  linear_init(s, p, c);
+  if (p.pb_emod > 0) {
     const double L = c.type == ContactType::BallFacet ? c.r1 : c.r1 + c.r2;
-    s.pb_kn = s.pb_emod / L;
-    s.pb_ks = s.pb_kn / s.pb_kratio;
+    s.pb_kn = p.pb_emod / L;
+    s.pb_ks = s.pb_kn / p.pb_kratio;
   }
 }
 
-void LinearPBondModel::bond(State& s) {
+void LinearPBondModel::bond(State& s, const Shared&) {
   clear_bond(s);
   s.pb_state = Bonded;
   s.lin_mode = 1;
@@ -81,15 +93,15 @@ void LinearPBondModel::bond(State& s) {
   s.fs.setZero();
 }
 
-void LinearPBondModel::unbond(State& s) {
+void LinearPBondModel::unbond(State& s, const Shared&) {
   clear_bond(s);
   s.pb_state = Unbonded;
 }
 
-void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
-  linear_force(s, k, out);
+void LinearPBondModel::force(State& s, const Shared& p, const Kinematics& k, ForceResult& out) {
+  linear_force(s, p, k, out);
   if (s.pb_state != Bonded) return;
-  const Disc d = disc(s, k.r1, k.r2, k.type);
+  const Disc d = disc(p, k.r1, k.r2, k.type);
   const double vn = k.vrel.dot(k.n);
   const Vec3 vs = k.vrel - vn * k.n;
   const double wt = k.wrel.dot(k.n);
@@ -101,14 +113,14 @@ void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
   s.pb_mb = rotate_into_plane(s.pb_mb, k) - s.pb_kn * d.I * k.dt * wb;
   // Edge stresses, tension positive.
   const double axial = -s.pb_fn / d.A;
-  s.pb_sigma = axial + s.pb_mcf * s.pb_mb.norm() * d.R / d.I;
-  s.pb_tau = s.pb_fs.norm() / d.A + s.pb_mcf * std::abs(s.pb_mt) * d.R / d.J;
+  s.pb_sigma = axial + p.pb_mcf * s.pb_mb.norm() * d.R / d.I;
+  s.pb_tau = s.pb_fs.norm() / d.A + p.pb_mcf * std::abs(s.pb_mt) * d.R / d.J;
   std::int64_t broke = Bonded;
-  if (s.pb_sigma >= s.pb_ten) {
+  if (s.pb_sigma >= p.pb_ten) {
     broke = BrokenTension;
   } else {
     // (no tan per bond per step for the usual friction angle 0)
-    const double strength = s.pb_fa > 0 ? s.pb_coh - axial * std::tan(s.pb_fa * kPi / 180) : s.pb_coh;
+    const double strength = p.pb_fa > 0 ? p.pb_coh - axial * std::tan(p.pb_fa * kPi / 180) : p.pb_coh;
     if (s.pb_tau >= strength) broke = BrokenShear;
   }
   if (broke != Bonded) {
@@ -124,9 +136,9 @@ void LinearPBondModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_rot += std::max(s.pb_kn * d.I, s.pb_ks * d.J);
 }
 
-double LinearPBondModel::strain_energy(const State& s, const ContactGeometry& g) {
+double LinearPBondModel::strain_energy(const State& s, const Shared& p, const ContactGeometry& g) {
   const double e = linear_energy(s);
-  return s.pb_state == Bonded ? e + bond_energy(s, disc(s, g.r1, g.r2, g.type)) : e;
+  return s.pb_state == Bonded ? e + bond_energy(s, disc(p, g.r1, g.r2, g.type)) : e;
 }
 
 // The contact loop is compiled here, beside the force law, so that the law inlines into it.

@@ -9,12 +9,21 @@ double rolling_radius(const InitContext& c) {
 }
 }  // namespace
 
+const std::vector<Field<RRLinearShared>>& RRLinearModel::shared_fields() {
+  using P = RRLinearShared;
+  static const std::vector<Field<P>> f = [] {
+    auto v = derived_fields<P>(linear_shared_fields());
+    v.push_back(prop(&P::rr_fric, "rr_fric", "-", 0, 0, kInf,
+                     "rolling friction coefficient mu_r", Inherit::Min));
+    return v;
+  }();
+  return f;
+}
+
 const std::vector<Field<RRLinearState>>& RRLinearModel::fields() {
   using S = RRLinearState;
   static const std::vector<Field<S>> f = [] {
     auto v = derived_fields<S>(linear_fields());
-    v.push_back(prop(&S::rr_fric, "rr_fric", "-", 0, 0, kInf,
-                     "rolling friction coefficient mu_r", Inherit::Min));
     v.push_back(state(&S::rr_kr, "rr_kr", "N m/rad", "rolling stiffness ks Rbar^2"));
     v.push_back(state_vec(&S::rr_moment, "rr_moment", "N m", "rolling moment on piece 2"));
     v.push_back(state_int(&S::rr_slip, "rr_slip", "1 while the rolling moment is at its limit"));
@@ -23,15 +32,15 @@ const std::vector<Field<RRLinearState>>& RRLinearModel::fields() {
   return f;
 }
 
-void RRLinearModel::init(State& s, const InitContext& c) {
-  linear_init(s, c);
+void RRLinearModel::init(State& s, const Shared& p, const InitContext& c) {
+  linear_init(s, p, c);
   const double rbar = rolling_radius(c);
   s.rr_kr = s.ks * rbar * rbar;
 }
 
-void RRLinearModel::force(State& s, const Kinematics& k, ForceResult& out) {
-  linear_force(s, k, out);
-  if (s.fn <= 0 && k.gap - s.rgap >= 0) {
+void RRLinearModel::force(State& s, const Shared& p, const Kinematics& k, ForceResult& out) {
+  linear_force(s, p, k, out);
+  if (s.fn <= 0 && k.gap - p.rgap >= 0) {
     s.rr_moment.setZero();
     s.rr_slip = 0;
     return;
@@ -42,7 +51,7 @@ void RRLinearModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const Vec3 dtheta = wb * k.dt;
   const Vec3 m_rot = rotate_into_plane(s.rr_moment, k);
   Vec3 m = m_rot - s.rr_kr * dtheta;
-  const double limit = s.rr_fric * rbar * s.fn;
+  const double limit = p.rr_fric * rbar * s.fn;
   const double mag = m.norm();
   s.rr_slip = 0;
   if (mag > limit) {
@@ -57,7 +66,7 @@ void RRLinearModel::force(State& s, const Kinematics& k, ForceResult& out) {
   out.k_rot = s.rr_kr;
 }
 
-double RRLinearModel::strain_energy(const State& s, const ContactGeometry&) {
+double RRLinearModel::strain_energy(const State& s, const Shared&, const ContactGeometry&) {
   return linear_energy(s) + (s.rr_kr > 0 ? 0.5 * s.rr_moment.squaredNorm() / s.rr_kr : 0);
 }
 

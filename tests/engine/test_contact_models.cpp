@@ -35,10 +35,23 @@ TEST_CASE("every contact model declares all of its state, with valid defaults") 
   }
 }
 
-TEST_CASE("rrlinear extends linear: the linear properties mean the same") {
+TEST_CASE("rrlinear and linearpbond extend linear: the linear fields mean the same") {
   const auto& lin = contact_models()[model_index("linear")];
-  const auto& rr = contact_models()[model_index("rrlinear")];
-  for (std::size_t k = 0; k < lin.fields.size(); ++k) CHECK(rr.fields[k].name == lin.fields[k].name);
+  for (const char* name : {"rrlinear", "linearpbond"}) {
+    CAPTURE(name);
+    const std::uint8_t model = model_index(name);
+    const auto& ext = contact_models()[model];
+    for (const FieldInfo& f : lin.fields) {
+      CAPTURE(f.name);
+      const FieldInfo& g = ext.fields[field_index(model, f.name)];
+      CHECK(g.unit == f.unit);
+      CHECK(g.doc == f.doc);
+      CHECK(g.kind == f.kind);
+      CHECK(g.property == f.property);
+      CHECK(g.def == f.def);
+      CHECK(g.inherit == f.inherit);
+    }
+  }
 }
 
 TEST_CASE("reordering a model's contacts moves each contact's state and elements with it") {
