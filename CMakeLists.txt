@@ -62,7 +62,8 @@ list(APPEND CMAKE_MODULE_PATH ${doctest_DIR})
 include(doctest)
 # Engine tests run one thread each unless a test sets its own count, so that ctest can
 # run two test processes at once on two cores without oversubscribing them.
-doctest_discover_tests(engine-tests PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+# (passive waiting: a test that runs two threads beside another test must not spin)
+doctest_discover_tests(engine-tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 add_test(NAME docs-contact-models-up-to-date
          COMMAND talus-docgen --check ${CMAKE_CURRENT_SOURCE_DIR}/docs/contact-models.md)
 add_test(NAME docs-lua-reference-up-to-date
@@ -74,5 +75,5 @@ file(GLOB TALUS_LUA_TESTS CONFIGURE_DEPENDS tests/lua/test_*.lua)
 foreach(t ${TALUS_LUA_TESTS})
   get_filename_component(n ${t} NAME_WE)
   add_test(NAME lua-${n} COMMAND talus test ${t} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(lua-${n} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;TALUS_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/test-out")
+  set_tests_properties(lua-${n} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;TALUS_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/test-out")
 endforeach()

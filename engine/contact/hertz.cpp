@@ -5,18 +5,25 @@
 
 namespace talus {
 
+const std::vector<Field<HertzShared>>& HertzModel::shared_fields() {
+  using P = HertzShared;
+  static const std::vector<Field<P>> f = {
+      prop(&P::hz_shear, "hz_shear", "Pa", 0, 0, kInf, "shear modulus G of the pieces",
+           Inherit::Mean),
+      prop(&P::hz_poiss, "hz_poiss", "-", 0, -1, 0.5, "Poisson's ratio nu of the pieces",
+           Inherit::Mean),
+      prop(&P::fric, "fric", "-", 0, 0, kInf, "friction coefficient", Inherit::Min),
+      prop(&P::dp_nratio, "dp_nratio", "-", 0, 0, kInf, "normal critical damping ratio"),
+      prop(&P::dp_sratio, "dp_sratio", "-", 0, 0, kInf, "shear critical damping ratio"),
+      prop_int(&P::dp_mode, "dp_mode", 0, 0, 3,
+               "dashpots: 0 full, 1 no-tension normal, 2 no shear dashpot while sliding, 3 both"),
+  };
+  return f;
+}
+
 const std::vector<Field<HertzState>>& HertzModel::fields() {
   using S = HertzState;
   static const std::vector<Field<S>> f = {
-      prop(&S::hz_shear, "hz_shear", "Pa", 0, 0, kInf, "shear modulus G of the pieces",
-           Inherit::Mean),
-      prop(&S::hz_poiss, "hz_poiss", "-", 0, -1, 0.5, "Poisson's ratio nu of the pieces",
-           Inherit::Mean),
-      prop(&S::fric, "fric", "-", 0, 0, kInf, "friction coefficient", Inherit::Min),
-      prop(&S::dp_nratio, "dp_nratio", "-", 0, 0, kInf, "normal critical damping ratio"),
-      prop(&S::dp_sratio, "dp_sratio", "-", 0, 0, kInf, "shear critical damping ratio"),
-      prop_int(&S::dp_mode, "dp_mode", 0, 0, 3,
-               "dashpots: 0 full, 1 no-tension normal, 2 no shear dashpot while sliding, 3 both"),
       state(&S::e_star, "e_star", "Pa", "effective modulus E* (1/E* = sum (1-nu^2)/E)"),
       state(&S::g_star, "g_star", "Pa", "effective shear modulus G* (1/G* = sum (2-nu)/G)"),
       state(&S::r_star, "r_star", "m", "effective radius R1 R2/(R1 + R2); a facet: R1"),
@@ -28,16 +35,16 @@ const std::vector<Field<HertzState>>& HertzModel::fields() {
   return f;
 }
 
-void HertzModel::init(State& s, const InitContext& c) {
+void HertzModel::init(State& s, const Shared& p, const InitContext& c) {
   // Young's modulus from G and nu; a facet is rigid and adds nothing to the compliance.
-  const double E = 2 * s.hz_shear * (1 + s.hz_poiss);
+  const double E = 2 * p.hz_shear * (1 + p.hz_poiss);
   const int bodies = c.type == ContactType::BallFacet ? 1 : 2;
-  s.e_star = E > 0 ? E / (bodies * (1 - s.hz_poiss * s.hz_poiss)) : 0;
-  s.g_star = s.hz_shear > 0 ? s.hz_shear / (bodies * (2 - s.hz_poiss)) : 0;
+  s.e_star = E > 0 ? E / (bodies * (1 - p.hz_poiss * p.hz_poiss)) : 0;
+  s.g_star = p.hz_shear > 0 ? p.hz_shear / (bodies * (2 - p.hz_poiss)) : 0;
   s.r_star = c.type == ContactType::BallFacet ? c.r1 : c.r1 * c.r2 / (c.r1 + c.r2);
 }
 
-void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
+void HertzModel::force(State& s, const Shared& p, const Kinematics& k, ForceResult& out) {
   const double delta = -k.gap;
   if (delta <= 0) return disengage(s, out);
   const double vn = k.vrel.dot(k.n);
@@ -46,17 +53,17 @@ void HertzModel::force(State& s, const Kinematics& k, ForceResult& out) {
   const double kn_t = 2 * s.e_star * a;               // dFn/d delta
   const double ks_t = 8 * s.g_star * a;               // Mindlin
   s.fn = 4.0 / 3.0 * s.e_star * a * delta;
-  out.k_tran = std::max(dashpot_timestep_stiffness(kn_t, s.dp_nratio),
-                        dashpot_timestep_stiffness(ks_t, s.dp_sratio));
+  out.k_tran = std::max(dashpot_timestep_stiffness(kn_t, p.dp_nratio),
+                        dashpot_timestep_stiffness(ks_t, p.dp_sratio));
 
-  const std::int64_t was = s.slip;
-  s.slip = shear_with_friction(s.fs, k, vs * k.dt, ks_t, s.fric * s.fn, out);
+  const std::int32_t was = s.slip;
+  s.slip = shear_with_friction(s.fs, k, vs * k.dt, ks_t, p.fric * s.fn, out);
   out.slip_changed = s.slip != was;
-  s.fd = dashpot_force(s.fn, kn_t, ks_t, s.dp_nratio, s.dp_sratio, s.dp_mode, s.slip, k, out);
+  s.fd = dashpot_force(s.fn, kn_t, ks_t, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
   out.force = s.fn * k.n + s.fs + s.fd;
 }
 
-double HertzModel::strain_energy(const State& s, const ContactGeometry& g) {
+double HertzModel::strain_energy(const State& s, const Shared&, const ContactGeometry& g) {
   const double delta = -g.gap;
   if (delta <= 0) return 0;
   const double ks_t = 8 * s.g_star * std::sqrt(s.r_star * delta);

@@ -6,27 +6,38 @@
 
 namespace talus {
 
-struct HertzState {
+// The properties a group of contacts usually shares (one set per distinct value,
+// property_table.hpp).
+struct HertzShared {
   double hz_shear = 0, hz_poiss = 0, fric = 0;
   double dp_nratio = 0, dp_sratio = 0;
   std::int64_t dp_mode = 0;
-  // state
+};
+
+static_assert(sizeof(HertzShared) == 6 * 8, "compared as bytes: no padding");
+
+struct HertzState {
+  std::uint32_t shared = 0;  // its HertzShared set
+  std::int32_t slip = 0;     // 1 while sliding
   double e_star = 0, g_star = 0, r_star = 0;  // effective moduli and radius, set at creation
   double fn = 0;
   Vec3 fs = Vec3::Zero();
   Vec3 fd = Vec3::Zero();
-  std::int64_t slip = 0;
 };
+
+static_assert(sizeof(HertzState) == 88, "every byte is paid per contact");
 
 struct HertzModel {
   using State = HertzState;
+  using Shared = HertzShared;
   static constexpr std::string_view name = "hertz";
   static constexpr std::string_view doc =
       "Hertz-Mindlin nonlinear elastic contact with Coulomb friction and optional dashpots.";
+  static const std::vector<Field<Shared>>& shared_fields();
   static const std::vector<Field<State>>& fields();
-  static void init(State& s, const InitContext& c);
-  static void force(State& s, const Kinematics& k, ForceResult& out);
-  static double strain_energy(const State& s, const ContactGeometry& g);
+  static void init(State& s, const Shared& p, const InitContext& c);
+  static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
+  static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State&) { return false; }
 };
 
