@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "core/clump.hpp"
 #include "io/checkpoint.hpp"
 #include "measure/measurement.hpp"
 #include "support.hpp"
@@ -185,4 +186,33 @@ TEST_CASE("a periodic gas: the same bits on 1 and 2 threads, momentum kept, ball
   CHECK(a.crossed > 0);
   // no walls, no gravity, no damping: only pair forces, equal and opposite
   CHECK((a.momentum - a.momentum0).norm() <= 1e-12 * a.momentum0.norm() + 1e-15);
+}
+
+TEST_CASE("a clump going through a periodic face comes back whole") {
+  Model m;
+  m.domain = periodic_cube(10.0);
+  fixed_dt(m, 1e-3);
+  ClumpSpec s;
+  s.pos = {Vec3(7, 5, 5), Vec3(8.5, 5, 5)};
+  s.radius = {1, 0.7};
+  s.vel = Vec3(5, 0, 0);
+  s.spin = Vec3(0, 0, 2);
+  s.grid = 32;
+  m.add_clump(s);
+  const Clump& c = m.clumps[0];
+  auto pebble = [&](int i) { return m.balls.pos[m.balls.slot(c.pebbles[i])]; };
+  const double d01 = (pebble(1) - pebble(0)).norm();
+  bool wrapped = false;
+  for (int i = 0; i < 1000; ++i) {  // 5 m along x: the centre goes through x = 10
+    const double x = c.pos.x();
+    m.cycle(1);
+    wrapped = wrapped || c.pos.x() < x;
+    CHECK((c.pos.array() >= 0).all());
+    CHECK((c.pos.array() < 10).all());
+    // the pebbles go with the centre, wherever it is put back
+    CHECK((pebble(1) - pebble(0)).norm() == doctest::Approx(d01).epsilon(1e-12));
+    CHECK((pebble(0) - c.pos).norm() < 2);
+  }
+  CHECK(wrapped);
+  CHECK(m.contact_count() == 0);  // its own pebbles, through the face or not, do not touch
 }
