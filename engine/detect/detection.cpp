@@ -52,14 +52,21 @@ bool Model::rebuild_needed() const {
   const double half = 0.5 * skin_;
   double ball_max = 0;
   const std::size_t n = balls.size();
-  const PeriodicCell cell = domain.cell();  // a ball that went through a periodic face moved little
-#pragma omp parallel for reduction(max : ball_max)
-  for (std::size_t s = 0; s < n; ++s)
-    ball_max = std::max(ball_max, cell.nearest(balls.pos[s] - ref_pos_[s]).squaredNorm());
+  // A ball that went through a periodic face moved little with respect to the other
+  // balls, but a whole cell length with respect to the walls, which are not periodic.
+  const PeriodicCell cell = domain.cell();
+  double ball_raw = 0;
+#pragma omp parallel for reduction(max : ball_max, ball_raw)
+  for (std::size_t s = 0; s < n; ++s) {
+    const Vec3 d = balls.pos[s] - ref_pos_[s];
+    ball_max = std::max(ball_max, cell.nearest(d).squaredNorm());
+    ball_raw = std::max(ball_raw, d.squaredNorm());
+  }
   ball_max = std::sqrt(ball_max);
+  ball_raw = std::sqrt(ball_raw);
   const double wall_max =
       wall_travel_.empty() ? 0.0 : *std::max_element(wall_travel_.begin(), wall_travel_.end());
-  return ball_max > half || ball_max + wall_max > skin_;
+  return ball_max > half || (!walls.empty() && ball_raw + wall_max > skin_);
 }
 
 void Model::reorder_balls() {

@@ -54,6 +54,20 @@ bool Region::contains(const Vec3& p) const {
   return false;
 }
 
+double Region::extent(int axis) const {
+  switch (kind) {
+    case Sphere: return 2 * radius;
+    case Box: return b[axis] - a[axis];
+    case Cylinder: {
+      // the axis's projection plus the end discs' reach across it
+      const Vec3 ax = b - a;
+      const double c = ax[axis] / ax.norm();
+      return std::abs(ax[axis]) + 2 * radius * std::sqrt(std::max(0.0, 1 - c * c));
+    }
+  }
+  return 0;
+}
+
 double sphere_sphere_overlap(const Vec3& c, double r, const Vec3& C, double R) {
   const double d = (c - C).norm();
   if (d >= r + R) return 0;
@@ -69,6 +83,15 @@ Measurement measure(const Model& m, const Region& r) {
   const Balls& B = m.balls;
   const PeriodicCell cell = m.domain.cell();
   const Vec3 centre = r.center();
+  // Each piece is taken once, at one image: a region wider than the cell would count
+  // its images short.
+  for (int k = 0; k < 3 && cell.any; ++k) {
+    if (cell.length[k] == 0) continue;
+    const double extent = r.extent(k);
+    if (extent > cell.length[k] * (1 + 1e-12))
+      throw Error("measurement region: it spans " + format_value(extent) + " m along " + std::string(1, "xyz"[k]) +
+                  ", more than the periodic cell's length " + format_value(cell.length[k]) + " m");
+  }
   auto at = [&](const Vec3& p) { return cell.any ? Vec3(centre + cell.nearest(p - centre)) : p; };
   // balls inside (by centre), in slot order
   std::vector<std::uint32_t> inside;

@@ -21,6 +21,7 @@ struct Region {
   double volume() const;
   bool contains(const Vec3& p) const;
   Vec3 center() const { return kind == Sphere ? a : Vec3(0.5 * (a + b)); }
+  double extent(int axis) const;  // of its bounding box along an axis
 };
 
 struct Measurement {

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/clump.hpp"
+#include "core/wall_generators.hpp"
 #include "io/checkpoint.hpp"
 #include "measure/measurement.hpp"
 #include "support.hpp"
@@ -215,4 +216,41 @@ TEST_CASE("a clump going through a periodic face comes back whole") {
   }
   CHECK(wrapped);
   CHECK(m.contact_count() == 0);  // its own pebbles, through the face or not, do not touch
+}
+
+TEST_CASE("a ball rolling through a periodic face keeps its floor, which is not periodic") {
+  Model m;
+  m.domain = periodic_cube(1.0);
+  m.domain.lo.z() = -1;
+  m.domain.periodic = {true, true, false};
+  fixed_dt(m, 1e-4);
+  m.gravity = Vec3(0, 0, -9.81);
+  // a floor of two triangles, their shared diagonal across the cell: a ball that comes
+  // back in at x = 0 is over the other triangle than the one it left at x = 1
+  m.add_wall(make_plane("floor", Vec3(0.5, 0.5, 0), Vec3(0, 0, 1), 2.0));
+  m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 1e5}, {"ks", 1e5}});
+  const double r = 0.05, weight = 1000 * 4.0 / 3.0 * kPi * r * r * r * 9.81;
+  BallSpec b = ball_at(Vec3(0.5, 0.2, r - weight / 1e5), r, 1000, Vec3(4, 0, 0));
+  const BallId id = m.add_ball(b);
+  bool touching = true, wrapped = false;
+  double deepest = 0;
+  for (int i = 0; i < 3000; ++i) {  // 1.2 m along x: through x = 1 once
+    const double x = m.balls.pos[m.balls.slot(id)].x();
+    m.cycle(1);
+    wrapped = wrapped || m.balls.pos[m.balls.slot(id)].x() < x;
+    touching = touching && m.contact_count() == 1;
+    deepest = std::max(deepest, r - m.balls.pos[m.balls.slot(id)].z());
+  }
+  CHECK(wrapped);
+  CHECK(touching);
+  CHECK(deepest < 2 * weight / 1e5);  // resting overlap mg/kn, never sinking through
+}
+
+TEST_CASE("a measurement region wider than the periodic cell is refused") {
+  Model m;
+  m.domain = periodic_cube(1.0);
+  m.add_ball(ball_at(Vec3(0.5, 0.5, 0.5), 0.1));
+  CHECK(contains(error_of([&] { measure(m, Region::sphere(Vec3(0.5, 0.5, 0.5), 0.6)); }),
+                 "measurement region: it spans 1.2 m along x, more than the periodic cell's length 1 m"));
+  CHECK(measure(m, Region::box(Vec3::Zero(), Vec3::Constant(1))).balls == 1);  // the whole cell is fine
 }
