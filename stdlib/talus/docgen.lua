@@ -33,7 +33,8 @@ local stdlib = {
     doc = "A readable one-line form of any value (tables shown to three levels, ten items each); the REPL prints with it." },
   { name = "gauge", signature = "talus.gauge.sensors(m, {point, ...} [, range]) / talus.gauge.grid(m, lo, hi, {nx, ny, nz} [, range])",
     doc = "Sensor balls and gauge grains: the balls nearest to points or to a regular grid. On the result g: "
-      .. "g:ball(i), g:displacement(i) (since placing), g:axial_strain(i, j) ((L - L0)/L0, tension positive), "
+      .. "g:ball(i), g:position(i) (in a periodic domain the image nearest its start), g:displacement(i) (since "
+      .. "placing), g:axial_strain(i, j) ((L - L0)/L0, tension positive), "
       .. "and for grids g:grid_strain(axis) (first to last row along axis 1, 2 or 3, averaged) and "
       .. "g:volumetric_strain(). g:state() is the gauge as plain numbers (ids, initial positions) for a checkpoint; "
       .. "talus.gauge.from_state(m, state) makes the same gauge on m (a restored copy)." },

@@ -63,13 +63,31 @@ function gauge:ball(i)
   return b
 end
 
+-- Where sensor i is, continued from where it started: in a periodic domain a ball that
+-- went through a face is taken at its image nearest its start (a sensor moves less than
+-- half a cell).
+function gauge:position(i)
+  local x = self:ball(i).pos
+  local d = self.model.domain
+  if not d then return x end
+  local out, moved = { x[1], x[2], x[3] }, false
+  for a = 1, 3 do
+    if (type(d.condition) == "table" and d.condition[a] or d.condition) == "periodic" then
+      local L = d.hi[a] - d.lo[a]
+      out[a] = x[a] - L * math.floor((x[a] - self.x0[i][a]) / L + 0.5)
+      moved = moved or out[a] ~= x[a]
+    end
+  end
+  return moved and setmetatable(out, core.vec_metatable) or x
+end
+
 -- Displacement of sensor i since the gauge was placed.
-function gauge:displacement(i) return self:ball(i).pos - self.x0[i] end
+function gauge:displacement(i) return self:position(i) - self.x0[i] end
 
 -- Strain between sensors i and j: (L - L0) / L0 along the line joining them (tension positive).
 function gauge:axial_strain(i, j)
   local L0 = (self.x0[j] - self.x0[i]):norm()
-  return ((self:ball(j).pos - self:ball(i).pos):norm() - L0) / L0
+  return ((self:position(j) - self:position(i)):norm() - L0) / L0
 end
 
 -- Mean strain along axis (1, 2, 3) of a grid gauge: between the first and last rows of
@@ -88,7 +106,7 @@ function gauge:grid_strain(axis)
       c2[other[1]], c2[other[2]], c2[axis] = u, v, n[axis] - 1
       local i, j = index(c1), index(c2)
       local L0 = self.x0[j][axis] - self.x0[i][axis]
-      sum = sum + ((self:ball(j).pos[axis] - self:ball(i).pos[axis]) - L0) / L0
+      sum = sum + ((self:position(j)[axis] - self:position(i)[axis]) - L0) / L0
       count = count + 1
     end
   end

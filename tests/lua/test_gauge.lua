@@ -37,3 +37,14 @@ test.case("gauge strains of an affine deformation equal the imposed strain", fun
   test.near(pair:axial_strain(1, 2), s, 1e-9, "diagonal extensometer")
   test.near(pair:displacement(2).z, 5 * e[3] * t, 1e-9, "displacement of a sensor")
 end)
+
+test.case("in a periodic domain a sensor that goes through a face is read from where it started", function()
+  local m = talus.model{ timestep = 1e-3, domain = { lo = {0, 0, 0}, hi = {1, 1, 1}, condition = "periodic" } }
+  m:ball{ pos = {0.3, 0.5, 0.5}, radius = 0.01, vel = {1, 0, 0}, fix = "all" }
+  m:ball{ pos = {0.7, 0.5, 0.5}, radius = 0.01, vel = {2, 0, 0}, fix = "all" }
+  local g = talus.gauge.sensors(m, { {0.3, 0.5, 0.5}, {0.7, 0.5, 0.5} })
+  m:cycle(200)  -- 0.2 s: the second ball is at x = 1.1, put back at 0.1
+  test.near(m:find_ball(g.ids[2]).pos.x, 0.1, 1e-9, "the ball itself came back in through x = 0")
+  test.near(g:displacement(2).x, 0.4, 1e-9, "displacement: the real travel")
+  test.near(g:axial_strain(1, 2), ((1.1 - 0.5) - 0.4) / 0.4, 1e-9, "strain between the sensors, through the face")
+end)
