@@ -112,7 +112,8 @@ void SnapshotWriter::write(const Model& m) {
   fr.wall_vertices = wv.size();
   fr.triangles = tri_wall.size();
 
-  // Contacts: a line from piece 1 to piece 2.
+  // Contacts: a line from piece 1 to piece 2 (its image nearest piece 1).
+  const PeriodicCell cell = m.domain.cell();
   std::vector<Vec3> cp, cf;
   std::vector<double> fn;
   std::vector<std::int32_t> cmodel;
@@ -125,7 +126,7 @@ void SnapshotWriter::write(const Model& m) {
       if (c.type == ContactType::BallBall) {
         const auto s2 = B.find(c.piece2);
         if (!s2) continue;
-        p2 = B.pos[*s2] + m.domain.cell().image_shift(B.pos[*s2] - B.pos[*s1]);  // the image nearest piece 1
+        p2 = B.pos[*s2] + cell.image_shift(B.pos[*s2] - B.pos[*s1]);
       }
       cp.push_back(B.pos[*s1]);
       cp.push_back(p2);

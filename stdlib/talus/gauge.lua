@@ -63,12 +63,11 @@ function gauge:ball(i)
   return b
 end
 
--- Where sensor i is, continued from where it started: in a periodic domain a ball that
--- went through a face is taken at its image nearest its start (a sensor moves less than
--- half a cell).
-function gauge:position(i)
+-- Where sensor i is, continued from where it started: in a periodic domain (d, the
+-- model's) a ball that went through a face is taken at its image nearest its start (a
+-- sensor moves less than half a cell).
+local function continued(self, i, d)
   local x = self:ball(i).pos
-  local d = self.model.domain
   if not d then return x end
   local out, moved = { x[1], x[2], x[3] }, false
   for a = 1, 3 do
@@ -81,13 +80,16 @@ function gauge:position(i)
   return moved and setmetatable(out, core.vec_metatable) or x
 end
 
+function gauge:position(i) return continued(self, i, self.model.domain) end
+
 -- Displacement of sensor i since the gauge was placed.
 function gauge:displacement(i) return self:position(i) - self.x0[i] end
 
 -- Strain between sensors i and j: (L - L0) / L0 along the line joining them (tension positive).
 function gauge:axial_strain(i, j)
   local L0 = (self.x0[j] - self.x0[i]):norm()
-  return ((self:position(j) - self:position(i)):norm() - L0) / L0
+  local d = self.model.domain
+  return ((continued(self, j, d) - continued(self, i, d)):norm() - L0) / L0
 end
 
 -- Mean strain along axis (1, 2, 3) of a grid gauge: between the first and last rows of
@@ -97,6 +99,7 @@ function gauge:grid_strain(axis)
   assert(n[axis] >= 2, "gauge:grid_strain: the grid needs two rows along that axis")
   local function index(c) return 1 + c[1] + n[1] * (c[2] + n[2] * c[3]) end
   local sum, count = 0, 0
+  local d = self.model.domain  -- (read once: each read builds a table)
   local other = {}
   for a = 1, 3 do if a ~= axis then other[#other + 1] = a end end
   for u = 0, n[other[1]] - 1 do
@@ -106,7 +109,7 @@ function gauge:grid_strain(axis)
       c2[other[1]], c2[other[2]], c2[axis] = u, v, n[axis] - 1
       local i, j = index(c1), index(c2)
       local L0 = self.x0[j][axis] - self.x0[i][axis]
-      sum = sum + ((self:position(j)[axis] - self:position(i)[axis]) - L0) / L0
+      sum = sum + ((continued(self, j, d)[axis] - continued(self, i, d)[axis]) - L0) / L0
       count = count + 1
     end
   end
