@@ -346,6 +346,19 @@ int m_update_forces(lua_State* L) {
   return 0;
 }
 
+// m:memory() -> {total = bytes, [part] = bytes, ...}
+int m_memory(lua_State* L) {
+  LuaModel& lm = check_model(L, 1);
+  lua_newtable(L);
+  double total = 0;
+  for (const MemoryPart& p : lm.model->memory_use()) {
+    set_number(L, p.name.c_str(), double(p.bytes));
+    total += double(p.bytes);
+  }
+  set_number(L, "total", total);
+  return 1;
+}
+
 // ---------------------------------------------------------------- callbacks
 
 // m:every(n, function(m) ... end [, "after" | "before"]) -> handle
@@ -530,6 +543,12 @@ const std::vector<Method> kModelOwnMethods = {
     {"random", guarded<m_random>, "m:random([a, b]) -> number",
      "A uniform random number in [0, 1) (or [a, b)) from the model's seeded generator."},
     {"update_forces", guarded<m_update_forces>, "m:update_forces()", "Computes contact forces at the current positions without moving."},
+    {"memory", guarded<m_memory>, "m:memory() -> {total = bytes, [part] = bytes}",
+     "Bytes the model's storage holds, part by part: balls, contacts.<model>.common (pieces, normal, gap, force, "
+     "moment), .state (the model's per-contact state), .sets (its shared property sets), .results (timestep "
+     "stiffnesses, energy increments, events of the last step), pairs (detection's candidates), pair lists, "
+     "broad phase, rebuild reference, walls, clumps, cracks, histories; and their total. What the containers "
+     "reserved: the interpreter, libraries and allocator slack are not in it (the process's resident size is)."},
     {"every", guarded<m_every>, "m:every(n, function(m) ... end [, \"after\" | \"before\"]) -> handle",
      "Calls the function every n steps, after (default) or before the force computation."},
     {"remove_callback", guarded<m_remove_callback>, "m:remove_callback(handle)", "Removes a callback added with every."},

@@ -3,6 +3,7 @@
 //   talus test [PATH ...] [--threads N]                             run Lua test files
 //   talus                                                           the REPL
 //   talus --version
+#include <malloc.h>
 #include <omp.h>
 
 #include <cstdio>
@@ -27,6 +28,11 @@ int usage(FILE* f) {
 
 int main(int argc, char** argv) {
   using namespace talus::lua;
+  // Arrays over 128 KiB get their own pages and give them back when freed. glibc would
+  // otherwise raise that threshold after the first large free (up to 32 MiB) and keep
+  // later arrays of a restore or a rebuild in its heap, where freed space stays resident:
+  // some 80 bytes a grain on the CF 3 flat-joint core (docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && (args[0] == "--version" || args[0] == "version")) {
     std::printf("talus %s\n", TALUS_VERSION);

@@ -19,6 +19,7 @@
 #include "core/balls.hpp"
 #include "core/det_sum.hpp"
 #include "core/error.hpp"
+#include "core/memory_use.hpp"
 #include "core/periodic.hpp"
 #include "core/wall.hpp"
 #include "detect/pairs.hpp"
@@ -104,6 +105,16 @@ class ContactGroupBase {
   virtual Vec3 get_element(std::uint32_t i, std::size_t e, std::size_t field) const = 0;
   virtual void set_element(std::uint32_t i, std::size_t e, std::size_t field, const Vec3& v) = 0;
   virtual void resize_elements(std::uint32_t i, std::size_t n) = 0;
+  // Bytes held by the model's per-contact state (elements on the heap included) and by
+  // its shared property sets.
+  virtual std::size_t state_bytes() const = 0;
+  virtual std::size_t set_bytes() const = 0;
+  // ... by the common data, and by the results of the last compute.
+  std::size_t common_bytes() const { return held_bytes(common); }
+  std::size_t result_bytes() const {
+    return held_bytes(breaks) + held_bytes(stiffness) + held_bytes(de_slip) + held_bytes(de_dashpot) +
+           held_bytes(slip_changed);
+  }
 
   // Per contact: pieces, geometry and, after a compute, its force and moment.
   std::vector<ContactCommon> common;
@@ -317,6 +328,16 @@ class ContactGroup final : public ContactGroupBase {
   }
   void resize_elements(std::uint32_t i, std::size_t n) override {
     if constexpr (kHasElements) state[i].el.resize(n);
+  }
+  std::size_t state_bytes() const override {
+    std::size_t n = held_bytes(state);
+    if constexpr (kHasElements)
+      for (const State& s : state) n += s.el.heap_bytes();
+    return n;
+  }
+  std::size_t set_bytes() const override {
+    if constexpr (kShared) return shared_.held_bytes();
+    else return 0;
   }
   void resize(std::size_t n) override {
     common.resize(n);

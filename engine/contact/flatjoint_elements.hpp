@@ -39,6 +39,8 @@ class FlatJointElements {
   void set(std::size_t e, std::int32_t state, bool slip) {
     flags()[e] = std::uint8_t((state & kStateBits) | (slip ? kSlipBit : 0));
   }
+  // Bytes on the heap (none for up to kInline elements).
+  std::size_t heap_bytes() const { return on_heap() ? heap_bytes(size_) : 0; }
   static bool valid_state(std::int64_t state) { return state >= 0 && state <= kStateBits; }
 
   // n elements in the given state, with no force and not sliding (the old ones dropped).

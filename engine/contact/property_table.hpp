@@ -22,6 +22,7 @@ class PropertyTable {
 
   const P& operator[](std::uint32_t i) const { return sets_[i]; }
   std::size_t size() const { return sets_.size(); }
+  std::size_t held_bytes() const { return sets_.capacity() * sizeof(P) + slots_.capacity() * sizeof(std::uint32_t); }
 
   // The index of the set equal to p (byte for byte), added if new.
   std::uint32_t intern(const P& p) {

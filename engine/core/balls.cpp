@@ -3,17 +3,24 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "core/memory_use.hpp"
 
 namespace talus {
 
 double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
 
-template <class F>
-void Balls::for_each_column(F&& f) {
-  f(id); f(pos); f(vel); f(spin); f(force); f(moment); f(applied_force); f(applied_moment);
-  f(disp); f(radius); f(density); f(mass); f(inertia); f(damp); f(fix); f(flags); f(groups);
-  f(clump); f(k_tran); f(k_rot); f(load);
-  for (auto& [name, col] : attrs_) f(col);
+template <class Self, class F>
+void Balls::for_each_column(Self& b, F&& f) {
+  f(b.id); f(b.pos); f(b.vel); f(b.spin); f(b.force); f(b.moment); f(b.applied_force);
+  f(b.applied_moment); f(b.disp); f(b.radius); f(b.density); f(b.mass); f(b.inertia); f(b.damp);
+  f(b.fix); f(b.flags); f(b.groups); f(b.clump); f(b.k_tran); f(b.k_rot); f(b.load);
+  for (auto& [name, col] : b.attrs_) f(col);
+}
+
+std::size_t Balls::held_bytes() const {
+  std::size_t n = talus::held_bytes(slot_of_id_);
+  for_each_column(*this, [&](const auto& col) { n += talus::held_bytes(col); });
+  return n;
 }
 
 BallId Balls::create(const BallSpec& s, BallId forced_id) {
@@ -62,7 +69,7 @@ BallId Balls::create(const BallSpec& s, BallId forced_id) {
 void Balls::remove(BallId bid) {
   const std::uint32_t s = slot(bid);
   const std::uint32_t last = static_cast<std::uint32_t>(size() - 1);
-  for_each_column([&](auto& col) {
+  for_each_column(*this, [&](auto& col) {
     col[s] = col[last];
     col.pop_back();
   });
@@ -114,7 +121,7 @@ const std::vector<double>* Balls::find_attribute(const std::string& name) const 
 }
 
 void Balls::permute(const std::vector<std::uint32_t>& order) {
-  for_each_column([&](auto& col) {
+  for_each_column(*this, [&](auto& col) {
     auto copy = col;
     for (std::size_t k = 0; k < order.size(); ++k) col[k] = copy[order[k]];
   });

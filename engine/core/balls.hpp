@@ -63,6 +63,9 @@ class Balls {
   // Applies a permutation: new slot k holds the ball that was at slot order[k].
   void permute(const std::vector<std::uint32_t>& order);
 
+  // Bytes the per-ball arrays and the id index hold.
+  std::size_t held_bytes() const;
+
   // The per-ball arrays.
   std::vector<BallId> id;
   std::vector<Vec3> pos, vel, spin;
@@ -79,8 +82,9 @@ class Balls {
   std::vector<double> k_tran, k_rot, load;
 
  private:
-  template <class F>
-  void for_each_column(F&& f);
+  // f(column) for every per-ball array (Self: Balls or const Balls).
+  template <class Self, class F>
+  static void for_each_column(Self& b, F&& f);
   std::vector<std::uint32_t> slot_of_id_;  // indexed by id
   std::map<std::string, std::vector<double>> attrs_;
   BallId next_id_ = 1;

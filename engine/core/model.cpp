@@ -142,6 +142,38 @@ std::size_t Model::contact_count() const {
   return n;
 }
 
+std::vector<MemoryPart> Model::memory_use() const {
+  std::vector<MemoryPart> out{{"balls", balls.held_bytes()}};
+  for (const auto& g : groups_) {
+    const std::string m = "contacts." + std::string(g->name());
+    out.push_back({m + ".common", g->common_bytes()});
+    out.push_back({m + ".state", g->state_bytes()});
+    out.push_back({m + ".sets", g->set_bytes()});
+    out.push_back({m + ".results", g->result_bytes()});
+  }
+  out.push_back({"pairs", held_bytes(bb_.a) + held_bytes(bb_.b) + held_bytes(bb_.contact) + held_bytes(bb_.model) +
+                              held_bytes(bb_.rule) + held_bytes(bb_.persistent) + held_bytes(bf_.ball) +
+                              held_bytes(bf_.wall) + held_bytes(bf_.facet) + held_bytes(bf_.contact) +
+                              held_bytes(bf_.model) + held_bytes(bf_.rule) + held_bytes(bf_.persistent) +
+                              held_bytes(bf_.closest)});
+  out.push_back({"pair lists", held_bytes(lists_.bb_start) + held_bytes(lists_.bb) + held_bytes(lists_.bf_start) +
+                                   held_bytes(lists_.bf)});
+  out.push_back({"rebuild reference", held_bytes(ref_pos_) + held_bytes(wall_travel_)});
+  std::size_t w = held_bytes(walls) + held_bytes(wall_slot_);
+  for (const Wall& x : walls)
+    w += held_bytes(x.vertices) + held_bytes(x.facets) + held_bytes(x.normal) + held_bytes(x.edge_neighbor) +
+         held_bytes(x.vertex_facet_start) + held_bytes(x.vertex_facet);
+  out.push_back({"walls", w});
+  std::size_t c = held_bytes(clumps);
+  for (const Clump& x : clumps) c += held_bytes(x.pebbles) + held_bytes(x.body);
+  out.push_back({"clumps", c});
+  out.push_back({"cracks", held_bytes(cracks)});
+  std::size_t h = held_bytes(histories.all());
+  for (const History& x : histories.all()) h += held_bytes(x.steps) + held_bytes(x.times) + held_bytes(x.values);
+  out.push_back({"histories", h});
+  return out;
+}
+
 std::vector<ContactRef> Model::contacts_of_ball(BallId id) const {
   std::vector<ContactRef> out;
   // The ball's own pair lists hold every pair (so every contact) since the last rebuild:

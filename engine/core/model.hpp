@@ -18,6 +18,7 @@
 #include "core/balls.hpp"
 #include "core/clump.hpp"
 #include "core/groups.hpp"
+#include "core/memory_use.hpp"
 #include "core/periodic.hpp"
 #include "core/wall.hpp"
 #include "detect/broad_phase.hpp"
@@ -195,6 +196,8 @@ class Model {
   // state). Used after the assignment rules changed.
   void reassign_contacts();
   std::size_t contact_count() const;
+  // What the model's storage holds, part by part (memory_use.hpp), in a fixed order.
+  std::vector<MemoryPart> memory_use() const;
   ContactGroupBase& group(std::uint8_t model) { return *groups_[model]; }
   const ContactGroupBase& group(std::uint8_t model) const { return *groups_[model]; }
   std::size_t model_count() const { return groups_.size(); }
@@ -321,7 +324,6 @@ class Model {
   void invalidate() { forces_valid_ = false; need_rebuild_ = true; }
 
   std::vector<std::unique_ptr<ContactGroupBase>> groups_;
-  BroadPhase broad_;
   BallBallPairs bb_;
   BallFacetPairs bf_;
   BallPairLists lists_;

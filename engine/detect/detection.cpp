@@ -106,17 +106,21 @@ void Model::rebuild(bool restoring) {
   // run had (balls added since have no reference yet: a rebuild is pending for them).
   const std::vector<Vec3>& at = restoring && ref_pos_.size() == balls.size() ? ref_pos_ : balls.pos;
   const double margin = skin_ + assignment.max_gap();
-  broad_.build(balls, at, margin, domain.cell());
-
-  const auto& raw = broad_.ball_pairs();
-  bb_.resize(raw.size());
-  for (std::size_t p = 0; p < raw.size(); ++p) bb_.a[p] = raw[p][0], bb_.b[p] = raw[p][1];
-  const auto fraw = broad_.facet_pairs(balls, at, walls, margin);
-  bf_.resize(fraw.size());
-  for (std::size_t p = 0; p < fraw.size(); ++p) {
-    bf_.ball[p] = fraw[p][0];
-    bf_.wall[p] = fraw[p][1];
-    bf_.facet[p] = fraw[p][2];
+  {
+    // (its grids and pair list live only while the pairs are copied out: between
+    // rebuilds they would cost some 50 bytes a grain in a bonded sample)
+    BroadPhase broad;
+    broad.build(balls, at, margin, domain.cell());
+    const auto& raw = broad.ball_pairs();
+    bb_.resize(raw.size());
+    for (std::size_t p = 0; p < raw.size(); ++p) bb_.a[p] = raw[p][0], bb_.b[p] = raw[p][1];
+    const auto fraw = broad.facet_pairs(balls, at, walls, margin);
+    bf_.resize(fraw.size());
+    for (std::size_t p = 0; p < fraw.size(); ++p) {
+      bf_.ball[p] = fraw[p][0];
+      bf_.wall[p] = fraw[p][1];
+      bf_.facet[p] = fraw[p][2];
+    }
   }
   map_contacts_to_pairs(!restoring);
   match_rules();
@@ -194,6 +198,7 @@ void Model::map_contacts_to_pairs(bool sort) {
     // Contacts whose pieces are out of reach: persistent ones (bonds) get their pair
     // added back; the others are gone.
     bool added = false;
+    std::vector<std::array<std::uint32_t, 2>> kept;  // ball-ball pairs added back
     for (std::uint8_t g = 0; g < groups_.size(); ++g) {
       auto& G = *groups_[g];
       for (std::size_t i = G.size(); i-- > 0;) {
@@ -206,10 +211,7 @@ void Model::map_contacts_to_pairs(bool sort) {
                                                           wall_slot_[key_wall(c.piece2)] != 0xffffffffu);
         if (pass == 0 && pieces_exist && G.persistent(std::uint32_t(i))) {
           if (c.type == ContactType::BallBall) {
-            const std::uint32_t sb = balls.slot(c.piece2);
-            bb_.a.push_back(*sa), bb_.b.push_back(sb);
-            bb_.contact.push_back(kNoContact), bb_.model.push_back(0), bb_.rule.push_back(0);
-            bb_.persistent.push_back(0);
+            kept.push_back({*sa, balls.slot(c.piece2)});
           } else {
             // Keep bf pairs sorted by ball slot: insert at the right place.
             const std::uint32_t w = std::uint32_t(wall_index(key_wall(c.piece2)));
@@ -227,6 +229,7 @@ void Model::map_contacts_to_pairs(bool sort) {
         }
       }
     }
+    bb_.append(kept);
     if (!added) break;
   }
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {

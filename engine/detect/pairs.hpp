@@ -2,6 +2,7 @@
 // Candidate pairs found by the broad phase (pieces within reach, skin included) and the
 // contact each holds. Gathering forces per ball over these lists in a fixed order keeps
 // results bit-identical for any thread count.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -22,12 +23,24 @@ struct BallBallPairs {
   std::vector<std::uint8_t> persistent;
   std::size_t size() const { return a.size(); }
   void resize(std::size_t n) {
+    a.reserve(n), b.reserve(n);  // (exactly n: resize alone may double the capacity)
     a.resize(n);
     b.resize(n);
     contact.assign(n, kNoContact);
     model.assign(n, 0);
     rule.assign(n, 0);
     persistent.assign(n, 0);
+  }
+  // Appends pairs (slots a, b) with no contact yet, each array growing to the exact size:
+  // a restored sample's bonds out of the detection's reach are a fifth of its pairs.
+  void append(const std::vector<std::array<std::uint32_t, 2>>& ab) {
+    const std::size_t n = size() + ab.size();
+    for (auto* v : {&a, &b}) v->reserve(n);
+    contact.reserve(n), model.reserve(n), rule.reserve(n), persistent.reserve(n);
+    for (const auto& [x, y] : ab) {
+      a.push_back(x), b.push_back(y);
+      contact.push_back(kNoContact), model.push_back(0), rule.push_back(0), persistent.push_back(0);
+    }
   }
 };
 

@@ -1,0 +1,36 @@
+-- m:memory(), what a model's storage holds, against the layout it counts: after a
+-- restore every array holds exactly its entries, so each part is its count times the
+-- bytes of one entry; the parts add up to the total; detection's grids are not kept.
+local talus = require "talus"
+local test = require "talus.test"
+local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
+
+test.case("m:memory() after a restore: each part is its entries times their size", function()
+  local o = { R = 1e-3, nx = 4, nz = 6, K = 1e14 }
+  local m = fixtures.lattice(o)
+  local nb = o.nx * o.nx * o.nz
+  -- bonds along the three lattice directions
+  local nc = 3 * o.nx * o.nx * o.nz - 2 * o.nx * o.nz - o.nx * o.nx
+  test.equal(m.contact_count, nc, "lattice bonds")
+  m:cycle(3)
+  local path = test.out_dir("memory") .. "/lattice.h5"
+  m:save(path)
+  local r = talus.restore(path)
+  r:cycle(1)
+  local t = r:memory()
+  local sum = 0
+  for k, v in pairs(t) do
+    if k ~= "total" then sum = sum + v end
+    test.is_true(v >= 0 and v == math.floor(v), k .. " is a whole number of bytes")
+  end
+  test.equal(t.total, sum, "the parts add up to the total")
+  test.equal(t["broad phase"], nil, "detection's grids live only during a rebuild")
+  test.equal(t["contacts.linearpbond.common"], 104 * nc, "common data: 104 B a contact")
+  -- the diagonal neighbours lie beyond the reach: each pair is a bond
+  test.equal(t.pairs, 16 * nc, "pairs: 16 B each, one per bond")
+  test.equal(t["pair lists"], 2 * 4 * (nb + 1) + 2 * 4 * nc, "pair lists: two offsets a ball, two entries a pair")
+  test.equal(t["rebuild reference"], 24 * nb, "rebuild reference: a position a ball")
+  local state = t["contacts.linearpbond.state"]
+  test.is_true(state > 0 and state % nc == 0, "state: the same bytes for every contact")
+  test.equal(t["contacts.linear.state"], 0, "no linear contacts, no linear state")
+end)
