@@ -97,6 +97,19 @@ GroupMask check_groups(lua_State* L, int idx, Model& m, const char* what) {
         [](lua_State* L, BallHandle& h) { push_vec3(L, model_of(h).balls.FIELD[ball_slot(L, h)]); }, \
         nullptr                                                                            \
   }
+// Applied loads: read as zero while no ball has one; the first write makes the columns.
+#define BALL_APPLIED(NAME, FIELD, UNIT, DOC)                                               \
+  Property<BallHandle> {                                                                   \
+    NAME, UNIT, DOC,                                                                       \
+        [](lua_State* L, BallHandle& h) { push_vec3(L, model_of(h).balls.FIELD##_at(ball_slot(L, h))); }, \
+        [](lua_State* L, BallHandle& h, int i) {                                           \
+          const std::uint32_t s = ball_slot(L, h);                                         \
+          const Vec3 v = check_vec3(L, i, NAME);                                           \
+          model_of(h).balls.use_applied();                                                 \
+          model_of(h).balls.FIELD[s] = v;                                                  \
+          model_of(h).geometry_changed();                                                  \
+        }                                                                                  \
+  }
 #define BALL_NUM_RO(NAME, FIELD, UNIT, DOC)                                                \
   Property<BallHandle> {                                                                   \
     NAME, UNIT, DOC,                                                                       \
@@ -131,8 +144,8 @@ const std::vector<Property<BallHandle>> kBallProps = {
      }},
     BALL_VEC_RO("force", force, "N", "Sum of contact forces on the ball, last step."),
     BALL_VEC_RO("moment", moment, "N m", "Sum of contact moments on the ball, last step."),
-    BALL_VEC("applied_force", applied_force, "N", "Force applied by the user, every step."),
-    BALL_VEC("applied_moment", applied_moment, "N m", "Moment applied by the user, every step."),
+    BALL_APPLIED("applied_force", applied_force, "N", "Force applied by the user, every step."),
+    BALL_APPLIED("applied_moment", applied_moment, "N m", "Moment applied by the user, every step."),
     BALL_VEC_RO("disp", disp, "m", "Displacement since creation."),
     // Not "fix": that name is the method ball:fix(...), which a property would never reach.
     {"fixed", "-", "Fixed velocity and spin components, e.g. \"vx vy vz\" (\"\" when free).",
@@ -477,7 +490,7 @@ int m_get(lua_State* L) {
     lua_createtable(L, int(3 * slots.size()), 0);
     for (std::size_t k = 0; k < slots.size(); ++k)
       for (int d = 0; d < 3; ++d) {
-        lua_pushnumber(L, v[slots[k]][d]);
+        lua_pushnumber(L, v.empty() ? 0.0 : v[slots[k]][d]);  // (empty: no applied loads yet)
         lua_rawseti(L, -2, lua_Integer(3 * k + d + 1));
       }
   } else {
@@ -524,6 +537,7 @@ int m_set(lua_State* L) {
       raise(L, "model:set: '" + q + "' has " + std::to_string(vals.size()) + " numbers for " +
                    std::to_string(slots.size()) + " balls (expected " + std::to_string(want) + ")");
   }
+  if (vec && (c->vec == &Balls::applied_force || c->vec == &Balls::applied_moment)) B.use_applied();
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const std::uint32_t s = slots[k];
     if (attr) (*attr)[s] = vals[k];

@@ -45,8 +45,7 @@ BallId Balls::create(const BallSpec& s, BallId forced_id) {
   spin.push_back(s.spin);
   force.push_back(Vec3::Zero());
   moment.push_back(Vec3::Zero());
-  applied_force.push_back(Vec3::Zero());
-  applied_moment.push_back(Vec3::Zero());
+  if (has_applied()) applied_force.push_back(Vec3::Zero()), applied_moment.push_back(Vec3::Zero());
   disp.push_back(Vec3::Zero());
   radius.push_back(s.radius);
   density.push_back(s.density);
@@ -70,6 +69,7 @@ void Balls::remove(BallId bid) {
   const std::uint32_t s = slot(bid);
   const std::uint32_t last = static_cast<std::uint32_t>(size() - 1);
   for_each_column(*this, [&](auto& col) {
+    if (col.empty()) return;  // (absent applied loads)
     col[s] = col[last];
     col.pop_back();
   });
@@ -120,8 +120,15 @@ const std::vector<double>* Balls::find_attribute(const std::string& name) const 
   return it == attrs_.end() ? nullptr : &it->second;
 }
 
+void Balls::use_applied() {
+  if (has_applied() || size() == 0) return;
+  applied_force.assign(size(), Vec3::Zero());
+  applied_moment.assign(size(), Vec3::Zero());
+}
+
 void Balls::permute(const std::vector<std::uint32_t>& order) {
   for_each_column(*this, [&](auto& col) {
+    if (col.empty()) return;  // (absent applied loads)
     auto copy = col;
     for (std::size_t k = 0; k < order.size(); ++k) col[k] = copy[order[k]];
   });

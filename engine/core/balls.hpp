@@ -63,6 +63,12 @@ class Balls {
   // Applies a permutation: new slot k holds the ball that was at slot order[k].
   void permute(const std::vector<std::uint32_t>& order);
 
+  bool has_applied() const { return !applied_force.empty(); }
+  Vec3 applied_force_at(std::size_t s) const { return has_applied() ? applied_force[s] : Vec3::Zero(); }
+  Vec3 applied_moment_at(std::size_t s) const { return has_applied() ? applied_moment[s] : Vec3::Zero(); }
+  // Makes the applied-load columns (zero for every ball) if they are not there yet.
+  void use_applied();
+
   // Bytes the per-ball arrays and the id index hold.
   std::size_t held_bytes() const;
 
@@ -70,7 +76,10 @@ class Balls {
   std::vector<BallId> id;
   std::vector<Vec3> pos, vel, spin;
   std::vector<Vec3> force, moment;                  // from contacts, this step
-  std::vector<Vec3> applied_force, applied_moment;  // set by the user
+  // Set by the user (or a pressure layer): empty while no ball has one, as in most models
+  // (48 bytes a ball saved). Read them through applied_force_at/applied_moment_at; call
+  // use_applied() before writing them.
+  std::vector<Vec3> applied_force, applied_moment;
   std::vector<Vec3> disp;                           // displacement since creation
   std::vector<double> radius, density, mass, inertia, damp;
   std::vector<std::uint8_t> fix, flags;

@@ -140,9 +140,9 @@ void Model::integrate_clumps(double dt) {
     Vec3 F = c.mass * gravity, M = Vec3::Zero();
     for (BallId id : c.pebbles) {
       const std::uint32_t s = balls.slot(id);
-      const Vec3 f = balls.force[s] + balls.applied_force[s];
+      const Vec3 f = balls.force[s] + balls.applied_force_at(s);
       F += f;
-      M += (balls.pos[s] - c.pos).cross(f) + balls.moment[s] + balls.applied_moment[s];
+      M += (balls.pos[s] - c.pos).cross(f) + balls.moment[s] + balls.applied_moment_at(s);
     }
     // local damping per component, as for balls
     const Vec3 w = c.spin();

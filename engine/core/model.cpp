@@ -347,10 +347,10 @@ std::pair<double, double> Model::unbalanced_ratios() const {
     return !(balls.flags[s] & kGhost) && (balls.fix[s] & kFixVel) != kFixVel;
   };
   auto unbalanced = [&](std::size_t s) {
-    return (balls.force[s] + balls.applied_force[s] + balls.mass[s] * gravity).norm();
+    return (balls.force[s] + balls.applied_force_at(s) + balls.mass[s] * gravity).norm();
   };
   auto loads = [&](std::size_t s) {
-    return balls.load[s] + balls.mass[s] * gravity.norm() + balls.applied_force[s].norm();
+    return balls.load[s] + balls.mass[s] * gravity.norm() + balls.applied_force_at(s).norm();
   };
   const double su = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? unbalanced(s) : 0.0; });
   const double sl = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? loads(s) : 0.0; });

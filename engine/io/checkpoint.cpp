@@ -47,6 +47,7 @@
 #include <malloc.h>
 #endif
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <filesystem>
@@ -420,8 +421,12 @@ void save_all(hid_t file, const Model& m) {
   w.column(B + "/spin", b.spin);
   w.column(B + "/force", b.force);
   w.column(B + "/moment", b.moment);
-  w.column(B + "/applied_force", b.applied_force);
-  w.column(B + "/applied_moment", b.applied_moment);
+  {
+    // (absent columns are zeros: the format keeps one per ball)
+    const std::vector<Vec3> none(b.has_applied() ? 0 : b.size(), Vec3::Zero());
+    w.column(B + "/applied_force", b.has_applied() ? b.applied_force : none);
+    w.column(B + "/applied_moment", b.has_applied() ? b.applied_moment : none);
+  }
   w.column(B + "/disp", b.disp);
   w.column(B + "/radius", b.radius);
   w.column(B + "/density", b.density);
@@ -1242,8 +1247,14 @@ void apply(Model& m, Saved& s) {
   B.spin = std::move(b.spin);
   B.force = std::move(b.force);
   B.moment = std::move(b.moment);
-  B.applied_force = std::move(b.applied_force);
-  B.applied_moment = std::move(b.applied_moment);
+  // no applied load anywhere: the columns stay absent, as in the model that was saved
+  auto zero = [](const std::vector<Vec3>& v) {
+    return std::all_of(v.begin(), v.end(), [](const Vec3& x) { return x.x() == 0 && x.y() == 0 && x.z() == 0; });
+  };
+  if (!zero(b.applied_force) || !zero(b.applied_moment)) {
+    B.applied_force = std::move(b.applied_force);
+    B.applied_moment = std::move(b.applied_moment);
+  }
   B.disp = std::move(b.disp);
   B.radius = std::move(b.radius);
   B.density = std::move(b.density);

@@ -40,14 +40,15 @@ void Model::integrate(double dt) {
   std::uint64_t bad = none;  // lowest id of a ball that went unstable
   std::vector<double> damp_work, body_work;
   if (energy_tracking) damp_work.assign(n, 0.0), body_work.assign(n, 0.0);
+  const bool applied = balls.has_applied();
 #pragma omp parallel for schedule(static) reduction(min : bad)
   for (std::size_t s = 0; s < n; ++s) {
     if ((balls.flags[s] & kGhost) || balls.clump[s] >= 0) continue;  // pebbles move with their clump
     const double m = balls.mass[s], alpha = relaxing_ ? 0.0 : balls.damp[s];
     const unsigned fix = balls.fix[s];
-    const Vec3 body = balls.applied_force[s] + m * gravity;
+    const Vec3 body = (applied ? balls.applied_force[s] : Vec3::Zero()) + m * gravity;
     const Vec3 F = balls.force[s] + body;
-    const Vec3 M = balls.moment[s] + balls.applied_moment[s];
+    const Vec3 M = applied ? Vec3(balls.moment[s] + balls.applied_moment[s]) : balls.moment[s];
     Vec3& v = balls.vel[s];
     Vec3& w = balls.spin[s];
     Vec3 fd = Vec3::Zero(), md = Vec3::Zero();  // damping force and moment
@@ -64,7 +65,7 @@ void Model::integrate(double dt) {
     balls.disp[s] += dx;
     if (energy_tracking) {
       damp_work[s] = -(fd.dot(dx) + md.dot(w * dt));
-      body_work[s] = body.dot(dx) + balls.applied_moment[s].dot(w * dt);
+      body_work[s] = body.dot(dx) + (applied ? balls.applied_moment[s].dot(w * dt) : 0.0);
     }
     // (written so that a NaN step counts as too long)
     if (!(dx.squaredNorm() <= balls.radius[s] * balls.radius[s])) bad = std::min(bad, balls.id[s]);

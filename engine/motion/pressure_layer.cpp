@@ -58,6 +58,7 @@ void Model::apply_pressure_layers() {
     if (lo > hi) std::swap(lo, hi);
     const double h = 0.5 * p.height;
     const std::size_t n = balls.size();
+    balls.use_applied();
 #pragma omp parallel for schedule(static)
     for (std::size_t s = 0; s < n; ++s) {
       if (!(balls.groups[s] & p.group)) continue;

@@ -40,7 +40,7 @@ double Model::compute_dt() {
     if (tol > 0) {
       const double v = balls.vel[s].norm();
       const double a =
-          (balls.force[s] + balls.applied_force[s] + balls.mass[s] * gravity).norm() / balls.mass[s];
+          (balls.force[s] + balls.applied_force_at(s) + balls.mass[s] * gravity).norm() / balls.mass[s];
       const double denom = v + std::sqrt(v * v + 4 * a * tol);
       if (denom > 0) kin = std::min(kin, 2 * tol / denom);
     }

@@ -94,6 +94,7 @@ void build(Model& m, std::size_t n_balls = 300, std::uint64_t seed = 2024) {
     m.balls.attribute("tag")[m.balls.slot(id)] = u(gen);
   }
   m.balls.attribute("wet")[m.balls.slot(5)] = 1.0;
+  m.balls.use_applied();
   m.balls.applied_force[m.balls.slot(9)] = Vec3(0, 0, 1e-4);
   m.balls.fix[m.balls.slot(11)] = kFixWz;
 }

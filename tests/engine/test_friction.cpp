@@ -24,6 +24,7 @@ double sliding_acceleration(const char* model, const std::vector<NamedValue>& pr
   m.cycle(20000);
   m.balls.damp[s] = 0;
   const double weight = m.balls.mass[s] * 9.81;
+  m.balls.use_applied();
   m.balls.applied_force[s] = Vec3(2 * mu * weight, 0, 0);
   m.cycle(2000);
   const double v0 = m.balls.vel[s].x(), t0 = m.time();

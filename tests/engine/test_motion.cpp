@@ -83,6 +83,7 @@ TEST_CASE("fixed components do not move; applied loads accelerate as F/m") {
   const BallId a = m.add_ball(ball_at(Vec3::Zero(), 0.01));
   const BallId b = m.add_ball(ball_at(Vec3(1, 0, 0), 0.01));
   m.balls.fix[m.balls.slot(a)] = kFixVz;
+  m.balls.use_applied();
   m.balls.applied_force[m.balls.slot(a)] = Vec3(2e-3, 0, 0);
   m.balls.applied_moment[m.balls.slot(b)] = Vec3(0, 0, 1e-6);
   m.balls.fix[m.balls.slot(b)] = kFixWx | kFixWy;

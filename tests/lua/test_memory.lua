@@ -34,3 +34,28 @@ test.case("m:memory() after a restore: each part is its entries times their size
   test.is_true(state > 0 and state % nc == 0, "state: the same bytes for every contact")
   test.equal(t["contacts.linear.state"], 0, "no linear contacts, no linear state")
 end)
+
+test.case("applied loads take memory only once a ball has one, and survive a restore", function()
+  local m = talus.model{ timestep = 1e-6 }
+  local balls = {}
+  for i = 1, 10 do balls[i] = m:ball{ pos = {3e-3 * i, 0, 0}, radius = 1e-3 } end
+  local before = m:memory().balls
+  test.equal(balls[3].applied_force.x, 0, "read as zero while absent")
+  test.equal(m:get("applied_moment")[30], 0, "bulk read as zero while absent")
+  balls[3].applied_force = {0, 0, 2e-3}
+  test.equal(m:memory().balls - before, 10 * 48, "two vectors a ball once one ball has a load")
+  m:cycle(100)
+  -- a free ball under a constant force: v = F t / m exactly as the integrator sums it
+  local b = balls[3]
+  test.near(b.vel.z, 2e-3 * 100 * 1e-6 / b.mass, 1e-12, "the load moves its ball")
+  test.equal(balls[4].vel.z, 0, "and no other")
+  local dir = test.out_dir("memory")
+  m:save(dir .. "/applied.h5")
+  local r = talus.restore(dir .. "/applied.h5")
+  test.equal(r:find_ball(balls[3].id).applied_force.z, 2e-3, "the load comes back")
+  local plain = talus.model{}
+  for i = 1, 10 do plain:ball{ pos = {3e-3 * i, 0, 0}, radius = 1e-3 } end
+  plain:save(dir .. "/plain.h5")
+  test.equal(r:memory().balls - talus.restore(dir .. "/plain.h5"):memory().balls, 10 * 48,
+             "restored with its columns; a model saved without loads restores without them")
+end)
