@@ -32,7 +32,8 @@ struct BallBallPairs {
     persistent.assign(n, 0);
   }
   // Appends pairs (slots a, b) with no contact yet, each array growing to the exact size:
-  // a restored sample's bonds out of the detection's reach are a fifth of its pairs.
+  // the bonds a restore adds back, out of the detection's reach, are a fifth of the CF 3
+  // core's pairs.
   void append(const std::vector<std::array<std::uint32_t, 2>>& ab) {
     const std::size_t n = size() + ab.size();
     for (auto* v : {&a, &b}) v->reserve(n);
