@@ -732,28 +732,44 @@ struct Saved {
   std::vector<ContactRule> rules;
 
   // A field's values: one number per contact (or element), three for a vector field.
-  // Compact because a restore holds every field of every contact at once: a column
-  // whose values are all the same (the shared properties of a uniform sample, the
-  // flags of an intact one) keeps one.
+  // Compact because a restore holds every field of every contact at once (this is its
+  // memory peak): a column whose values are all the same (the shared properties of a
+  // uniform sample, the flags of an intact one) keeps one, and a vector column whose
+  // third components are all +0 (the in-plane fields: a flat joint's element shear
+  // forces and bend rotation) keeps two numbers a value.
   struct Column {
     bool vector = false;
-    std::size_t n = 0;  // values
+    bool planar = false;  // (a vector column without its zero third components)
+    std::size_t n = 0;    // values
     std::vector<double> v;
-    bool constant() const { return n > 1 && v.size() == (vector ? 3u : 1u); }
+    std::size_t width() const { return vector ? (planar ? 2 : 3) : 1; }
+    bool constant() const { return n > 1 && v.size() == width(); }
     Vec3 at(std::size_t i) const {
       if (constant()) i = 0;
-      return vector ? Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]) : Vec3(v[i], 0, 0);
+      const std::size_t w = width();
+      return vector ? Vec3(v[w * i], v[w * i + 1], planar ? 0.0 : v[w * i + 2]) : Vec3(v[i], 0, 0);
     }
     void put(std::size_t i, const Vec3& x) {  // (on a column not compressed yet)
       if (vector) v[3 * i] = x.x(), v[3 * i + 1] = x.y(), v[3 * i + 2] = x.z();
       else v[i] = x.x();
     }
-    void compress() {  // to one value when all are the same (bit for bit)
-      const std::size_t w = vector ? 3 : 1;
+    void compress() {  // bit for bit: to one value when all are the same, else planar
+      const std::size_t w = width();
       if (n < 2) return;
-      for (std::size_t j = w; j < v.size(); ++j)
-        if (std::memcmp(&v[j], &v[j % w], sizeof(double)) != 0) return;
-      v.resize(w);
+      bool same = true;
+      for (std::size_t j = w; j < v.size() && same; ++j) same = std::memcmp(&v[j], &v[j % w], sizeof(double)) == 0;
+      if (same) {
+        v.resize(w);
+      } else if (vector && !planar) {
+        const double zero = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          if (std::memcmp(&v[3 * i + 2], &zero, sizeof(double)) != 0) return;
+        for (std::size_t i = 0; i < n; ++i) v[2 * i] = v[3 * i], v[2 * i + 1] = v[3 * i + 1];
+        v.resize(2 * n);
+        planar = true;
+      } else {
+        return;
+      }
       v.shrink_to_fit();
     }
   };
@@ -1016,30 +1032,32 @@ Saved read_all(const Reader& r) {
     for (const auto& o : s.contacts)
       if (o.model == cd.model) throw Error("contacts '" + C + "': model saved twice");
     const std::size_t nc = r.attr<std::uint64_t>(C, "count");
-    const auto id1 = r.column<std::uint64_t>(C + "/id1", nc);
-    const auto piece2 = r.column<std::uint64_t>(C + "/piece2", nc);
-    const auto type = r.column<std::uint8_t>(C + "/type", nc);
-    const auto rule = r.column<std::uint16_t>(C + "/rule", nc);
-    const auto pair = r.column<std::uint32_t>(C + "/pair", nc);
-    const auto fresh = r.column<std::uint8_t>(C + "/fresh", nc);
-    const auto normal = r.vectors(C + "/normal", nc);
-    const auto gap = r.column<double>(C + "/gap", nc);
-    const auto force = r.vectors(C + "/force", nc);
-    const auto moment = r.vectors(C + "/moment", nc);
-    cd.common.resize(nc);
-    for (std::size_t i = 0; i < nc; ++i) {
-      ContactCommon& c = cd.common[i];
-      if (type[i] >= kContactTypes)
-        throw Error("dataset '" + C + "/type': invalid contact type " + std::to_string(type[i]));
-      const bool rule_ok = rule[i] >= kDefaultRuleBase ? rule[i] - kDefaultRuleBase == type[i]
-                                                       : rule[i] < nr;
-      if (!rule_ok)
-        throw Error("dataset '" + C + "/rule': contact " + std::to_string(i) +
-                    " names rule " + std::to_string(rule[i]) + ", which does not exist");
-      c.id1 = id1[i], c.piece2 = piece2[i], c.type = ContactType(type[i]);
-      c.rule = rule[i], c.pair = pair[i], c.fresh = fresh[i] != 0;
-      c.normal = normal[i], c.gap = gap[i];
-      c.force = force[i], c.moment = moment[i];
+    {  // (the columns of the common data go before the model's fields are read)
+      const auto id1 = r.column<std::uint64_t>(C + "/id1", nc);
+      const auto piece2 = r.column<std::uint64_t>(C + "/piece2", nc);
+      const auto type = r.column<std::uint8_t>(C + "/type", nc);
+      const auto rule = r.column<std::uint16_t>(C + "/rule", nc);
+      const auto pair = r.column<std::uint32_t>(C + "/pair", nc);
+      const auto fresh = r.column<std::uint8_t>(C + "/fresh", nc);
+      const auto normal = r.vectors(C + "/normal", nc);
+      const auto gap = r.column<double>(C + "/gap", nc);
+      const auto force = r.vectors(C + "/force", nc);
+      const auto moment = r.vectors(C + "/moment", nc);
+      cd.common.resize(nc);
+      for (std::size_t i = 0; i < nc; ++i) {
+        ContactCommon& c = cd.common[i];
+        if (type[i] >= kContactTypes)
+          throw Error("dataset '" + C + "/type': invalid contact type " + std::to_string(type[i]));
+        const bool rule_ok = rule[i] >= kDefaultRuleBase ? rule[i] - kDefaultRuleBase == type[i]
+                                                         : rule[i] < nr;
+        if (!rule_ok)
+          throw Error("dataset '" + C + "/rule': contact " + std::to_string(i) +
+                      " names rule " + std::to_string(rule[i]) + ", which does not exist");
+        c.id1 = id1[i], c.piece2 = piece2[i], c.type = ContactType(type[i]);
+        c.rule = rule[i], c.pair = pair[i], c.fresh = fresh[i] != 0;
+        c.normal = normal[i], c.gap = gap[i];
+        c.force = force[i], c.moment = moment[i];
+      }
     }
     cd.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
     // Every field the model declares must be there, and nothing the model lacks (state
