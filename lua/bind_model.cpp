@@ -547,7 +547,8 @@ const std::vector<Method> kModelOwnMethods = {
      "Bytes the model's storage holds, part by part: balls, contacts.<model>.common (pieces, normal, gap, force, "
      "moment), .state (the model's per-contact state), .sets (its shared property sets), .results (timestep "
      "stiffnesses, energy increments, events of the last step), pairs (detection's candidates), pair lists, "
-     "broad phase, rebuild reference, walls, clumps, cracks, histories; and their total. What the containers "
+     "rebuild reference, walls, clumps, cracks, histories; and their total (detection's grids live only "
+     "during a rebuild and are not counted). What the containers "
      "reserved: the interpreter, libraries and allocator slack are not in it (the process's resident size is)."},
     {"every", guarded<m_every>, "m:every(n, function(m) ... end [, \"after\" | \"before\"]) -> handle",
      "Calls the function every n steps, after (default) or before the force computation."},

@@ -3,13 +3,15 @@
 //   talus test [PATH ...] [--threads N]                             run Lua test files
 //   talus                                                           the REPL
 //   talus --version
-#include <malloc.h>
 #include <omp.h>
 
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
+#ifdef __GLIBC__  // (defined by the C++ headers above)
+#include <malloc.h>
+#endif
 
 #include "runtime.hpp"
 
@@ -32,7 +34,9 @@ int main(int argc, char** argv) {
   // otherwise raise that threshold after the first large free (up to 32 MiB) and keep
   // later arrays of a restore or a rebuild in its heap, where freed space stays resident:
   // some 80 bytes a grain on the CF 3 flat-joint core (docs/performance.md).
+#ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && (args[0] == "--version" || args[0] == "version")) {
     std::printf("talus %s\n", TALUS_VERSION);

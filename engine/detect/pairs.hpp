@@ -36,8 +36,7 @@ struct BallBallPairs {
   // core's pairs.
   void append(const std::vector<std::array<std::uint32_t, 2>>& ab) {
     const std::size_t n = size() + ab.size();
-    for (auto* v : {&a, &b}) v->reserve(n);
-    contact.reserve(n), model.reserve(n), rule.reserve(n), persistent.reserve(n);
+    a.reserve(n), b.reserve(n), contact.reserve(n), model.reserve(n), rule.reserve(n), persistent.reserve(n);
     for (const auto& [x, y] : ab) {
       a.push_back(x), b.push_back(y);
       contact.push_back(kNoContact), model.push_back(0), rule.push_back(0), persistent.push_back(0);
