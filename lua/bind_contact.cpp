@@ -139,7 +139,7 @@ bool extra_get(lua_State* L, ContactHandle& h, const std::string& key) {
   const auto& fs = G.fields();
   for (std::size_t k = 0; k < fs.size(); ++k)
     if (fs[k].name == key) {
-      const Vec3 v = G.get(r.index, k);
+      const Vec3 v = G.get_derived(r.index, k, h.lm->model->balls);
       if (fs[k].kind == FieldKind::Vector) push_vec3(L, v);
       else if (fs[k].kind == FieldKind::Int) lua_pushinteger(L, lua_Integer(v[0]));
       else lua_pushnumber(L, v[0]);
@@ -196,7 +196,7 @@ int c_element(lua_State* L) {
   const auto& fs = G.element_fields();
   lua_createtable(L, 0, int(fs.size()));
   for (std::size_t j = 0; j < fs.size(); ++j) {
-    const Vec3 v = G.get_element(r.index, std::size_t(k - 1), j);
+    const Vec3 v = G.get_derived_element(r.index, std::size_t(k - 1), j, h.lm->model->balls);
     if (fs[j].kind == FieldKind::Vector) push_vec3(L, v);
     else if (fs[j].kind == FieldKind::Int) lua_pushinteger(L, lua_Integer(v[0]));
     else lua_pushnumber(L, v[0]);

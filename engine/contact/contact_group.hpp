@@ -86,8 +86,11 @@ class ContactGroupBase {
   // Strain energy stored in the contacts, from their state and the geometry of the last
   // force computation (computed when asked, not by the loop every step).
   virtual double strain_energy(const Balls& balls) const = 0;
-  // Field access by declaration index (component 0 for scalars).
+  // Field access by declaration index (component 0 for scalars). A derived field
+  // (FieldInfo::derived: it follows from the state and the pieces' radii, or is a result
+  // of the last compute) is read with get_derived and cannot be set.
   virtual Vec3 get(std::uint32_t i, std::size_t field) const = 0;
+  virtual Vec3 get_derived(std::uint32_t i, std::size_t field, const Balls& balls) const = 0;
   virtual void set(std::uint32_t i, std::size_t field, const Vec3& v) = 0;
   // Several fields of contact i at once (a restore): a model with shared property sets
   // then makes one new set, not one per field.
@@ -102,7 +105,9 @@ class ContactGroupBase {
   // declarations and per-contact access (checkpoints, Lua). Empty for the others.
   virtual const std::vector<FieldInfo>& element_fields() const = 0;
   virtual std::size_t element_count(std::uint32_t i) const = 0;
+  // (stored fields; get_derived_element reads the derived ones too)
   virtual Vec3 get_element(std::uint32_t i, std::size_t e, std::size_t field) const = 0;
+  virtual Vec3 get_derived_element(std::uint32_t i, std::size_t e, std::size_t field, const Balls& balls) const = 0;
   virtual void set_element(std::uint32_t i, std::size_t e, std::size_t field, const Vec3& v) = 0;
   virtual void resize_elements(std::uint32_t i, std::size_t n) = 0;
   // Bytes held by the model's per-contact state (elements on the heap included) and by
@@ -113,7 +118,7 @@ class ContactGroupBase {
   std::size_t common_bytes() const { return held_bytes(common); }
   std::size_t result_bytes() const {
     return held_bytes(breaks) + held_bytes(stiffness) + held_bytes(de_slip) + held_bytes(de_dashpot) +
-           held_bytes(slip_changed);
+           held_bytes(slip_changed) + held_bytes(dashpot);
   }
 
   // Per contact: pieces, geometry and, after a compute, its force and moment.
@@ -126,6 +131,10 @@ class ContactGroupBase {
   std::vector<ContactStiffness> stiffness;
   std::vector<double> de_slip, de_dashpot;
   std::vector<std::uint8_t> slip_changed;
+  // The dashpot force on piece 2 (field fd): kept only while a property set of the model
+  // has dashpots (empty otherwise, and then read as zero). Unlike the other results it is
+  // carried when contacts move, so it can be read (and saved) at any time.
+  std::vector<Vec3> dashpot;
 };
 
 // The shared property set of a model: M::Shared, or nothing.
@@ -148,6 +157,10 @@ class ContactGroup final : public ContactGroupBase {
   // Element fields that follow from the joint's stored state (M::derived_element_fields()):
   // listed after the stored ones.
   static constexpr bool kDerivedElements = requires { M::derived_element_fields(); };
+  // Contact fields that follow from the stored state and the radii (M::derived_fields()),
+  // and the dashpot force of models with dashpots (M::dashpot(set): whether a set has
+  // them): listed after the stored fields.
+  static constexpr bool kDerived = requires { M::derived_fields(); };
   // Models whose properties live in shared sets (property_table.hpp): M::Shared with
   // its declarations M::shared_fields(), and State::shared, the contact's set. Field
   // index k < shared_count() is shared field k, the others M::fields()[k - shared_count()].
@@ -157,6 +170,7 @@ class ContactGroup final : public ContactGroupBase {
   // shared sets bonds in the layout its set gives (the flat joint's elements).
   static constexpr bool kBondsWithShared = requires(State& s, const Shared& p) { M::bond(s, p); };
   static constexpr bool kBondable = requires(State& s) { M::bond(s); } || kBondsWithShared;
+  static constexpr bool kDashpot = requires(const Shared& p) { M::dashpot(p); };
 
   std::string_view name() const override { return M::name; }
   // Every field: the shared ones first.
@@ -166,6 +180,14 @@ class ContactGroup final : public ContactGroupBase {
       if constexpr (kShared)
         for (const auto& f : M::shared_fields()) v.push_back(f.info);
       for (const auto& f : M::fields()) v.push_back(f.info);
+      if constexpr (kDerived)
+        for (const auto& f : M::derived_fields()) v.push_back(f.info);
+      if constexpr (kDashpot) {
+        FieldInfo fd{"fd", "N", "dashpot force on piece 2, of the last force computation (0 without dashpots)",
+                     FieldKind::Vector, false};
+        fd.derived = true;
+        v.push_back(fd);
+      }
       return v;
     }();
     return info;
@@ -174,6 +196,8 @@ class ContactGroup final : public ContactGroupBase {
     if constexpr (kShared) return M::shared_fields().size();
     else return 0;
   }
+  // Fields held per contact or per set (the others are derived).
+  static std::size_t stored_count() { return shared_count() + M::fields().size(); }
   const std::vector<FieldInfo>& fields() const override { return all_fields(); }
 
   std::uint32_t create(const ContactCommon& c, const ContactRule& rule, const InitContext& ic,
@@ -218,6 +242,10 @@ class ContactGroup final : public ContactGroupBase {
     common.pop_back();
     state[i] = std::move(state.back());
     state.pop_back();
+    if (!dashpot.empty()) {
+      dashpot[i] = dashpot.back();
+      dashpot.pop_back();
+    }
   }
 
   void permute(const std::vector<std::uint32_t>& order) override {
@@ -227,14 +255,17 @@ class ContactGroup final : public ContactGroupBase {
       if (placed[k] || order[k] == k) continue;
       ContactCommon c = common[k];
       State s = std::move(state[k]);
+      const Vec3 fd = dashpot.empty() ? Vec3::Zero() : dashpot[k];
       std::size_t j = k;
       for (std::size_t from = order[j]; from != k; j = from, from = order[j]) {
         common[j] = common[from];
         state[j] = std::move(state[from]);
+        if (!dashpot.empty()) dashpot[j] = dashpot[from];
         placed[j] = true;
       }
       common[j] = c;
       state[j] = std::move(s);
+      if (!dashpot.empty()) dashpot[j] = fd;
       placed[j] = true;
     }
   }
@@ -248,17 +279,15 @@ class ContactGroup final : public ContactGroupBase {
 
   double strain_energy(const Balls& B) const override {
     return det_sum<double>(size(), [&](std::size_t i) {
-      const ContactCommon& c = common[i];
-      // by id: after a deletion the pair lists wait for the next rebuild
-      const double r1 = B.radius[B.slot(c.id1)];
-      const double r2 = c.type == ContactType::BallBall ? B.radius[B.slot(c.piece2)] : 0;
-      const ContactGeometry g{c.type, c.gap, r1, r2};
+      const ContactGeometry g = geometry(std::uint32_t(i), B);
       if constexpr (kShared) return M::strain_energy(state[i], shared_of(std::uint32_t(i)), g);
       else return M::strain_energy(state[i], g);
     });
   }
 
   Vec3 get(std::uint32_t i, std::size_t k) const override {
+    if (k >= stored_count())
+      throw Error("contact field '" + std::string(all_fields()[k].name) + "' is derived: read with get_derived");
     Vec3 out = Vec3::Zero();
     if constexpr (kShared)
       if (k < shared_count()) {
@@ -267,6 +296,13 @@ class ContactGroup final : public ContactGroupBase {
       }
     read_member(state[i], M::fields()[k - shared_count()].member, out);
     return out;
+  }
+  Vec3 get_derived(std::uint32_t i, std::size_t k, const Balls& B) const override {
+    if (k < stored_count()) return get(i, k);
+    if constexpr (kDerived)
+      if (k < stored_count() + M::derived_fields().size())
+        return Vec3(M::derived_fields()[k - stored_count()].get(state[i], shared_of(i), geometry(i, B)), 0, 0);
+    return dashpot.empty() ? Vec3::Zero() : dashpot[i];  // fd
   }
   void set(std::uint32_t i, std::size_t k, const Vec3& v) override {
     const PropValue one{std::uint16_t(k), v};
@@ -309,12 +345,20 @@ class ContactGroup final : public ContactGroupBase {
   Vec3 get_element(std::uint32_t i, std::size_t e, std::size_t k) const override {
     Vec3 out = Vec3::Zero();
     if constexpr (kHasElements) {
-      const std::size_t stored = M::element_fields().size();
-      if (k < stored) read_member(M::element(state[i], e), M::element_fields()[k].member, out);
-      if constexpr (kDerivedElements)
-        if (k >= stored) out.x() = M::derived_element_fields()[k - stored].get(state[i], shared_of(i), e);
+      if (k >= M::element_fields().size())
+        throw Error("element field '" + std::string(element_fields()[k].name) +
+                    "' is derived: read with get_derived_element");
+      read_member(M::element(state[i], e), M::element_fields()[k].member, out);
     }
     return out;
+  }
+  Vec3 get_derived_element(std::uint32_t i, std::size_t e, std::size_t k, const Balls& B) const override {
+    if constexpr (kDerivedElements) {
+      const std::size_t stored = M::element_fields().size();
+      if (k >= stored)
+        return Vec3(M::derived_element_fields()[k - stored].get(state[i], shared_of(i), geometry(i, B), e), 0, 0);
+    }
+    return get_element(i, e, k);
   }
   void set_element(std::uint32_t i, std::size_t e, std::size_t k, const Vec3& v) override {
     if constexpr (kHasElements) {
@@ -344,6 +388,7 @@ class ContactGroup final : public ContactGroupBase {
     state.resize(n);  // (new contacts have the default shared set, 0)
     stiffness.resize(n);
     slip_changed.resize(n);
+    if (!dashpot.empty()) dashpot.resize(n);
   }
 
   std::vector<State> state;
@@ -354,6 +399,22 @@ class ContactGroup final : public ContactGroupBase {
   template <bool kEnergy>
   void loop(ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
+  // Contact i's gap of the last force computation and its pieces' radii, found by id
+  // (after a deletion the pair lists wait for the next rebuild).
+  ContactGeometry geometry(std::uint32_t i, const Balls& B) const {
+    const ContactCommon& c = common[i];
+    const double r1 = B.radius[B.slot(c.id1)];
+    const double r2 = c.type == ContactType::BallBall ? B.radius[B.slot(c.piece2)] : 0;
+    return {c.type, c.gap, r1, r2};
+  }
+  // Whether any set has dashpots (then the loop keeps their forces; a set no contact uses
+  // any more counts until the table is compacted).
+  bool dashpots_used() const {
+    if constexpr (kDashpot)
+      for (std::size_t k = 0; k < shared_.size(); ++k)
+        if (M::dashpot(shared_[std::uint32_t(k)])) return true;
+    return false;
+  }
   // The loop waits on the second ball's data (its slot is anywhere in the arrays; the
   // first ball's follow the contact order): start those loads kAhead contacts early.
   static constexpr std::size_t kAhead = 8;
@@ -416,6 +477,9 @@ template <bool kEnergy>
   de_slip.resize(kEnergy ? n : 0);
   de_dashpot.resize(kEnergy ? n : 0);
   slip_changed.resize(n);
+  const bool keep_dashpot = dashpots_used();
+  if (keep_dashpot) dashpot.resize(n);
+  else dashpot = {};
   const Balls& B = x.balls;
   // Failures go to per-thread lists, concatenated in thread order afterwards: with the
   // static schedule each thread owns one ascending block, so the result is in contact
@@ -492,6 +556,8 @@ template <bool kEnergy>
         de_dashpot[i] = out.de_dashpot;
       }
       slip_changed[i] = out.slip_changed;
+      if constexpr (kDashpot)
+        if (keep_dashpot) dashpot[i] = out.dashpot;
     }
   }
   breaks.clear();

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "contact/model_api.hpp"
 #include "core/vec.hpp"
 
 namespace talus {
@@ -76,16 +77,31 @@ Field<S> state_vec(V S::*m, std::string_view name, std::string_view unit,
   return {{name, unit, doc, FieldKind::Vector, false, 0, -kInf, kInf, Inherit::None}, m};
 }
 
-// A read-only element field that follows from its joint's stored state (state S, shared
-// set P): computed when read, so it costs no memory per element.
+// A read-only field that follows from a contact's stored state (state S, shared set P)
+// and its geometry (the pieces' radii): computed when read, so it costs no memory per
+// contact.
+template <class S, class P>
+struct DerivedField {
+  FieldInfo info;
+  double (*get)(const S& s, const P& p, const ContactGeometry& g);
+};
+template <class S, class P>
+DerivedField<S, P> derived_field(std::string_view name, std::string_view unit, std::string_view doc,
+                                 double (*get)(const S&, const P&, const ContactGeometry&)) {
+  FieldInfo info{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None};
+  info.derived = true;
+  return {info, get};
+}
+
+// The same for one element of a joint.
 template <class S, class P>
 struct DerivedElementField {
   FieldInfo info;
-  double (*get)(const S& s, const P& p, std::size_t element);
+  double (*get)(const S& s, const P& p, const ContactGeometry& g, std::size_t element);
 };
 template <class S, class P>
 DerivedElementField<S, P> derived(std::string_view name, std::string_view unit, std::string_view doc,
-                                  double (*get)(const S&, const P&, std::size_t)) {
+                                  double (*get)(const S&, const P&, const ContactGeometry&, std::size_t)) {
   FieldInfo info{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None};
   info.derived = true;
   return {info, get};

@@ -62,6 +62,14 @@ SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonde
   return integrate_sector(f.R * G.r1, r2, G.phi1, G.phi2, f.kn, f.g0, f.b1, f.b2, true);
 }
 
+// The interface radius: fj_rmul times the smaller grain (a facet: the grain).
+double interface_radius(const FlatJointShared& p, ContactType t, double r1, double r2) {
+  return p.fj_rmul * (t == ContactType::BallFacet ? r1 : std::min(r1, r2));
+}
+double interface_radius(const FlatJointShared& p, const ContactGeometry& g) {
+  return interface_radius(p, g.type, g.r1, g.r2);
+}
+
 // How many elements the joint's layout has now (fj_nr annuli times fj_nal sectors).
 std::size_t element_count(const FlatJointShared& p) { return std::size_t(p.fj_nr * p.fj_nal); }
 
@@ -129,7 +137,16 @@ const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
                 "relative bend rotation in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
       state_vec(&S::fj_t1, "fj_t1", "-", "in-plane reference direction of the element layout"),
       state_int(&S::fj_nbond, "fj_nbond", "number of bonded elements"),
-      state(&S::fj_radius, "fj_radius", "m", "interface radius"),
+  };
+  return f;
+}
+
+const std::vector<DerivedField<FlatJointState, FlatJointShared>>& FlatJointModel::derived_fields() {
+  using S = FlatJointState;
+  using P = FlatJointShared;
+  static const std::vector<DerivedField<S, P>> f = {
+      derived_field<S, P>("fj_radius", "m", "interface radius (from fj_rmul and the grains' radii)",
+                          [](const S&, const P& p, const ContactGeometry& g) { return interface_radius(p, g); }),
   };
   return f;
 }
@@ -150,17 +167,17 @@ const std::vector<DerivedElementField<FlatJointState, FlatJointShared>>& FlatJoi
   using P = FlatJointShared;
   static const std::vector<DerivedElementField<S, P>> f = {
       derived<S, P>("fn", "N", "normal force, tension positive (from the joint's gap and rotation)",
-                    [](const S& s, const P& p, std::size_t e) {
+                    [](const S& s, const P& p, const ContactGeometry& g, std::size_t e) {
                       const ElementGeometry* G = stored_geometry(s, p, e);
                       if (!G) return 0.0;
-                      Interface f(s.fj_radius, s.fj_kn, s);
+                      Interface f(interface_radius(p, g), s.fj_kn, s);
                       return element_normal(*G, f, s.el.state(e) == Bonded).force;
                     }),
       derived<S, P>("gap", "m", "gap at the centroid (from the joint's gap and rotation)",
-                    [](const S& s, const P& p, std::size_t e) {
+                    [](const S& s, const P& p, const ContactGeometry& g, std::size_t e) {
                       const ElementGeometry* G = stored_geometry(s, p, e);
                       if (!G) return 0.0;
-                      const Interface f(s.fj_radius, s.fj_kn, s);
+                      const Interface f(interface_radius(p, g), s.fj_kn, s);
                       return f.g0 + f.b1 * (G->xc1 * f.R) + f.b2 * (G->xc2 * f.R);
                     }),
   };
@@ -212,8 +229,7 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   const std::size_t ne = element_count(p);
   if (s.el.size() != ne) s.el.assign(ne, Unbonded);  // layout changed: fresh, unbonded
   const Vec3& n = k.n;
-  const double R = p.fj_rmul * (k.type == ContactType::BallFacet ? k.r1 : std::min(k.r1, k.r2));
-  s.fj_radius = R;
+  const double R = interface_radius(p, k.type, k.r1, k.r2);
   if (s.fj_t1.squaredNorm() == 0) {
     const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
     s.fj_t1 = n.cross(axis).normalized();
@@ -304,11 +320,12 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   out.k_rot = std::max(kn * kPi * f.R2 * f.R2 / 4, ks * kPi * f.R2 * f.R2 / 2);
 }
 
-double FlatJointModel::strain_energy(const State& s, const Shared& p, const ContactGeometry&) {
+double FlatJointModel::strain_energy(const State& s, const Shared& p, const ContactGeometry& g) {
   const auto& geom = layout(p.fj_nr, p.fj_nal);
-  // a changed layout (the next step starts it unloaded), or no force computed yet
-  if (s.el.size() != geom.size() || s.fj_radius <= 0) return 0;
-  Interface f(s.fj_radius, s.fj_kn, s);
+  // a changed layout: the next step starts it unloaded (before the first force
+  // computation its gap, rotation and shear forces are zero, and so is the sum)
+  if (s.el.size() != geom.size()) return 0;
+  Interface f(interface_radius(p, g), s.fj_kn, s);
   double e = 0;
   for (std::size_t ie = 0; ie < geom.size(); ++ie) {
     const double fn = element_normal(geom[ie], f, s.el.state(ie) == Bonded).force;

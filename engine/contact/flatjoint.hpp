@@ -13,7 +13,8 @@ namespace talus {
 
 // What an element carries from step to step, as the checkpoints and Lua read and write
 // it (a joint stores it packed: FlatJointElements). Its normal force and gap follow from
-// the joint's gap and rotation (FlatJointModel::derived_element_fields): not stored.
+// the joint's gap and rotation (FlatJointModel::derived_element_fields): not stored; nor
+// is the interface radius, fj_radius, which follows from the grains' radii.
 struct FlatJointElement {
   std::int32_t state = 0;     // 0 unbonded (slit or gapped), 1 broken in tension, 2 in shear, 3 bonded
   std::int32_t slip = 0;      // 1 while an unbonded element slides
@@ -40,12 +41,11 @@ struct FlatJointState {
   double fj_gap = 0;               // surface gap at the centre
   InPlane fj_thetab = {0, 0};      // relative bend rotation, along fj_t1 and n x fj_t1
   Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
-  double fj_radius = 0;            // interface radius
   // fj_nr * fj_nal elements, annulus-major; the thesis's 1 x 3 layout needs no allocation
   FlatJointElements el;
 };
 
-static_assert(sizeof(FlatJointState) == 136, "a 1 x 3 joint's whole state, elements included");
+static_assert(sizeof(FlatJointState) == 128, "a 1 x 3 joint's whole state, elements included");
 
 struct FlatJointModel {
   using State = FlatJointState;
@@ -57,6 +57,7 @@ struct FlatJointModel {
   enum ElementState : std::int32_t { Unbonded = 0, BrokenTension = 1, BrokenShear = 2, Bonded = 3 };
   static const std::vector<Field<Shared>>& shared_fields();
   static const std::vector<Field<State>>& fields();
+  static const std::vector<DerivedField<State, Shared>>& derived_fields();
   static const std::vector<Field<Element>>& element_fields();
   static const std::vector<DerivedElementField<State, Shared>>& derived_element_fields();
   // Element e unpacked, and packed back (a state outside 0-3 or a slip flag other than 0

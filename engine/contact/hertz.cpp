@@ -29,7 +29,6 @@ const std::vector<Field<HertzState>>& HertzModel::fields() {
       state(&S::r_star, "r_star", "m", "effective radius R1 R2/(R1 + R2); a facet: R1"),
       state(&S::fn, "fn", "N", "normal force, compression positive"),
       state_vec(&S::fs, "fs", "N", "shear force on piece 2"),
-      state_vec(&S::fd, "fd", "N", "dashpot force on piece 2"),
       state_int(&S::slip, "slip", "1 while the contact slides"),
   };
   return f;
@@ -59,8 +58,8 @@ void HertzModel::force(State& s, const Shared& p, const Kinematics& k, ForceResu
   const std::int32_t was = s.slip;
   s.slip = shear_with_friction(s.fs, k, vs * k.dt, ks_t, p.fric * s.fn, out);
   out.slip_changed = s.slip != was;
-  s.fd = dashpot_force(s.fn, kn_t, ks_t, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
-  out.force = s.fn * k.n + s.fs + s.fd;
+  out.dashpot = dashpot_force(s.fn, kn_t, ks_t, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
+  out.force = s.fn * k.n + s.fs + out.dashpot;
 }
 
 double HertzModel::strain_energy(const State& s, const Shared&, const ContactGeometry& g) {

@@ -22,10 +22,9 @@ struct HertzState {
   double e_star = 0, g_star = 0, r_star = 0;  // effective moduli and radius, set at creation
   double fn = 0;
   Vec3 fs = Vec3::Zero();
-  Vec3 fd = Vec3::Zero();
 };
 
-static_assert(sizeof(HertzState) == 88, "every byte is paid per contact");
+static_assert(sizeof(HertzState) == 64, "every byte is paid per contact");
 
 struct HertzModel {
   using State = HertzState;
@@ -39,6 +38,7 @@ struct HertzModel {
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State&) { return false; }
+  static bool dashpot(const Shared& p) { return has_dashpot(p); }
 };
 
 }  // namespace talus

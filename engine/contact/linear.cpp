@@ -31,7 +31,6 @@ const std::vector<Field<LinearState>>& linear_fields() {
                "normal force: 0 absolute (kn times overlap), 1 incremental"),
       state(&S::fn, "fn", "N", "normal spring force, compression positive"),
       state_vec(&S::fs, "fs", "N", "shear spring force on piece 2"),
-      state_vec(&S::fd, "fd", "N", "dashpot force on piece 2"),
       state_int(&S::slip, "slip", "1 while the contact slides"),
   };
   return f;

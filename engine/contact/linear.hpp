@@ -32,10 +32,17 @@ struct LinearState {
   // state
   double fn = 0;                   // normal spring force, compression positive
   Vec3 fs = Vec3::Zero();          // shear spring force on piece 2
-  Vec3 fd = Vec3::Zero();          // dashpot force on piece 2
 };
 
-static_assert(sizeof(LinearState) == 88, "every byte is paid per contact");
+static_assert(sizeof(LinearState) == 64, "every byte is paid per contact");
+
+// Whether a set of the linear family has dashpots (then the contact group keeps their
+// force, ForceResult::dashpot, as the field fd).
+template <class P>
+bool has_dashpot(const P& p) {
+  return p.dp_nratio > 0 || p.dp_sratio > 0;
+}
+
 
 struct LinearModel {
   using State = LinearState;
@@ -49,6 +56,7 @@ struct LinearModel {
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry&);
   static bool persistent(const State&) { return false; }
+  static bool dashpot(const Shared& p) { return has_dashpot(p); }
 };
 
 // The linear part, shared by the models built on it (rolling resistance, bonds).
@@ -56,9 +64,9 @@ const std::vector<Field<LinearShared>>& linear_shared_fields();
 const std::vector<Field<LinearState>>& linear_fields();
 void linear_init(LinearState& s, const LinearShared& p, const InitContext& c);
 
-// Converts a base model's field table to a derived State (models that extend another).
+// A base model's field table for the State of a model that extends it.
 template <class D, class B>
-std::vector<Field<D>> derived_fields(const std::vector<Field<B>>& base) {
+std::vector<Field<D>> inherited_fields(const std::vector<Field<B>>& base) {
   std::vector<Field<D>> out;
   for (const auto& f : base) {
     Field<D> g{f.info, {}};
@@ -123,13 +131,12 @@ inline Vec3 dashpot_force(double fn, double kn, double ks, double beta_n, double
 }
 
 // Springs disengaged (the pieces apart): no force, shear history and sliding reset. For
-// the frictional laws' states (fn, fs, fd, slip).
+// the frictional laws' states (fn, fs, slip).
 template <class S>
 void disengage(S& s, ForceResult& out) {
   out.slip_changed = s.slip != 0;
   s.fn = 0;
   s.fs.setZero();
-  s.fd.setZero();
   s.slip = 0;
 }
 
@@ -152,8 +159,8 @@ void disengage(S& s, ForceResult& out) {
   const std::int64_t was_slipping = s.slip;
   s.slip = shear_with_friction(s.fs, k, vs * k.dt, s.ks, p.fric * s.fn, out);
   out.slip_changed = s.slip != was_slipping;
-  s.fd = dashpot_force(s.fn, s.kn, s.ks, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
-  out.force = s.fn * k.n + s.fs + s.fd;
+  out.dashpot = dashpot_force(s.fn, s.kn, s.ks, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
+  out.force = s.fn * k.n + s.fs + out.dashpot;
 }
 
 // Energy stored in the linear springs.

@@ -13,7 +13,6 @@ void clear_bond(LinearPBondState& s) {
   s.pb_fs.setZero();
   s.pb_mt = 0;
   s.pb_mb.setZero();
-  s.pb_sigma = s.pb_tau = 0;
 }
 
 // Bond geometry: radius, area, moment of inertia and polar moment of the disc.
@@ -28,6 +27,17 @@ Disc disc(const LinearPBondShared& p, double r1, double r2, ContactType t) {
 
 double over(double x, double k) { return k > 0 ? x / k : 0; }
 
+// A bond's edge stresses, tension positive: the axial stress, sigma (axial plus bending)
+// and tau (shear plus twist), physics.md.
+struct EdgeStress {
+  double axial, sigma, tau;
+};
+EdgeStress edge_stress(const LinearPBondState& s, const LinearPBondShared& p, const Disc& d) {
+  const double axial = -s.pb_fn / d.A;
+  return {axial, axial + p.pb_mcf * s.pb_mb.norm() * d.R / d.I,
+          s.pb_fs.norm() / d.A + p.pb_mcf * std::abs(s.pb_mt) * d.R / d.J};
+}
+
 double bond_energy(const LinearPBondState& s, const Disc& d) {
   return 0.5 * (over(s.pb_fn * s.pb_fn, s.pb_kn * d.A) + over(s.pb_fs.squaredNorm(), s.pb_ks * d.A) +
                 over(s.pb_mt * s.pb_mt, s.pb_ks * d.J) + over(s.pb_mb.squaredNorm(), s.pb_kn * d.I));
@@ -38,7 +48,7 @@ double bond_energy(const LinearPBondState& s, const Disc& d) {
 const std::vector<Field<LinearPBondShared>>& LinearPBondModel::shared_fields() {
   using P = LinearPBondShared;
   static const std::vector<Field<P>> f = [] {
-    auto v = derived_fields<P>(linear_shared_fields());
+    auto v = inherited_fields<P>(linear_shared_fields());
     const std::vector<Field<P>> bond = {
         prop(&P::pb_rmul, "pb_rmul", "-", 1, 1e-6, kInf, "bond radius multiplier: Rbar = pb_rmul min(R1, R2)"),
         prop(&P::pb_emod, "pb_emod", "Pa", 0, 0, kInf,
@@ -58,7 +68,7 @@ const std::vector<Field<LinearPBondShared>>& LinearPBondModel::shared_fields() {
 const std::vector<Field<LinearPBondState>>& LinearPBondModel::fields() {
   using S = LinearPBondState;
   static const std::vector<Field<S>> f = [] {
-    auto v = derived_fields<S>(linear_fields());
+    auto v = inherited_fields<S>(linear_fields());
     const std::vector<Field<S>> bond = {
         prop(&S::pb_kn, "pb_kn", "Pa/m", 0, 0, kInf, "bond normal stiffness per area"),
         prop(&S::pb_ks, "pb_ks", "Pa/m", 0, 0, kInf, "bond shear stiffness per area"),
@@ -67,12 +77,27 @@ const std::vector<Field<LinearPBondState>>& LinearPBondModel::fields() {
         state_vec(&S::pb_fs, "pb_fs", "N", "bond shear force on piece 2"),
         state(&S::pb_mt, "pb_mt", "N m", "bond twisting moment on piece 2 (along the normal)"),
         state_vec(&S::pb_mb, "pb_mb", "N m", "bond bending moment on piece 2"),
-        state(&S::pb_sigma, "pb_sigma", "Pa", "edge normal stress, tension positive"),
-        state(&S::pb_tau, "pb_tau", "Pa", "edge shear stress"),
     };
     v.insert(v.end(), bond.begin(), bond.end());
     return v;
   }();
+  return f;
+}
+
+const std::vector<DerivedField<LinearPBondState, LinearPBondShared>>& LinearPBondModel::derived_fields() {
+  using S = LinearPBondState;
+  using P = LinearPBondShared;
+  // (a bond that is not in place carries nothing: zero, as its cleared forces give)
+  static const std::vector<DerivedField<S, P>> f = {
+      derived_field<S, P>("pb_sigma", "Pa", "edge normal stress, tension positive (from the bond's force and moment)",
+                          [](const S& s, const P& p, const ContactGeometry& g) {
+                            return s.pb_state == Bonded ? edge_stress(s, p, disc(p, g.r1, g.r2, g.type)).sigma : 0.0;
+                          }),
+      derived_field<S, P>("pb_tau", "Pa", "edge shear stress (from the bond's force and moment)",
+                          [](const S& s, const P& p, const ContactGeometry& g) {
+                            return s.pb_state == Bonded ? edge_stress(s, p, disc(p, g.r1, g.r2, g.type)).tau : 0.0;
+                          }),
+  };
   return f;
 }
 
@@ -111,17 +136,14 @@ void LinearPBondModel::force(State& s, const Shared& p, const Kinematics& k, For
   s.pb_fs = rotate_into_plane(s.pb_fs, k) - s.pb_ks * d.A * k.dt * vs;
   s.pb_mt -= s.pb_ks * d.J * wt * k.dt;
   s.pb_mb = rotate_into_plane(s.pb_mb, k) - s.pb_kn * d.I * k.dt * wb;
-  // Edge stresses, tension positive.
-  const double axial = -s.pb_fn / d.A;
-  s.pb_sigma = axial + p.pb_mcf * s.pb_mb.norm() * d.R / d.I;
-  s.pb_tau = s.pb_fs.norm() / d.A + p.pb_mcf * std::abs(s.pb_mt) * d.R / d.J;
+  const EdgeStress e = edge_stress(s, p, d);
   std::int64_t broke = Bonded;
-  if (s.pb_sigma >= p.pb_ten) {
+  if (e.sigma >= p.pb_ten) {
     broke = BrokenTension;
   } else {
     // (no tan per bond per step for the usual friction angle 0)
-    const double strength = p.pb_fa > 0 ? p.pb_coh - axial * std::tan(p.pb_fa * kPi / 180) : p.pb_coh;
-    if (s.pb_tau >= strength) broke = BrokenShear;
+    const double strength = p.pb_fa > 0 ? p.pb_coh - e.axial * std::tan(p.pb_fa * kPi / 180) : p.pb_coh;
+    if (e.tau >= strength) broke = BrokenShear;
   }
   if (broke != Bonded) {
     if (out.breaks)

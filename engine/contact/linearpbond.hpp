@@ -22,11 +22,10 @@ struct LinearPBondState : LinearState {
   Vec3 pb_fs = Vec3::Zero();     // bond shear force on piece 2
   double pb_mt = 0;              // twisting moment on piece 2, along the normal
   Vec3 pb_mb = Vec3::Zero();     // bending moment on piece 2, in the contact plane
-  double pb_sigma = 0, pb_tau = 0;  // edge stresses of the last step, tension positive
   std::int64_t pb_state = 0;     // 0 unbonded, 1 broken in tension, 2 in shear, 3 bonded
 };
 
-static_assert(sizeof(LinearPBondState) == 192, "every byte is paid per bond");
+static_assert(sizeof(LinearPBondState) == 152, "every byte is paid per bond");
 
 struct LinearPBondModel {
   using State = LinearPBondState;
@@ -37,10 +36,13 @@ struct LinearPBondModel {
   enum BondState : std::int64_t { Unbonded = 0, BrokenTension = 1, BrokenShear = 2, Bonded = 3 };
   static const std::vector<Field<Shared>>& shared_fields();
   static const std::vector<Field<State>>& fields();
+  // the edge stresses pb_sigma and pb_tau, from the bond's forces and its disc
+  static const std::vector<DerivedField<State, Shared>>& derived_fields();
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.pb_state == Bonded; }
+  static bool dashpot(const Shared& p) { return has_dashpot(p); }
   // At bonding the bond starts unloaded and the linear part switches to incremental mode
   // at zero force, so overlaps present at bonding time create no force.
   static void bond(State& s, const Shared& p);

@@ -47,6 +47,7 @@ struct BondBreak {
 struct ForceResult {
   Vec3 force = Vec3::Zero();
   Vec3 moment = Vec3::Zero();
+  Vec3 dashpot = Vec3::Zero();  // the dashpots' part of `force` (models with dashpots)
   double k_tran = 0;   // translational timestep stiffness
   double k_rot = 0;    // rotational timestep stiffness (pure moment springs)
   double de_slip = 0, de_dashpot = 0;  // dissipated this step
@@ -54,8 +55,8 @@ struct ForceResult {
   std::vector<BondBreak>* breaks = nullptr;  // bonded models append their failures here
 };
 
-// What a model's strain_energy() sees: the gap of the last force computation and the
-// pieces' current radii.
+// What a model's strain_energy() and derived fields see: the gap of the last force
+// computation and the pieces' current radii.
 struct ContactGeometry {
   ContactType type;
   double gap;

@@ -12,7 +12,7 @@ double rolling_radius(const InitContext& c) {
 const std::vector<Field<RRLinearShared>>& RRLinearModel::shared_fields() {
   using P = RRLinearShared;
   static const std::vector<Field<P>> f = [] {
-    auto v = derived_fields<P>(linear_shared_fields());
+    auto v = inherited_fields<P>(linear_shared_fields());
     v.push_back(prop(&P::rr_fric, "rr_fric", "-", 0, 0, kInf,
                      "rolling friction coefficient mu_r", Inherit::Min));
     return v;
@@ -23,7 +23,7 @@ const std::vector<Field<RRLinearShared>>& RRLinearModel::shared_fields() {
 const std::vector<Field<RRLinearState>>& RRLinearModel::fields() {
   using S = RRLinearState;
   static const std::vector<Field<S>> f = [] {
-    auto v = derived_fields<S>(linear_fields());
+    auto v = inherited_fields<S>(linear_fields());
     v.push_back(state(&S::rr_kr, "rr_kr", "N m/rad", "rolling stiffness ks Rbar^2"));
     v.push_back(state_vec(&S::rr_moment, "rr_moment", "N m", "rolling moment on piece 2"));
     v.push_back(state_int(&S::rr_slip, "rr_slip", "1 while the rolling moment is at its limit"));

@@ -29,8 +29,9 @@ struct RRLinearModel {
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State&) { return false; }
+  static bool dashpot(const Shared& p) { return has_dashpot(p); }
 };
 
-static_assert(sizeof(RRLinearState) == 128, "every byte is paid per contact");
+static_assert(sizeof(RRLinearState) == 104, "every byte is paid per contact");
 
 }  // namespace talus

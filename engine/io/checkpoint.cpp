@@ -1,8 +1,10 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 6 (N balls, W walls, C contacts of a model; format 6 added
-// domain_periodic, so a build that cannot run a periodic cell refuses its files):
+// Layout, format_version 7 (N balls, W walls, C contacts of a model; format 6 added
+// domain_periodic, so a build that cannot run a periodic cell refuses its files; format 7
+// dropped the fields that follow from the rest, fj_radius, pb_sigma and pb_tau, and
+// keeps the dashpot force fd as the column dashpot):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -24,7 +26,9 @@
 //   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
 //                     the common data, slip_changed (older files also hold e_strain,
 //                     de_slip, de_dashpot, and before format 5 point: not read),
-//                     field_names, fields/<field> (C, or C x 3 for vectors); models with
+//                     dashpot (C x 3; only while a contact has dashpots: before format
+//                     7 the field fd), field_names, fields/<field> (C, or C x 3 for
+//                     vectors; derived fields are not saved); models with
 //                     elements (flat joints) add element_count (C), element_names and
 //                     elements/<field>, flattened in contact order
 //   /metadata         datasets keys, values (strings)
@@ -530,11 +534,13 @@ void save_all(hid_t file, const Model& m) {
     // What the last force computation reported for events (its energy increments are
     // already in the model's totals).
     w.column(C + "/slip_changed", G.slip_changed);
+    if (!G.dashpot.empty()) w.column(C + "/dashpot", G.dashpot);
     const auto& fields = G.fields();
     std::vector<std::string> fnames;
     w.group(C + "/fields");
     for (std::size_t k = 0; k < fields.size(); ++k) {
       const FieldInfo& f = fields[k];
+      if (f.derived) continue;  // (follows from what is saved)
       require_link_name("contact field", f.name);
       fnames.emplace_back(f.name);
       const std::string path = C + "/fields/" + std::string(f.name);
@@ -777,6 +783,7 @@ struct Saved {
     std::uint8_t model = 0;
     std::vector<ContactCommon> common;
     std::vector<std::uint8_t> slip_changed;
+    std::vector<Vec3> dashpot;                             // empty: no dashpot forces
     std::vector<std::pair<std::size_t, Column>> fields;    // field index, values
     std::vector<std::uint64_t> element_count;              // models with elements
     std::vector<std::pair<std::size_t, Column>> elements;  // element field, flattened
@@ -1060,6 +1067,14 @@ Saved read_all(const Reader& r) {
       }
     }
     cd.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
+    // the dashpot forces: a column since format 7, the field fd before (kept when any is
+    // non-zero, as the loop keeps them while a contact has dashpots)
+    const std::string dashpot = version >= 7 ? C + "/dashpot" : C + "/fields/fd";
+    if (r.exists(dashpot)) {
+      cd.dashpot = r.vectors(dashpot, nc);
+      if (std::all_of(cd.dashpot.begin(), cd.dashpot.end(), [](const Vec3& v) { return v.isZero(0); }))
+        cd.dashpot = {};
+    }
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
     for (const auto& fname : r.strings(C + "/field_names"))
@@ -1069,6 +1084,7 @@ Saved read_all(const Reader& r) {
     // to be converted value by value.
     const bool convert = version < 2 && name == "flatjoint";
     for (std::size_t k = 0; k < fields.size(); ++k) {
+      if (fields[k].derived) continue;  // (computed from the rest; older files hold some)
       cd.fields.emplace_back(k, read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
       if (!convert) cd.fields.back().second.compress();
     }
@@ -1331,6 +1347,7 @@ void apply(Model& m, Saved& s) {
       }
     }
     G.slip_changed = std::move(cd.slip_changed);
+    G.dashpot = std::move(cd.dashpot);
   }
 
   // While a rebuild is pending the saved reference may be stale (balls added since the

@@ -147,7 +147,7 @@ Record record(const Model& m) {
       put(r, c.force);
       put(r, c.moment);
       put(r, c.normal);
-      for (std::size_t k = 0; k < G.fields().size(); ++k) put(r, G.get(std::uint32_t(i), k));
+      for (std::size_t k = 0; k < G.fields().size(); ++k) put(r, G.get_derived(std::uint32_t(i), k, m.balls));
       (c.type == ContactType::BallBall ? r.ball_contacts : r.facet_contacts)++;
     }
   }

@@ -93,7 +93,8 @@ void require_same(const Model& a, const Model& b) {
     const ContactGroupBase &A = a.group(std::uint8_t(g)), &B = b.group(std::uint8_t(g));
     REQUIRE(A.size() == B.size());
     for (std::uint32_t i = 0; i < A.size(); ++i)
-      for (std::size_t k = 0; k < A.fields().size(); ++k) CHECK(same_bits(A.get(i, k), B.get(i, k)));
+      for (std::size_t k = 0; k < A.fields().size(); ++k)  // (derived fields too)
+        CHECK(same_bits(A.get_derived(i, k, a.balls), B.get_derived(i, k, b.balls)));
   }
   const Energy &x = a.energy(), &y = b.energy();
   CHECK(same_bits(x.body_work, y.body_work));
