@@ -178,7 +178,10 @@ class ContactGroup final : public ContactGroupBase {
     static const std::vector<FieldInfo> info = [] {
       std::vector<FieldInfo> v;
       if constexpr (kShared)
-        for (const auto& f : M::shared_fields()) v.push_back(f.info);
+        for (const auto& f : M::shared_fields()) {
+          v.push_back(f.info);
+          v.back().shared = true;
+        }
       for (const auto& f : M::fields()) v.push_back(f.info);
       if constexpr (kDerived)
         for (const auto& f : M::derived_fields()) v.push_back(f.info);

@@ -29,6 +29,7 @@ struct FieldInfo {
   double def = 0, lo = -kInf, hi = kInf;
   Inherit inherit = Inherit::None;
   bool derived = false;  // follows from the stored state: computed when read, not stored or saved
+  bool shared = false;   // held in the contact's shared property set (property_table.hpp)
 };
 
 // The value type of a pointer to member.

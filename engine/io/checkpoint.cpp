@@ -209,21 +209,12 @@ class Reader {
   std::size_t data(const std::string& path, std::vector<T>& out, std::size_t cols = 0,
                    std::size_t rows = npos) const {
     Hid d = open(path);
-    Hid space(H5Dget_space(d.get()), H5Sclose);
-    hsize_t dims[2] = {0, 0};
-    const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
-    if (rank != (cols ? 2 : 1) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
-        (cols && dims[1] != cols))
-      throw Error("dataset '" + path + "' has the wrong shape (expected " +
-                  (cols ? "N x " + std::to_string(cols) : std::string("N")) + ")");
-    if (rows != npos && dims[0] != rows)
-      throw Error("dataset '" + path + "' has " + std::to_string(dims[0]) +
-                  " rows, expected " + std::to_string(rows));
-    out.resize(std::size_t(dims[0]) * (cols ? cols : 1));
+    const std::size_t n = shape(path, d, cols, rows);
+    out.resize(n * (cols ? cols : 1));
     if (!out.empty() &&
         H5Dread(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       throw Error("cannot read dataset '" + path + "'");
-    return std::size_t(dims[0]);
+    return n;
   }
   template <class T>
   std::vector<T> column(const std::string& path, std::size_t rows = npos) const {
@@ -231,12 +222,31 @@ class Reader {
     data(path, v, 0, rows);
     return v;
   }
+  // An N x 3 dataset as vectors, read straight into them (a Vec3 is three doubles).
   std::vector<Vec3> vectors(const std::string& path, std::size_t rows = npos) const {
-    std::vector<double> flat;
-    const std::size_t n = data(path, flat, 3, rows);
-    std::vector<Vec3> v(n);
-    for (std::size_t i = 0; i < n; ++i) v[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    Hid d = open(path);
+    std::vector<Vec3> v(shape(path, d, 3, rows));
+    if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      throw Error("cannot read dataset '" + path + "'");
     return v;
+  }
+  // Components [first, first + count) of each row of an N x 3 dataset of doubles (part
+  // of a vector column, without reading the rest).
+  std::vector<double> components(const std::string& path, std::size_t rows, std::size_t first,
+                                 std::size_t count) const {
+    Hid d = open(path);
+    shape(path, d, 3, rows);
+    std::vector<double> out(rows * count);
+    if (rows == 0) return out;
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    const hsize_t start[2] = {0, first}, size[2] = {rows, count};
+    Hid mem(H5Screate_simple(2, size, nullptr), H5Sclose);
+    if (!space.valid() || !mem.valid() ||
+        H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr) < 0 ||
+        H5Dread(d.get(), H5T_NATIVE_DOUBLE, mem.get(), space.get(), H5P_DEFAULT, out.data()) < 0)
+      throw Error("cannot read dataset '" + path + "'");
+    return out;
   }
 
   std::vector<std::string> strings(const std::string& path, std::size_t rows = npos) const {
@@ -296,6 +306,21 @@ class Reader {
     Hid d(H5Dopen2(f_, path.c_str(), H5P_DEFAULT), H5Dclose);
     if (!d.valid()) throw Error("cannot open dataset '" + path + "'");
     return d;
+  }
+  // The row count of dataset d, checked: `cols` columns (0: one-dimensional) and, when
+  // `rows` is not npos, that many rows.
+  static std::size_t shape(const std::string& path, const Hid& d, std::size_t cols, std::size_t rows) {
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+    if (rank != (cols ? 2 : 1) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
+        (cols && dims[1] != cols))
+      throw Error("dataset '" + path + "' has the wrong shape (expected " +
+                  (cols ? "N x " + std::to_string(cols) : std::string("N")) + ")");
+    if (rows != npos && dims[0] != rows)
+      throw Error("dataset '" + path + "' has " + std::to_string(dims[0]) +
+                  " rows, expected " + std::to_string(rows));
+    return std::size_t(dims[0]);
   }
   Hid open_attr(const std::string& obj, const std::string& name) const {
     if (!exists(obj)) throw Error("missing group '" + obj + "'");
@@ -738,11 +763,11 @@ struct Saved {
   std::vector<ContactRule> rules;
 
   // A field's values: one number per contact (or element), three for a vector field.
-  // Compact because a restore holds every field of every contact at once (this is its
-  // memory peak): a column whose values are all the same (the shared properties of a
-  // uniform sample, the flags of an intact one) keeps one, and a vector column whose
-  // third components are all +0 (the in-plane fields: a flat joint's element shear
-  // forces and bend rotation) keeps two numbers a value.
+  // Compact because it is read while the contacts are already made (the restore's
+  // memory peak): a vector column whose third components are all +0 (the in-plane fields:
+  // a flat joint's element shear forces and bend rotation) keeps two numbers a value,
+  // and a column whose values are all the same (the shared properties of a uniform
+  // sample, held together) can be compressed to one.
   struct Column {
     bool vector = false;
     bool planar = false;  // (a vector column without its zero third components)
@@ -759,34 +784,22 @@ struct Saved {
       if (vector) v[3 * i] = x.x(), v[3 * i + 1] = x.y(), v[3 * i + 2] = x.z();
       else v[i] = x.x();
     }
-    void compress() {  // bit for bit: to one value when all are the same, else planar
+    void compress() {  // bit for bit: to one value when all are the same
       const std::size_t w = width();
       if (n < 2) return;
       bool same = true;
       for (std::size_t j = w; j < v.size() && same; ++j) same = std::memcmp(&v[j], &v[j % w], sizeof(double)) == 0;
-      if (same) {
-        v.resize(w);
-      } else if (vector && !planar) {
-        const double zero = 0;
-        for (std::size_t i = 0; i < n; ++i)
-          if (std::memcmp(&v[3 * i + 2], &zero, sizeof(double)) != 0) return;
-        for (std::size_t i = 0; i < n; ++i) v[2 * i] = v[3 * i], v[2 * i + 1] = v[3 * i + 1];
-        v.resize(2 * n);
-        planar = true;
-      } else {
-        return;
-      }
+      if (!same) return;
+      v.resize(w);
       v.shrink_to_fit();
     }
   };
+  // A model's contacts, read into a group of their own (the model takes it over when
+  // everything has been read): each column is written into the contacts as soon as it
+  // is read and then freed, so the restore's peak is the contacts and one column.
   struct ContactData {
     std::uint8_t model = 0;
-    std::vector<ContactCommon> common;
-    std::vector<std::uint8_t> slip_changed;
-    std::vector<Vec3> dashpot;                             // empty: no dashpot forces
-    std::vector<std::pair<std::size_t, Column>> fields;    // field index, values
-    std::vector<std::uint64_t> element_count;              // models with elements
-    std::vector<std::pair<std::size_t, Column>> elements;  // element field, flattened
+    std::unique_ptr<ContactGroupBase> group;
   };
   std::vector<ContactData> contacts;
 
@@ -839,14 +852,22 @@ bool retired(std::string_view model, std::string_view field) {
   return model == "flatjoint" && (field == "fj_force" || field == "fj_moment" || field == "mb");
 }
 
-// A field's column of n values (n x 3 for a vector field).
-Saved::Column read_column(const Reader& r, const std::string& path, FieldKind kind, std::size_t n) {
+// A field's column of n values (n x 3 for a vector field). A vector column's third
+// components are read first: when all are +0 only the first two are read (planar),
+// unless `planar` is false (a column that is converted value by value).
+Saved::Column read_column(const Reader& r, const std::string& path, FieldKind kind, std::size_t n,
+                          bool planar = true) {
   Saved::Column c;
   c.n = n;
   if (kind == FieldKind::Vector) {
     c.vector = true;
-    c.v.reserve(3 * n);
-    for (const Vec3& x : r.vectors(path, n)) c.v.insert(c.v.end(), {x.x(), x.y(), x.z()});
+    if (planar) {
+      const double zero = 0;
+      const std::vector<double> z = r.components(path, n, 2, 1);
+      c.planar = std::all_of(z.begin(), z.end(), [&](const double& x) { return std::memcmp(&x, &zero, sizeof x) == 0; });
+    }
+    if (c.planar) c.v = r.components(path, n, 0, 2);
+    else r.data(path, c.v, 3, n);
   } else if (kind == FieldKind::Int) {
     c.v.reserve(n);
     for (auto q : r.column<std::int64_t>(path, n)) c.v.push_back(double(q));
@@ -856,30 +877,51 @@ Saved::Column read_column(const Reader& r, const std::string& path, FieldKind ki
   return c;
 }
 
+// Columns of fields (field index, values) or of element fields (flattened in contact order).
+using Columns = std::vector<std::pair<std::size_t, Saved::Column>>;
+
 // Format 1 stored a flat joint's bend rotation and its elements' shear forces as global
 // vectors, and each element's bending moment mb (now not kept: it follows from the
 // interface's gap and rotation). Format 2 stores the rotation and the shear forces in
 // the interface frame: along fj_t1 and along n x fj_t1.
-void flatjoint_from_format_1(Saved::ContactData& cd) {
-  const auto& fields = contact_models()[cd.model].fields;
-  const auto& efields = contact_models()[cd.model].element_fields;
+void flatjoint_from_format_1(std::uint8_t model, const std::vector<ContactCommon>& common, Columns& fields,
+                             Columns& elements, const std::vector<std::uint64_t>& element_count) {
+  const auto& finfo = contact_models()[model].fields;
+  const auto& efields = contact_models()[model].element_fields;
   const Saved::Column* t1 = nullptr;
-  for (const auto& [k, v] : cd.fields)
-    if (fields[k].name == "fj_t1") t1 = &v;
+  for (const auto& [k, v] : fields)
+    if (finfo[k].name == "fj_t1") t1 = &v;
   if (!t1) return;
   auto in_frame = [&](Saved::Column& v, std::size_t j, std::size_t i) {
-    const Vec3 a = t1->at(i), b = cd.common[i].normal.cross(a), x = v.at(j);
+    const Vec3 a = t1->at(i), b = common[i].normal.cross(a), x = v.at(j);
     v.put(j, Vec3(x.dot(a), x.dot(b), 0));
   };
-  for (auto& [k, v] : cd.fields)
-    if (fields[k].name == "fj_thetab")
-      for (std::size_t i = 0; i < cd.common.size(); ++i) in_frame(v, i, i);
-  for (auto& [k, v] : cd.elements) {
+  for (auto& [k, v] : fields)
+    if (finfo[k].name == "fj_thetab")
+      for (std::size_t i = 0; i < common.size(); ++i) in_frame(v, i, i);
+  for (auto& [k, v] : elements) {
     if (efields[k].name != "fs") continue;
     std::size_t j = 0;
-    for (std::size_t i = 0; i < cd.common.size(); ++i)
-      for (std::size_t e = 0; e < cd.element_count[i]; ++e) in_frame(v, j++, i);
+    for (std::size_t i = 0; i < common.size(); ++i)
+      for (std::size_t e = 0; e < element_count[i]; ++e) in_frame(v, j++, i);
   }
+}
+
+// Writes columns of fields into every contact of G, all of a contact's at once (shared
+// property sets: one new set a contact, not one per field).
+void write_fields(ContactGroupBase& G, const Columns& columns) {
+  std::vector<PropValue> row(columns.size());
+  for (std::size_t i = 0; i < G.size(); ++i) {
+    for (std::size_t j = 0; j < row.size(); ++j) row[j] = {std::uint16_t(columns[j].first), columns[j].second.at(i)};
+    G.set_fields(std::uint32_t(i), row);
+  }
+}
+
+// Writes a flattened column of element field k into G's elements.
+void write_elements(ContactGroupBase& G, std::size_t k, const Saved::Column& c) {
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < G.size(); ++i)
+    for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) G.set_element(std::uint32_t(i), e, k, c.at(j++));
 }
 
 Saved read_all(const Reader& r) {
@@ -1038,8 +1080,10 @@ Saved read_all(const Reader& r) {
     cd.model = find_model(name, "contacts '" + C + "'");
     for (const auto& o : s.contacts)
       if (o.model == cd.model) throw Error("contacts '" + C + "': model saved twice");
+    cd.group = contact_models()[cd.model].make();
+    ContactGroupBase& G = *cd.group;
     const std::size_t nc = r.attr<std::uint64_t>(C, "count");
-    {  // (the columns of the common data go before the model's fields are read)
+    {  // (the columns of the common data go before the contacts' own state is made)
       const auto id1 = r.column<std::uint64_t>(C + "/id1", nc);
       const auto piece2 = r.column<std::uint64_t>(C + "/piece2", nc);
       const auto type = r.column<std::uint8_t>(C + "/type", nc);
@@ -1050,9 +1094,9 @@ Saved read_all(const Reader& r) {
       const auto gap = r.column<double>(C + "/gap", nc);
       const auto force = r.vectors(C + "/force", nc);
       const auto moment = r.vectors(C + "/moment", nc);
-      cd.common.resize(nc);
+      G.common.resize(nc);
       for (std::size_t i = 0; i < nc; ++i) {
-        ContactCommon& c = cd.common[i];
+        ContactCommon& c = G.common[i];
         if (type[i] >= kContactTypes)
           throw Error("dataset '" + C + "/type': invalid contact type " + std::to_string(type[i]));
         const bool rule_ok = rule[i] >= kDefaultRuleBase ? rule[i] - kDefaultRuleBase == type[i]
@@ -1066,46 +1110,67 @@ Saved read_all(const Reader& r) {
         c.force = force[i], c.moment = moment[i];
       }
     }
-    cd.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
+    G.resize(nc);
+    G.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
     // the dashpot forces: a column since format 7, the field fd before (kept when any is
     // non-zero, as the loop keeps them while a contact has dashpots)
     const std::string dashpot = version >= 7 ? C + "/dashpot" : C + "/fields/fd";
     if (r.exists(dashpot)) {
-      cd.dashpot = r.vectors(dashpot, nc);
-      if (std::all_of(cd.dashpot.begin(), cd.dashpot.end(), [](const Vec3& v) { return v.isZero(0); }))
-        cd.dashpot = {};
+      G.dashpot = r.vectors(dashpot, nc);
+      if (std::all_of(G.dashpot.begin(), G.dashpot.end(), [](const Vec3& v) { return v.isZero(0); }))
+        G.dashpot = {};
     }
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
     for (const auto& fname : r.strings(C + "/field_names"))
       if (!retired(name, fname)) find_field(cd.model, fname, "contacts '" + C + "'");
     const auto& fields = contact_models()[cd.model].fields;
-    // Each column is compressed as soon as it is read, except where format 1 still has
-    // to be converted value by value.
-    const bool convert = version < 2 && name == "flatjoint";
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      if (fields[k].derived) continue;  // (computed from the rest; older files hold some)
-      cd.fields.emplace_back(k, read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
-      if (!convert) cd.fields.back().second.compress();
-    }
     const auto& efields = contact_models()[cd.model].element_fields;
+    // (format 1 converts its vector columns value by value: not planar)
+    const bool convert = version < 2 && name == "flatjoint";
+    auto field_column = [&](std::size_t k) {
+      return read_column(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc, !convert);
+    };
+    auto element_column = [&](std::size_t k, std::size_t total) {
+      return read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total, !convert);
+    };
+    std::size_t total = 0;  // elements
     if (!efields.empty()) {
-      cd.element_count = r.column<std::uint64_t>(C + "/element_count", nc);
-      std::size_t total = 0;
-      for (auto c : cd.element_count) total += c;
+      const auto count = r.column<std::uint64_t>(C + "/element_count", nc);
+      for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), count[i]), total += count[i];
       for (const auto& ename : r.strings(C + "/element_names"))
         if (!retired(name, ename)) field_index(efields, ename, "element field", "contacts '" + C + "'");
-      for (std::size_t k = 0; k < efields.size(); ++k) {
-        if (efields[k].derived) continue;  // (computed from the rest; older files hold it)
-        cd.elements.emplace_back(
-            k, read_column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
-        if (!convert) cd.elements.back().second.compress();
-      }
     }
     if (convert) {
-      flatjoint_from_format_1(cd);
-      for (auto& [k, c] : cd.fields) c.compress();
-      for (auto& [k, c] : cd.elements) c.compress();
+      // format 1: every column is read and converted first, then written
+      Columns fcols, ecols;
+      std::vector<std::uint64_t> count(nc);
+      for (std::size_t i = 0; i < nc; ++i) count[i] = G.element_count(std::uint32_t(i));
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        if (!fields[k].derived) fcols.emplace_back(k, field_column(k));
+      for (std::size_t k = 0; k < efields.size(); ++k)
+        if (!efields[k].derived) ecols.emplace_back(k, element_column(k, total));
+      flatjoint_from_format_1(cd.model, G.common, fcols, ecols, count);
+      write_fields(G, fcols);
+      for (const auto& [k, c] : ecols) write_elements(G, k, c);
+    } else {
+      // The shared properties together (one set a contact; their columns are small, one
+      // value each in a uniform sample), then each field of the contacts' own state and
+      // each element field alone: read, written, freed. (Derived fields are computed
+      // from the rest; older files hold some.)
+      Columns shared;
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        if (fields[k].shared) shared.emplace_back(k, field_column(k)), shared.back().second.compress();
+      write_fields(G, shared);
+      shared = {};
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        if (fields[k].shared || fields[k].derived) continue;
+        Columns one;
+        one.emplace_back(k, field_column(k));
+        write_fields(G, one);
+      }
+      for (std::size_t k = 0; k < efields.size(); ++k)
+        if (!efields[k].derived) write_elements(G, k, element_column(k, total));
     }
     s.contacts.push_back(std::move(cd));
   }
@@ -1323,32 +1388,7 @@ void apply(Model& m, Saved& s) {
     m.walls.push_back(std::move(w));
   }
 
-  for (auto& cd : s.contacts) {
-    ContactGroupBase& G = m.group(cd.model);
-    const std::size_t nc = cd.common.size();
-    G.common = std::move(cd.common);  // first: resizing then replacing it held two copies at the peak
-    G.resize(nc);
-    // contact by contact, all fields at once (shared property sets: one new set each)
-    std::vector<PropValue> row(cd.fields.size());
-    for (std::size_t i = 0; i < nc; ++i) {
-      for (std::size_t j = 0; j < row.size(); ++j)
-        row[j] = {std::uint16_t(cd.fields[j].first), cd.fields[j].second.at(i)};
-      G.set_fields(std::uint32_t(i), row);
-    }
-    cd.fields.clear();
-    cd.fields.shrink_to_fit();
-    if (!cd.element_count.empty()) {
-      for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), cd.element_count[i]);
-      for (auto& [k, v] : cd.elements) {
-        std::size_t j = 0;
-        for (std::size_t i = 0; i < nc; ++i)
-          for (std::size_t e = 0; e < cd.element_count[i]; ++e) G.set_element(std::uint32_t(i), e, k, v.at(j++));
-        v = {};
-      }
-    }
-    G.slip_changed = std::move(cd.slip_changed);
-    G.dashpot = std::move(cd.dashpot);
-  }
+  for (auto& cd : s.contacts) m.adopt_group(cd.model, std::move(cd.group));
 
   // While a rebuild is pending the saved reference may be stale (balls added since the
   // last rebuild); the restore's pair mapping then runs at the current positions.
