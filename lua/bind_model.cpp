@@ -546,7 +546,7 @@ const std::vector<Method> kModelOwnMethods = {
     {"memory", guarded<m_memory>, "m:memory() -> {total = bytes, [part] = bytes}",
      "Bytes the model's storage holds, part by part: balls, contacts.<model>.common (pieces, normal, gap, force, "
      "moment), .state (the model's per-contact state), .sets (its shared property sets), .results (timestep "
-     "stiffnesses, energy increments, events of the last step), pairs (detection's candidates), pair lists, "
+     "stiffnesses, energy increments, events of the last step, dashpot forces while a model has dashpots), pairs (detection's candidates), pair lists, "
      "rebuild reference, walls, clumps, cracks, histories; and their total (detection's grids live only "
      "during a rebuild and are not counted). What the containers "
      "reserved: the interpreter, libraries and allocator slack are not in it (the process's resident size is)."},
