@@ -411,13 +411,16 @@ class ContactGroup final : public ContactGroupBase {
     return {c.type, c.gap, r1, r2};
   }
   // Whether any set has dashpots (then the loop keeps their forces; a set no contact uses
-  // any more counts until the table is compacted).
-  bool dashpots_used() const {
+  // any more counts until the table is compacted). Sets are only ever added, or dropped
+  // by a compaction: only the sets added since the last call are looked at.
+  bool dashpots_used() {
     if constexpr (kDashpot)
-      for (std::size_t k = 0; k < shared_.size(); ++k)
-        if (M::dashpot(shared_[std::uint32_t(k)])) return true;
-    return false;
+      for (; dashpot_sets_seen_ < shared_.size(); ++dashpot_sets_seen_)
+        dashpot_sets_ = dashpot_sets_ || M::dashpot(shared_[std::uint32_t(dashpot_sets_seen_)]);
+    return dashpot_sets_;
   }
+  std::size_t dashpot_sets_seen_ = 0;  // (reset by a compaction)
+  bool dashpot_sets_ = false;
   // The loop waits on the second ball's data (its slot is anywhere in the arrays; the
   // first ball's follow the contact order): start those loads kAhead contacts early.
   static constexpr std::size_t kAhead = 8;
@@ -454,8 +457,10 @@ class ContactGroup final : public ContactGroupBase {
   // (a scatter that gives every contact its own set leaves one stale set per contact).
   std::uint32_t intern(const Shared& p) {
     if constexpr (kShared) {
-      if (shared_.size() > 2 * state.size() + 64)
+      if (shared_.size() > 2 * state.size() + 64) {
         shared_.compact(state.size(), [&](std::size_t i) -> std::uint32_t& { return state[i].shared; });
+        dashpot_sets_seen_ = 0, dashpot_sets_ = false;
+      }
       return shared_.intern(p);
     } else {
       return 0;
@@ -482,7 +487,7 @@ template <bool kEnergy>
   slip_changed.resize(n);
   const bool keep_dashpot = dashpots_used();
   if (keep_dashpot) dashpot.resize(n);
-  else dashpot = {};
+  else dashpot = std::vector<Vec3>();  // (frees it: `= {}` would keep the capacity)
   const Balls& B = x.balls;
   // Failures go to per-thread lists, concatenated in thread order afterwards: with the
   // static schedule each thread owns one ascending block, so the result is in contact

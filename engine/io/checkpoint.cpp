@@ -1118,7 +1118,7 @@ Saved read_all(const Reader& r) {
     if (r.exists(dashpot)) {
       G.dashpot = r.vectors(dashpot, nc);
       if (std::all_of(G.dashpot.begin(), G.dashpot.end(), [](const Vec3& v) { return v.isZero(0); }))
-        G.dashpot = {};
+        G.dashpot = std::vector<Vec3>();
     }
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
@@ -1162,7 +1162,7 @@ Saved read_all(const Reader& r) {
       for (std::size_t k = 0; k < fields.size(); ++k)
         if (fields[k].shared) shared.emplace_back(k, field_column(k)), shared.back().second.compress();
       write_fields(G, shared);
-      shared = {};
+      shared = Columns();
       for (std::size_t k = 0; k < fields.size(); ++k) {
         if (fields[k].shared || fields[k].derived) continue;
         Columns one;

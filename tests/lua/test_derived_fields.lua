@@ -102,4 +102,9 @@ test.case("the dashpot force: -2 beta sqrt(mc kn) vn, kept only while the model 
   c.dp_nratio = 0
   m:cycle(1)
   test.equal(c.fd.x, 0, "no dashpots again: 0")
+  -- sets a contact no longer uses are dropped once they outnumber the contacts (twice,
+  -- plus 64): then the forces' column goes too
+  for j = 1, 70 do c.fric = 0.5 + j * 1e-3 end
+  m:cycle(1)
+  test.equal(m:memory()["contacts.linear.results"], results, "given back after the sets' compaction")
 end)
