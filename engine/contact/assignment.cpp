@@ -15,7 +15,8 @@ std::vector<PropValue> validate_values(std::uint8_t model, const std::vector<Nam
     const FieldInfo& f = me.fields[k];
     const std::string obj = "contact model " + std::string(me.name);
     if (!f.property)
-      throw Error(obj + ": '" + nv.name + "' is a state variable and cannot be set");
+      throw Error(obj + ": '" + nv.name + "' is " +
+                  (f.derived ? "computed from the contact's state" : "a state variable") + " and cannot be set");
     if ((f.kind == FieldKind::Vector) != nv.vector)
       throw Error(obj + ": property '" + nv.name + "' takes " +
                   (f.kind == FieldKind::Vector ? "a vector" : "a number"));

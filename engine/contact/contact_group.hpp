@@ -132,8 +132,9 @@ class ContactGroupBase {
   std::vector<double> de_slip, de_dashpot;
   std::vector<std::uint8_t> slip_changed;
   // The dashpot force on piece 2 (field fd): kept only while a property set of the model
-  // has dashpots (empty otherwise, and then read as zero). Unlike the other results it is
-  // carried when contacts move, so it can be read (and saved) at any time.
+  // has dashpots (empty otherwise, and then read as zero); while kept, one per contact.
+  // Unlike the other results it is carried when contacts are made, moved or removed,
+  // so it can be read (and saved) at any time.
   std::vector<Vec3> dashpot;
 };
 
@@ -157,9 +158,8 @@ class ContactGroup final : public ContactGroupBase {
   // Element fields that follow from the joint's stored state (M::derived_element_fields()):
   // listed after the stored ones.
   static constexpr bool kDerivedElements = requires { M::derived_element_fields(); };
-  // Contact fields that follow from the stored state and the radii (M::derived_fields()),
-  // and the dashpot force of models with dashpots (M::dashpot(set): whether a set has
-  // them): listed after the stored fields.
+  // Contact fields that follow from the stored state and the radii (M::derived_fields()):
+  // listed after the stored fields.
   static constexpr bool kDerived = requires { M::derived_fields(); };
   // Models whose properties live in shared sets (property_table.hpp): M::Shared with
   // its declarations M::shared_fields(), and State::shared, the contact's set. Field
@@ -170,6 +170,8 @@ class ContactGroup final : public ContactGroupBase {
   // shared sets bonds in the layout its set gives (the flat joint's elements).
   static constexpr bool kBondsWithShared = requires(State& s, const Shared& p) { M::bond(s, p); };
   static constexpr bool kBondable = requires(State& s) { M::bond(s); } || kBondsWithShared;
+  // Models with dashpots (M::dashpot(set): whether a set has them): their force is the
+  // field fd, listed last.
   static constexpr bool kDashpot = requires(const Shared& p) { M::dashpot(p); };
 
   std::string_view name() const override { return M::name; }
@@ -237,6 +239,7 @@ class ContactGroup final : public ContactGroupBase {
     }
     state.push_back(std::move(s));
     common.push_back(c);
+    if (!dashpot.empty()) dashpot.emplace_back(Vec3::Zero());
     return std::uint32_t(common.size() - 1);
   }
 
@@ -312,14 +315,21 @@ class ContactGroup final : public ContactGroupBase {
     set_fields(i, {&one, 1});
   }
   void set_fields(std::uint32_t i, std::span<const PropValue> values) override {
-    Shared p = shared_of(i);
     bool shared_changed = false;
     for (const auto& pv : values) {
-      write(state[i], p, pv.field, pv.v);
+      if (pv.field >= stored_count())
+        throw Error("contact field '" + std::string(all_fields()[pv.field].name) +
+                    "' follows from the contact's state and cannot be set");
       shared_changed = shared_changed || pv.field < shared_count();
     }
-    if constexpr (kShared)
-      if (shared_changed) state[i].shared = intern(p);
+    // (the contact's set is copied only when one of its fields changes)
+    if (!shared_changed) {
+      for (const auto& pv : values) write_member(state[i], M::fields()[pv.field - shared_count()].member, pv.v);
+      return;
+    }
+    Shared p = shared_of(i);
+    for (const auto& pv : values) write(state[i], p, pv.field, pv.v);
+    if constexpr (kShared) state[i].shared = intern(p);
   }
   bool can_bond() const override { return kBondable; }
   void bond(std::uint32_t i) override {

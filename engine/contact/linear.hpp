@@ -43,7 +43,6 @@ bool has_dashpot(const P& p) {
   return p.dp_nratio > 0 || p.dp_sratio > 0;
 }
 
-
 struct LinearModel {
   using State = LinearState;
   using Shared = LinearShared;

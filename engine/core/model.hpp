@@ -203,7 +203,12 @@ class Model {
   std::size_t model_count() const { return groups_.size(); }
   // Puts in the contacts of a model built elsewhere (a restore reads them into a group of
   // their own before it changes the model).
-  void adopt_group(std::uint8_t model, std::unique_ptr<ContactGroupBase> g) { groups_[model] = std::move(g); }
+  void adopt_group(std::uint8_t model, std::unique_ptr<ContactGroupBase> g) {
+    if (g->name() != groups_[model]->name())
+      throw Error("model: contacts of '" + std::string(g->name()) + "' offered for '" +
+                  std::string(groups_[model]->name()) + "'");
+    groups_[model] = std::move(g);
+  }
   std::vector<ContactRef> contacts_of_ball(BallId id) const;
   // Installs bonds (fresh, at zero force) at the selected contacts; returns how many.
   std::size_t bond(const BondSelection& sel);

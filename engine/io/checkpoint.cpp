@@ -26,8 +26,8 @@
 //   /contacts         dataset models (names); /contacts/<model>: attr count, datasets of
 //                     the common data, slip_changed (older files also hold e_strain,
 //                     de_slip, de_dashpot, and before format 5 point: not read),
-//                     dashpot (C x 3; only while a contact has dashpots: before format
-//                     7 the field fd), field_names, fields/<field> (C, or C x 3 for
+//                     dashpot (C x 3; only while a property set has dashpots: before
+//                     format 7 the field fd), field_names, fields/<field> (C, or C x 3 for
 //                     vectors; derived fields are not saved); models with
 //                     elements (flat joints) add element_count (C), element_names and
 //                     elements/<field>, flattened in contact order
@@ -884,10 +884,10 @@ using Columns = std::vector<std::pair<std::size_t, Saved::Column>>;
 // vectors, and each element's bending moment mb (now not kept: it follows from the
 // interface's gap and rotation). Format 2 stores the rotation and the shear forces in
 // the interface frame: along fj_t1 and along n x fj_t1.
-void flatjoint_from_format_1(std::uint8_t model, const std::vector<ContactCommon>& common, Columns& fields,
-                             Columns& elements, const std::vector<std::uint64_t>& element_count) {
-  const auto& finfo = contact_models()[model].fields;
-  const auto& efields = contact_models()[model].element_fields;
+void flatjoint_from_format_1(const ContactGroupBase& G, Columns& fields, Columns& elements) {
+  const auto& finfo = G.fields();
+  const auto& efields = G.element_fields();
+  const std::vector<ContactCommon>& common = G.common;
   const Saved::Column* t1 = nullptr;
   for (const auto& [k, v] : fields)
     if (finfo[k].name == "fj_t1") t1 = &v;
@@ -903,7 +903,7 @@ void flatjoint_from_format_1(std::uint8_t model, const std::vector<ContactCommon
     if (efields[k].name != "fs") continue;
     std::size_t j = 0;
     for (std::size_t i = 0; i < common.size(); ++i)
-      for (std::size_t e = 0; e < element_count[i]; ++e) in_frame(v, j++, i);
+      for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) in_frame(v, j++, i);
   }
 }
 
@@ -1112,20 +1112,28 @@ Saved read_all(const Reader& r) {
     }
     G.resize(nc);
     G.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
-    // the dashpot forces: a column since format 7, the field fd before (kept when any is
-    // non-zero, as the loop keeps them while a contact has dashpots)
-    const std::string dashpot = version >= 7 ? C + "/dashpot" : C + "/fields/fd";
-    if (r.exists(dashpot)) {
-      G.dashpot = r.vectors(dashpot, nc);
-      if (std::all_of(G.dashpot.begin(), G.dashpot.end(), [](const Vec3& v) { return v.isZero(0); }))
+    const auto& fields = contact_models()[cd.model].fields;
+    const auto& efields = contact_models()[cd.model].element_fields;
+    // The dashpot forces of a model with dashpots: since format 7 the column dashpot,
+    // written while a property set has dashpots; before, the field fd, kept unless
+    // every component is +0 (a -0 comes back as it was).
+    const bool has_fd = std::any_of(fields.begin(), fields.end(), [](const FieldInfo& f) { return f.name == "fd"; });
+    if (version >= 7 && r.exists(C + "/dashpot")) {
+      if (!has_fd) throw Error("dataset '" + C + "/dashpot': contact model '" + name + "' has no dashpots");
+      G.dashpot = r.vectors(C + "/dashpot", nc);
+    } else if (version < 7 && has_fd && r.exists(C + "/fields/fd")) {
+      G.dashpot = r.vectors(C + "/fields/fd", nc);
+      const double zero = 0;
+      if (std::all_of(G.dashpot.begin(), G.dashpot.end(), [&](const Vec3& v) {
+            return std::memcmp(&v[0], &zero, sizeof zero) == 0 && std::memcmp(&v[1], &zero, sizeof zero) == 0 &&
+                   std::memcmp(&v[2], &zero, sizeof zero) == 0;
+          }))
         G.dashpot = std::vector<Vec3>();
     }
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
     for (const auto& fname : r.strings(C + "/field_names"))
       if (!retired(name, fname)) find_field(cd.model, fname, "contacts '" + C + "'");
-    const auto& fields = contact_models()[cd.model].fields;
-    const auto& efields = contact_models()[cd.model].element_fields;
     // (format 1 converts its vector columns value by value: not planar)
     const bool convert = version < 2 && name == "flatjoint";
     auto field_column = [&](std::size_t k) {
@@ -1144,13 +1152,11 @@ Saved read_all(const Reader& r) {
     if (convert) {
       // format 1: every column is read and converted first, then written
       Columns fcols, ecols;
-      std::vector<std::uint64_t> count(nc);
-      for (std::size_t i = 0; i < nc; ++i) count[i] = G.element_count(std::uint32_t(i));
       for (std::size_t k = 0; k < fields.size(); ++k)
         if (!fields[k].derived) fcols.emplace_back(k, field_column(k));
       for (std::size_t k = 0; k < efields.size(); ++k)
         if (!efields[k].derived) ecols.emplace_back(k, element_column(k, total));
-      flatjoint_from_format_1(cd.model, G.common, fcols, ecols, count);
+      flatjoint_from_format_1(G, fcols, ecols);
       write_fields(G, fcols);
       for (const auto& [k, c] : ecols) write_elements(G, k, c);
     } else {

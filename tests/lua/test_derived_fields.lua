@@ -30,6 +30,7 @@ test.case("a parallel bond's edge stresses follow from its forces: pulled apart,
   test.near(c.pb_sigma, K * v * n * dt, 1e-9, "axial: sigma = pb_kn times the stretch")
   test.equal(c.pb_sigma, -c.pb_fn / (math.pi * R ^ 2), "the same bits as -pb_fn / A (no bending)")
   test.equal(c.pb_tau, 0, "no shear, no twist")
+  test.raises(function() c.pb_sigma = 1 end, "'pb_sigma' is computed from the contact's state and cannot be set")
   c:unbond()
   test.equal(c.pb_sigma, 0, "no bond in place: 0")
 end)
