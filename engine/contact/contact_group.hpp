@@ -315,16 +315,19 @@ class ContactGroup final : public ContactGroupBase {
     set_fields(i, {&one, 1});
   }
   void set_fields(std::uint32_t i, std::span<const PropValue> values) override {
+    // (a restore calls this for every contact and field: the tables are looked up once)
+    const std::size_t nshared = shared_count(), stored = stored_count();
     bool shared_changed = false;
     for (const auto& pv : values) {
-      if (pv.field >= stored_count())
+      if (pv.field >= stored)
         throw Error("contact field '" + std::string(all_fields()[pv.field].name) +
                     "' follows from the contact's state and cannot be set");
-      shared_changed = shared_changed || pv.field < shared_count();
+      shared_changed = shared_changed || pv.field < nshared;
     }
     // (the contact's set is copied only when one of its fields changes)
     if (!shared_changed) {
-      for (const auto& pv : values) write_member(state[i], M::fields()[pv.field - shared_count()].member, pv.v);
+      const auto& own = M::fields();
+      for (const auto& pv : values) write_member(state[i], own[pv.field - nshared].member, pv.v);
       return;
     }
     Shared p = shared_of(i);
