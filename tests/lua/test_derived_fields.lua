@@ -109,3 +109,19 @@ test.case("the dashpot force: -2 beta sqrt(mc kn) vn, kept only while the model 
   m:cycle(1)
   test.equal(m:memory()["contacts.linear.results"], results, "given back after the sets' compaction")
 end)
+
+test.case("a file of format 6 (fd and the edge stresses saved as fields) restores to the same values", function()
+  -- written by the engine of abdaa6c: two bonded balls of radius 1 mm closing at 5 cm/s
+  -- for 20 steps, linear part kn = 1e5 with a normal dashpot of ratio 0.3
+  local m = talus.restore("tests/data/format6_pbond_dashpot.h5")
+  local c = m:contacts()[1]
+  local a, b = c.ball1, c.ball2
+  local mc = a.mass * b.mass / (a.mass + b.mass)
+  -- the last force computation followed the last move: the saved velocities are its
+  test.near(c.fd.x, -2 * 0.3 * math.sqrt(mc * 1e5) * (b.vel.x - a.vel.x), 1e-12, "fd, the saved dashpot force")
+  test.is_true(c.fd.x > 0, "against the approach")
+  test.near(c.pb_sigma, -c.pb_fn / (math.pi * 1e-6), 1e-12, "pb_sigma from the saved bond force (no bending)")
+  local path = test.out_dir("derived_fields") .. "/format7.h5"
+  m:save(path)
+  test.equal(talus.restore(path):contacts()[1].fd.x, c.fd.x, "saved again (format 7) and restored: bit for bit")
+end)
