@@ -55,6 +55,7 @@
 #include <array>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <locale>
 #include <map>
 #include <sstream>
@@ -222,6 +223,8 @@ class Reader {
     data(path, v, 0, rows);
     return v;
   }
+  // The row count of a dataset of `cols` columns (0: one-dimensional), checked for shape.
+  std::size_t rows(const std::string& path, std::size_t cols) const { return shape(path, open(path), cols, npos); }
   // An N x 3 dataset as vectors, read straight into them (a Vec3 is three doubles).
   std::vector<Vec3> vectors(const std::string& path, std::size_t rows = npos) const {
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
@@ -1145,9 +1148,24 @@ Saved read_all(const Reader& r) {
     std::size_t total = 0;  // elements
     if (!efields.empty()) {
       const auto count = r.column<std::uint64_t>(C + "/element_count", nc);
-      for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), count[i]), total += count[i];
+      for (std::size_t i = 0; i < nc; ++i) {
+        if (count[i] > std::numeric_limits<std::size_t>::max() - total)
+          throw Error("dataset '" + C + "/element_count': the counts overflow");
+        total += count[i];
+      }
       for (const auto& ename : r.strings(C + "/element_names"))
         if (!retired(name, ename)) field_index(efields, ename, "element field", "contacts '" + C + "'");
+      // the columns must hold what the counts say before the elements are made (a
+      // damaged count would otherwise ask for any amount of memory)
+      for (const auto& f : efields) {
+        if (f.derived) continue;
+        const std::string path = C + "/elements/" + std::string(f.name);
+        const std::size_t rows = r.rows(path, f.kind == FieldKind::Vector ? 3 : 0);
+        if (rows != total)
+          throw Error("dataset '" + path + "' has " + std::to_string(rows) + " rows, but '" + C +
+                      "/element_count' adds up to " + std::to_string(total));
+      }
+      for (std::size_t i = 0; i < nc; ++i) G.resize_elements(std::uint32_t(i), count[i]);
     }
     if (convert) {
       // format 1: every column is read and converted first, then written

@@ -29,6 +29,18 @@ inline void replace_u8(hid_t f, const char* path, const std::vector<std::uint8_t
   H5Sclose(sp);
 }
 
+// Replaces the dataset at `path` by a one-dimensional one of unsigned 64-bit integers.
+inline void replace_u64(hid_t f, const char* path, const std::vector<std::uint64_t>& v) {
+  REQUIRE(H5Ldelete(f, path, H5P_DEFAULT) >= 0);
+  const hsize_t n = v.size();
+  hid_t sp = H5Screate_simple(1, &n, nullptr);
+  hid_t d = H5Dcreate2(f, path, H5T_NATIVE_UINT64, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  REQUIRE(H5Dwrite(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
+  H5Dclose(d);
+  H5Sclose(sp);
+}
+
 // Replaces the dataset at `path` by a one-dimensional one of variable-length strings.
 inline void replace_strings(hid_t f, const char* path, const std::vector<std::string>& v) {
   REQUIRE(H5Ldelete(f, path, H5P_DEFAULT) >= 0);

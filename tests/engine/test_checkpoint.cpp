@@ -403,6 +403,28 @@ TEST_CASE("restore errors name the file and the item") {
     CHECK(m.balls.size() == 0);  // nothing applied before everything was read
   }
   {
+    // a damaged element count of a flat joint: refused before any element is made
+    const std::string joint = dir.file("joint.h5"), bad = dir.file("bad_count.h5");
+    {
+      Model m;
+      m.assignment.set_default(ContactType::BallBall, "flatjoint", {{"fj_kn", 1e12}, {"fj_ks", 1e12}, {"fj_nal", 3}});
+      m.add_ball(BallSpec{Vec3::Zero(), 1e-3});
+      m.add_ball(BallSpec{Vec3(2e-3, 0, 0), 1e-3});
+      REQUIRE(m.bond(BondSelection{}) == 1);
+      save_checkpoint(m, joint);
+    }
+    fs::copy_file(joint, bad);
+    edit_file(bad, [](hid_t f) { replace_u64(f, "/contacts/flatjoint/element_count", {std::uint64_t(1) << 60}); });
+    Model m;
+    const std::string e = error_of([&] { restore_checkpoint(m, bad); });
+    CHECK(contains(e, bad));
+    CHECK(contains(e, "rows, but '/contacts/flatjoint/element_count' adds up to 1152921504606846976"));
+    CHECK(m.balls.size() == 0);
+    Model ok;
+    restore_checkpoint(ok, joint);
+    CHECK(ok.group(model_index("flatjoint")).element_count(0) == 3);
+  }
+  {
     // a damaged random-number state: found while reading, before the model is touched
     const std::string bad = dir.file("bad_rng.h5");
     fs::copy_file(good, bad);
