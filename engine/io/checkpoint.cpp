@@ -1114,6 +1114,8 @@ Saved read_all(const Reader& r) {
       }
     }
     G.resize(nc);
+    // (as the last force computation left it: longer than the contacts after deletions,
+    // shorter after creations; the next computation rewrites it, one per contact)
     G.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
     const auto& fields = contact_models()[cd.model].fields;
     const auto& efields = contact_models()[cd.model].element_fields;
