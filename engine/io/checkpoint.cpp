@@ -855,6 +855,18 @@ bool retired(std::string_view model, std::string_view field) {
   return model == "flatjoint" && (field == "fj_force" || field == "fj_moment" || field == "mb");
 }
 
+// Whether the n doubles at v are all +0, bit for bit (so that a -0 is never taken for an
+// absent value).
+bool all_plus_zero(const double* v, std::size_t n) {
+  const double zero = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::memcmp(&v[i], &zero, sizeof zero) != 0) return false;
+  return true;
+}
+bool all_plus_zero(const std::vector<Vec3>& v) {
+  return all_plus_zero(v.empty() ? nullptr : v.data()->data(), 3 * v.size());
+}
+
 // A field's column of n values (n x 3 for a vector field). A vector column's third
 // components are read first: when all are +0 only the first two are read (planar),
 // unless `planar` is false (a column that is converted value by value).
@@ -865,9 +877,8 @@ Saved::Column read_column(const Reader& r, const std::string& path, FieldKind ki
   if (kind == FieldKind::Vector) {
     c.vector = true;
     if (planar) {
-      const double zero = 0;
       const std::vector<double> z = r.components(path, n, 2, 1);
-      c.planar = std::all_of(z.begin(), z.end(), [&](const double& x) { return std::memcmp(&x, &zero, sizeof x) == 0; });
+      c.planar = all_plus_zero(z.data(), z.size());
     }
     if (c.planar) c.v = r.components(path, n, 0, 2);
     else r.data(path, c.v, 3, n);
@@ -1128,12 +1139,7 @@ Saved read_all(const Reader& r) {
       G.dashpot = r.vectors(C + "/dashpot", nc);
     } else if (version < 7 && has_fd && r.exists(C + "/fields/fd")) {
       G.dashpot = r.vectors(C + "/fields/fd", nc);
-      const double zero = 0;
-      if (std::all_of(G.dashpot.begin(), G.dashpot.end(), [&](const Vec3& v) {
-            return std::memcmp(&v[0], &zero, sizeof zero) == 0 && std::memcmp(&v[1], &zero, sizeof zero) == 0 &&
-                   std::memcmp(&v[2], &zero, sizeof zero) == 0;
-          }))
-        G.dashpot = std::vector<Vec3>();
+      if (all_plus_zero(G.dashpot)) G.dashpot = std::vector<Vec3>();
     }
     // Every field the model declares must be there, and nothing the model lacks (state
     // the running model could not hold).
@@ -1373,10 +1379,7 @@ void apply(Model& m, Saved& s) {
   B.force = std::move(b.force);
   B.moment = std::move(b.moment);
   // no applied load anywhere: the columns stay absent, as in the model that was saved
-  auto zero = [](const std::vector<Vec3>& v) {
-    return std::all_of(v.begin(), v.end(), [](const Vec3& x) { return x.x() == 0 && x.y() == 0 && x.z() == 0; });
-  };
-  if (!zero(b.applied_force) || !zero(b.applied_moment)) {
+  if (!all_plus_zero(b.applied_force) || !all_plus_zero(b.applied_moment)) {
     B.applied_force = std::move(b.applied_force);
     B.applied_moment = std::move(b.applied_moment);
   }

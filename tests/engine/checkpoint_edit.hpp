@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace talus::test {
@@ -17,26 +18,18 @@ void edit_file(const std::string& file, F f) {
   H5Fclose(h);
 }
 
-// Replaces the dataset at `path` by a one-dimensional one of bytes.
-inline void replace_u8(hid_t f, const char* path, const std::vector<std::uint8_t>& v) {
+// Replaces the dataset at `path` by a one-dimensional one of unsigned integers (bytes or
+// 64-bit).
+template <class T>
+void replace_column(hid_t f, const char* path, const std::vector<T>& v) {
+  static_assert(std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::uint64_t>);
+  const hid_t type = std::is_same_v<T, std::uint8_t> ? H5T_NATIVE_UINT8 : H5T_NATIVE_UINT64;
   REQUIRE(H5Ldelete(f, path, H5P_DEFAULT) >= 0);
   const hsize_t n = v.size();
   hid_t sp = H5Screate_simple(1, &n, nullptr);
-  hid_t d = H5Dcreate2(f, path, H5T_NATIVE_UINT8, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t d = H5Dcreate2(f, path, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   REQUIRE(d >= 0);
-  REQUIRE(H5Dwrite(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
-  H5Dclose(d);
-  H5Sclose(sp);
-}
-
-// Replaces the dataset at `path` by a one-dimensional one of unsigned 64-bit integers.
-inline void replace_u64(hid_t f, const char* path, const std::vector<std::uint64_t>& v) {
-  REQUIRE(H5Ldelete(f, path, H5P_DEFAULT) >= 0);
-  const hsize_t n = v.size();
-  hid_t sp = H5Screate_simple(1, &n, nullptr);
-  hid_t d = H5Dcreate2(f, path, H5T_NATIVE_UINT64, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  REQUIRE(d >= 0);
-  REQUIRE(H5Dwrite(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
+  REQUIRE(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
   H5Dclose(d);
   H5Sclose(sp);
 }

@@ -414,7 +414,9 @@ TEST_CASE("restore errors name the file and the item") {
       save_checkpoint(m, joint);
     }
     fs::copy_file(joint, bad);
-    edit_file(bad, [](hid_t f) { replace_u64(f, "/contacts/flatjoint/element_count", {std::uint64_t(1) << 60}); });
+    edit_file(bad, [](hid_t f) {
+      replace_column<std::uint64_t>(f, "/contacts/flatjoint/element_count", {std::uint64_t(1) << 60});
+    });
     Model m;
     const std::string e = error_of([&] { restore_checkpoint(m, bad); });
     CHECK(contains(e, bad));

@@ -277,7 +277,7 @@ TEST_CASE("crack records and bond-break energy survive a checkpoint") {
       fs::copy_file(path, moved);
       edit_file(moved, [](hid_t f) {
         replace_strings(f, "/cracks/models", {"linear", "linearpbond"});
-        replace_u8(f, "/cracks/model", {1, 0});
+        replace_column<std::uint8_t>(f, "/cracks/model", {1, 0});
       });
       Model b;
       restore_checkpoint(b, moved);
@@ -304,7 +304,7 @@ TEST_CASE("crack records and bond-break energy survive a checkpoint") {
     {
       const std::string bad = dir.file("bad_mode.h5");
       fs::copy_file(path, bad);
-      edit_file(bad, [](hid_t f) { replace_u8(f, "/cracks/mode", {1, 7}); });
+      edit_file(bad, [](hid_t f) { replace_column<std::uint8_t>(f, "/cracks/mode", {1, 7}); });
       Model b;
       const std::string e = error_of([&] { restore_checkpoint(b, bad); });
       CHECK(contains(e, bad));
@@ -318,7 +318,7 @@ TEST_CASE("crack records and bond-break energy survive a checkpoint") {
       const std::string bad = dir.file("bad_name.h5");
       fs::copy_file(path, bad);
       edit_file(bad, [](hid_t f) { replace_strings(f, "/cracks/models", {"flatjoint9", "linear"}); });
-      edit_file(bad, [](hid_t f) { replace_u8(f, "/cracks/model", {0, 1}); });
+      edit_file(bad, [](hid_t f) { replace_column<std::uint8_t>(f, "/cracks/model", {0, 1}); });
       Model b;
       const std::string e = error_of([&] { restore_checkpoint(b, bad); });
       CHECK(contains(e, "flatjoint9"));
@@ -328,7 +328,7 @@ TEST_CASE("crack records and bond-break energy survive a checkpoint") {
     {
       const std::string bad = dir.file("bad_index.h5");
       fs::copy_file(path, bad);
-      edit_file(bad, [](hid_t f) { replace_u8(f, "/cracks/model", {0, 200}); });
+      edit_file(bad, [](hid_t f) { replace_column<std::uint8_t>(f, "/cracks/model", {0, 200}); });
       Model b;
       const std::string e = error_of([&] { restore_checkpoint(b, bad); });
       CHECK(contains(e, "invalid model index 200"));
@@ -337,7 +337,7 @@ TEST_CASE("crack records and bond-break energy survive a checkpoint") {
     {
       const std::string bad = dir.file("short.h5");
       fs::copy_file(path, bad);
-      edit_file(bad, [](hid_t f) { replace_u8(f, "/cracks/type", {0}); });
+      edit_file(bad, [](hid_t f) { replace_column<std::uint8_t>(f, "/cracks/type", {0}); });
       Model b;
       const std::string e = error_of([&] { restore_checkpoint(b, bad); });
       CHECK(contains(e, "/cracks/type"));
