@@ -18,12 +18,31 @@ void Model::compute_forces(double dt) {
   }
 }
 
+// The gather waits on the contacts its balls share with their partners (anywhere in the
+// arrays): it starts those loads kGatherAhead balls early.
+constexpr std::size_t kGatherAhead = 4;
+
+void Model::prefetch_listed_contacts(std::uint32_t s, bool stiffness) const {
+  for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
+    const std::uint32_t p = lists_.bb[k] >> 1;
+    if (bb_.contact[p] == kNoContact) continue;
+    const ContactGroupBase& G = *groups_[bb_.model[p]];
+    const std::uint32_t c = std::uint32_t(bb_.contact[p]);
+    const char* cc = reinterpret_cast<const char*>(&G.common[c]);
+    __builtin_prefetch(cc);
+    __builtin_prefetch(cc + sizeof(ContactCommon) - 1);
+    if (stiffness) __builtin_prefetch(&G.stiffness[c]);
+    asm volatile("");  // (a loop of prefetches alone counts as no work: GCC would drop it)
+  }
+}
+
 void Model::gather(bool stiffness) {
   const std::size_t n = balls.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n; ++s) {
+    if (s + kGatherAhead < n) prefetch_listed_contacts(std::uint32_t(s + kGatherAhead), stiffness);
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
-    double kt = 0, kr = 0, load = 0;
+    double kt = 0, kr = 0;
     const double r = balls.radius[s];
     for_each_listed_contact(std::uint32_t(s), [&](std::uint8_t g, std::uint32_t c, bool second) {
       const ContactGroupBase& G = *groups_[g];
@@ -42,7 +61,6 @@ void Model::gather(bool stiffness) {
         kt += k.tran;
         kr += k.tran * arm.squaredNorm() + k.rot;
       }
-      load += f.norm();
     });
     balls.force[s] = F;
     balls.moment[s] = M;
@@ -50,7 +68,6 @@ void Model::gather(bool stiffness) {
       balls.k_tran[s] = kt;
       balls.k_rot[s] = kr;
     }
-    balls.load[s] = load;
   }
   for (auto& w : walls) w.force.setZero(), w.moment.setZero(), w.stiffness = 0;
   for (std::size_t p = 0; p < bf_.size(); ++p) {

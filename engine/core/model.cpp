@@ -341,6 +341,21 @@ SolveResult Model::solve(const SolveLimits& lim) {
   return r;
 }
 
+// Each ball's sum of its contacts' force magnitudes, from the last force computation: the
+// ratios' loads. Summed only when a ratio is asked for (a solve's check, a history), not by
+// the gather every step: one serial pass in contact order, the same bits for any thread
+// count, valid whether or not the pair lists are (contacts never outlive their balls).
+std::vector<double> Model::contact_loads() const {
+  std::vector<double> load(balls.size(), 0.0);
+  for (const auto& g : groups_)
+    for (const ContactCommon& c : g->common) {
+      const double f = c.force.norm();
+      load[balls.slot(c.id1)] += f;
+      if (c.type == ContactType::BallBall) load[balls.slot(BallId(c.piece2))] += f;
+    }
+  return load;
+}
+
 std::pair<double, double> Model::unbalanced_ratios() const {
   const std::size_t n = balls.size();
   auto free_ball = [&](std::size_t s) {
@@ -349,8 +364,9 @@ std::pair<double, double> Model::unbalanced_ratios() const {
   auto unbalanced = [&](std::size_t s) {
     return (balls.force[s] + balls.applied_force_at(s) + balls.mass[s] * gravity).norm();
   };
+  const std::vector<double> contact = contact_loads();
   auto loads = [&](std::size_t s) {
-    return balls.load[s] + balls.mass[s] * gravity.norm() + balls.applied_force_at(s).norm();
+    return contact[s] + balls.mass[s] * gravity.norm() + balls.applied_force_at(s).norm();
   };
   const double su = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? unbalanced(s) : 0.0; });
   const double sl = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? loads(s) : 0.0; });

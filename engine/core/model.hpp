@@ -326,6 +326,8 @@ class Model {
       if (bf_.contact[p] != kNoContact) f(bf_.model[p], std::uint32_t(bf_.contact[p]), false);
     }
   }
+  std::vector<double> contact_loads() const;
+  void prefetch_listed_contacts(std::uint32_t s, bool stiffness) const;
   void run_hooks(HookPoint at);
   void deliver_events();
   void reorder_balls();

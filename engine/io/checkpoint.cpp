@@ -1,10 +1,11 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 7 (N balls, W walls, C contacts of a model; format 6 added
+// Layout, format_version 8 (N balls, W walls, C contacts of a model; format 6 added
 // domain_periodic, so a build that cannot run a periodic cell refuses its files; format 7
 // dropped the fields that follow from the rest, fj_radius, pb_sigma and pb_tau, and
-// keeps the dashpot force fd as the column dashpot):
+// keeps the dashpot force fd as the column dashpot; format 8 dropped the balls' column
+// load, which follows from the contact forces: older files' is not read):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -471,7 +472,6 @@ void save_all(hid_t file, const Model& m) {
   w.column(B + "/clump", b.clump);
   w.column(B + "/k_tran", b.k_tran);
   w.column(B + "/k_rot", b.k_rot);
-  w.column(B + "/load", b.load);
   std::vector<std::string> attr_names;
   for (const auto& [name, col] : b.attributes()) attr_names.push_back(name);
   w.strings(B + "/attribute_names", attr_names);
@@ -745,7 +745,7 @@ struct Saved {
     std::vector<std::uint8_t> fix, flags;
     std::vector<GroupMask> groups;
     std::vector<std::int32_t> clump;
-    std::vector<double> k_tran, k_rot, load;
+    std::vector<double> k_tran, k_rot;
     std::vector<std::pair<std::string, std::vector<double>>> attributes;
   } balls;
 
@@ -1031,7 +1031,6 @@ Saved read_all(const Reader& r) {
   b.clump = r.column<std::int32_t>(B + "/clump", n);
   b.k_tran = r.column<double>(B + "/k_tran", n);
   b.k_rot = r.column<double>(B + "/k_rot", n);
-  b.load = r.column<double>(B + "/load", n);
   const auto attr_names = r.strings(B + "/attribute_names");
   for (std::size_t k = 0; k < attr_names.size(); ++k) {
     if (attr_names[k].empty()) throw Error("dataset '/balls/attribute_names': an empty name");
@@ -1395,7 +1394,6 @@ void apply(Model& m, Saved& s) {
   B.clump = std::move(b.clump);
   B.k_tran = std::move(b.k_tran);
   B.k_rot = std::move(b.k_rot);
-  B.load = std::move(b.load);
   for (auto& [name, col] : b.attributes) B.attribute(name) = std::move(col);
   B.set_next_id(b.next_id);
 

@@ -100,3 +100,45 @@ TEST_CASE("solve stops at its step cap when not converged") {
   CHECK(m.step() == 250);
   CHECK(r.mean_ratio == doctest::Approx(1.0).scale(0));
 }
+
+// The ratios' loads: each ball's contact force magnitudes summed (plus its weight), from
+// the contacts themselves; the gather no longer keeps them per ball.
+TEST_CASE("the unbalanced-force ratios divide by each ball's contact force magnitudes and weight") {
+  Model m(4);
+  m.gravity = Vec3(0, 0, -9.81);
+  for (auto& w : make_box("bin", Vec3(0, 0, 0), Vec3(0.012, 0.012, 0.04))) m.add_wall(std::move(w));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}, {"dp_nratio", 0.3}});
+  m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 1e4}, {"ks", 1e4}, {"fric", 0.3}, {"dp_nratio", 0.3}});
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 6; ++k)
+        m.add_ball(ball_at(Vec3(0.002 + 0.004 * i + 1e-4 * k, 0.002 + 0.004 * j, 0.002 + 0.0041 * k), 1.8e-3));
+  fixed_dt(m, 1e-5);
+  m.cycle(4000);
+  auto expected = [&] {
+    std::vector<double> load(m.balls.size(), 0.0);
+    std::size_t bb = 0;
+    const auto& g = m.group(model_index("linear"));
+    for (const auto& c : g.common) {
+      load[m.balls.slot(c.id1)] += c.force.norm();
+      if (c.type == ContactType::BallBall) load[m.balls.slot(c.piece2)] += c.force.norm(), ++bb;
+    }
+    double su = 0, sl = 0, mx = 0;
+    for (std::size_t s = 0; s < m.balls.size(); ++s) {
+      const double u = (m.balls.force[s] + m.balls.mass[s] * m.gravity).norm();
+      const double l = load[s] + m.balls.mass[s] * m.gravity.norm();
+      su += u, sl += l, mx = std::max(mx, u / l);
+    }
+    CHECK(bb > 20);  // a pile, its balls touching
+    return std::pair<double, double>{su / sl, mx};
+  };
+  auto [mean, max] = expected();
+  CHECK(m.unbalanced_ratios().first == doctest::Approx(mean).epsilon(1e-12));
+  CHECK(m.unbalanced_ratios().second == doctest::Approx(max).epsilon(1e-12));
+  CHECK(mean < 0.5);  // settling: far below a free fall's 1
+  // A deleted ball's contacts go with it: the ratios follow at once, before any step.
+  m.delete_ball(m.balls.id[7]);
+  std::tie(mean, max) = expected();
+  CHECK(m.unbalanced_ratios().first == doctest::Approx(mean).epsilon(1e-12));
+  CHECK(m.unbalanced_ratios().second == doctest::Approx(max).epsilon(1e-12));
+}
