@@ -19,28 +19,35 @@ void Model::compute_forces(double dt) {
 }
 
 // The gather waits on the contacts its balls share with their partners (anywhere in the
-// arrays): it starts those loads kGatherAhead balls early.
+// arrays) once those no longer fit in the caches: it then starts the loads of the
+// contacts of the ball kGatherAhead balls ahead. Below kPrefetchBytes of contact data
+// (twice a 32 MiB last-level cache) that is only extra work: perf, one thread, the
+// gather's time against the force loop's: the CF 3 core (170 MB) 0.41 -> 0.26, case 1
+// (16 MB) 0.43 -> 0.48, case 2 (30 MB) 0.17 -> 0.19.
 constexpr std::size_t kGatherAhead = 4;
-
-void Model::prefetch_listed_contacts(std::uint32_t s, bool stiffness) const {
-  for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
-    const std::uint32_t p = lists_.bb[k] >> 1;
-    if (bb_.contact[p] == kNoContact) continue;
-    const ContactGroupBase& G = *groups_[bb_.model[p]];
-    const std::uint32_t c = std::uint32_t(bb_.contact[p]);
-    const char* cc = reinterpret_cast<const char*>(&G.common[c]);
-    __builtin_prefetch(cc);
-    __builtin_prefetch(cc + sizeof(ContactCommon) - 1);
-    if (stiffness) __builtin_prefetch(&G.stiffness[c]);
-    asm volatile("");  // (a loop of prefetches alone counts as no work: GCC would drop it)
-  }
-}
+constexpr std::size_t kPrefetchBytes = std::size_t(64) << 20;
 
 void Model::gather(bool stiffness) {
   const std::size_t n = balls.size();
+  std::size_t bytes = 0;
+  for (const auto& g : groups_) bytes += g->size() * (sizeof(ContactCommon) + (stiffness ? sizeof(ContactStiffness) : 0));
+  const bool prefetch = bytes > kPrefetchBytes;
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n; ++s) {
-    if (s + kGatherAhead < n) prefetch_listed_contacts(std::uint32_t(s + kGatherAhead), stiffness);
+    if (prefetch && s + kGatherAhead < n) {
+      const std::uint32_t t = std::uint32_t(s + kGatherAhead);
+      for (std::uint32_t k = lists_.bb_start[t]; k < lists_.bb_start[t + 1]; ++k) {
+        const std::uint32_t p = lists_.bb[k] >> 1;
+        if (bb_.contact[p] == kNoContact) continue;
+        const ContactGroupBase& G = *groups_[bb_.model[p]];
+        const std::uint32_t c = std::uint32_t(bb_.contact[p]);
+        const char* cc = reinterpret_cast<const char*>(&G.common[c]);
+        __builtin_prefetch(cc);
+        __builtin_prefetch(cc + sizeof(ContactCommon) - 1);
+        if (stiffness) __builtin_prefetch(&G.stiffness[c]);
+        asm volatile("");  // (a loop of prefetches alone counts as no work: GCC would drop it)
+      }
+    }
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0;
     const double r = balls.radius[s];

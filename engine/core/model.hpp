@@ -327,7 +327,6 @@ class Model {
     }
   }
   std::vector<double> contact_loads() const;
-  void prefetch_listed_contacts(std::uint32_t s, bool stiffness) const;
   void run_hooks(HookPoint at);
   void deliver_events();
   void reorder_balls();
