@@ -110,12 +110,6 @@ GroupMask check_groups(lua_State* L, int idx, Model& m, const char* what) {
           model_of(h).geometry_changed();                                                  \
         }                                                                                  \
   }
-#define BALL_NUM_RO(NAME, FIELD, UNIT, DOC)                                                \
-  Property<BallHandle> {                                                                   \
-    NAME, UNIT, DOC,                                                                       \
-        [](lua_State* L, BallHandle& h) { lua_pushnumber(L, model_of(h).balls.FIELD[ball_slot(L, h)]); }, \
-        nullptr                                                                            \
-  }
 
 const std::vector<Property<BallHandle>> kBallProps = {
     {"id", "-", "Stable id (survives deletion of other balls and storage reordering).",
@@ -135,8 +129,10 @@ const std::vector<Property<BallHandle>> kBallProps = {
      [](lua_State* L, BallHandle& h, int i) {
        model_of(h).balls.set_density(ball_slot(L, h), check_number(L, i, "density"));
      }},
-    BALL_NUM_RO("mass", mass, "kg", "Mass, from radius and density."),
-    BALL_NUM_RO("inertia", inertia, "kg m^2", "Moment of inertia of the sphere, 2/5 m R^2."),
+    {"mass", "kg", "Mass, from radius and density.",
+     [](lua_State* L, BallHandle& h) { lua_pushnumber(L, model_of(h).balls.mass(ball_slot(L, h))); }, nullptr},
+    {"inertia", "kg m^2", "Moment of inertia of the sphere, 2/5 m R^2.",
+     [](lua_State* L, BallHandle& h) { lua_pushnumber(L, model_of(h).balls.inertia(ball_slot(L, h))); }, nullptr},
     {"damp", "-", "Local damping coefficient (0 to 1; PFC's local damping).",
      [](lua_State* L, BallHandle& h) { lua_pushnumber(L, model_of(h).balls.damp[ball_slot(L, h)]); },
      [](lua_State* L, BallHandle& h, int i) {
@@ -427,23 +423,24 @@ struct Column {
   const char* name;
   std::vector<Vec3> Balls::*vec = nullptr;
   std::vector<double> Balls::*num = nullptr;
+  double (Balls::*computed)(std::size_t) const = nullptr;  // read-only, from the rest
   bool writable;
   bool geometry;  // writing changes geometry (forces and detection must be redone)
 };
 const std::vector<Column> kColumns = {
-    {"pos", &Balls::pos, nullptr, true, true},
-    {"vel", &Balls::vel, nullptr, true, true},
-    {"spin", &Balls::spin, nullptr, true, true},
-    {"force", &Balls::force, nullptr, false, false},
-    {"moment", &Balls::moment, nullptr, false, false},
-    {"applied_force", &Balls::applied_force, nullptr, true, false},
-    {"applied_moment", &Balls::applied_moment, nullptr, true, false},
-    {"disp", &Balls::disp, nullptr, false, false},
-    {"radius", nullptr, &Balls::radius, true, true},
-    {"density", nullptr, &Balls::density, true, false},
-    {"mass", nullptr, &Balls::mass, false, false},
-    {"inertia", nullptr, &Balls::inertia, false, false},
-    {"damp", nullptr, &Balls::damp, true, false},
+    {"pos", &Balls::pos, nullptr, nullptr, true, true},
+    {"vel", &Balls::vel, nullptr, nullptr, true, true},
+    {"spin", &Balls::spin, nullptr, nullptr, true, true},
+    {"force", &Balls::force, nullptr, nullptr, false, false},
+    {"moment", &Balls::moment, nullptr, nullptr, false, false},
+    {"applied_force", &Balls::applied_force, nullptr, nullptr, true, false},
+    {"applied_moment", &Balls::applied_moment, nullptr, nullptr, true, false},
+    {"disp", &Balls::disp, nullptr, nullptr, false, false},
+    {"radius", nullptr, &Balls::radius, nullptr, true, true},
+    {"density", nullptr, &Balls::density, nullptr, true, false},
+    {"mass", nullptr, nullptr, &Balls::mass, false, false},
+    {"inertia", nullptr, nullptr, &Balls::inertia, false, false},
+    {"damp", nullptr, &Balls::damp, nullptr, true, false},
 };
 
 const Column& find_column(lua_State* L, const std::string& q, const char* fn) {
@@ -494,10 +491,9 @@ int m_get(lua_State* L) {
         lua_rawseti(L, -2, lua_Integer(3 * k + d + 1));
       }
   } else {
-    const auto& v = B.*c.num;
     lua_createtable(L, int(slots.size()), 0);
     for (std::size_t k = 0; k < slots.size(); ++k) {
-      lua_pushnumber(L, v[slots[k]]);
+      lua_pushnumber(L, c.computed ? (B.*c.computed)(slots[k]) : (B.*c.num)[slots[k]]);
       lua_rawseti(L, -2, lua_Integer(k + 1));
     }
   }

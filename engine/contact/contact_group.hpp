@@ -444,7 +444,7 @@ class ContactGroup final : public ContactGroupBase {
     __builtin_prefetch(&x.balls.vel[b]);
     __builtin_prefetch(&x.balls.spin[b]);
     __builtin_prefetch(&x.balls.radius[b]);
-    __builtin_prefetch(&x.balls.mass[b]);
+    __builtin_prefetch(&x.balls.density[b]);  // (the mass follows from it and the radius)
   }
   template <class S>
   static S declared_defaults(const std::vector<Field<S>>& fs) {
@@ -533,8 +533,8 @@ template <bool kEnergy>
         k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
         k.r1 = B.radius[a];
         k.r2 = B.radius[b];
-        k.m1 = B.mass[a];
-        k.m2 = B.mass[b];
+        k.m1 = B.mass(a);
+        k.m2 = B.mass(b);
       } else {
         const std::uint32_t s = x.bf.ball[p];
         const Wall& w = x.walls[x.bf.wall[p]];
@@ -549,7 +549,7 @@ template <bool kEnergy>
         k.wmean = 0.5 * (w.spin + B.spin[s]);
         k.r1 = B.radius[s];
         k.r2 = 0;
-        k.m1 = B.mass[s];
+        k.m1 = B.mass(s);
         k.m2 = kInf;
       }
       k.type = cc.type;

@@ -7,12 +7,10 @@
 
 namespace talus {
 
-double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
-
 template <class Self, class F>
 void Balls::for_each_column(Self& b, F&& f) {
   f(b.id); f(b.pos); f(b.vel); f(b.spin); f(b.force); f(b.moment); f(b.applied_force);
-  f(b.applied_moment); f(b.disp); f(b.radius); f(b.density); f(b.mass); f(b.inertia); f(b.damp);
+  f(b.applied_moment); f(b.disp); f(b.radius); f(b.density); f(b.damp);
   f(b.fix); f(b.flags); f(b.groups); f(b.clump); f(b.k_tran); f(b.k_rot);
   for (auto& [name, col] : b.attrs_) f(col);
 }
@@ -38,7 +36,6 @@ BallId Balls::create(const BallSpec& s, BallId forced_id) {
   } else {
     ++next_id_;
   }
-  const double m = s.density * sphere_volume(s.radius);
   id.push_back(bid);
   pos.push_back(s.pos);
   vel.push_back(s.vel);
@@ -49,8 +46,6 @@ BallId Balls::create(const BallSpec& s, BallId forced_id) {
   disp.push_back(Vec3::Zero());
   radius.push_back(s.radius);
   density.push_back(s.density);
-  mass.push_back(m);
-  inertia.push_back(0.4 * m * s.radius * s.radius);
   damp.push_back(s.damp);
   fix.push_back(0);
   flags.push_back(0);
@@ -89,15 +84,11 @@ std::uint32_t Balls::slot(BallId bid) const {
 void Balls::set_radius(std::uint32_t s, double r) {
   require_positive("ball " + std::to_string(id[s]), "radius", r);
   radius[s] = r;
-  mass[s] = density[s] * sphere_volume(r);
-  inertia[s] = 0.4 * mass[s] * r * r;
 }
 
 void Balls::set_density(std::uint32_t s, double rho) {
   require_positive("ball " + std::to_string(id[s]), "density", rho);
   density[s] = rho;
-  mass[s] = rho * sphere_volume(radius[s]);
-  inertia[s] = 0.4 * mass[s] * radius[s] * radius[s];
 }
 
 void Balls::set_damp(std::uint32_t s, double d) {

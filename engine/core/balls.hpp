@@ -12,6 +12,8 @@
 
 namespace talus {
 
+inline double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+
 // Fixity bits: velocity components 0..2, spin components 3..5.
 enum FixBits : std::uint8_t {
   kFixVx = 1, kFixVy = 2, kFixVz = 4, kFixWx = 8, kFixWy = 16, kFixWz = 32,
@@ -50,7 +52,12 @@ class Balls {
   BallId next_id() const { return next_id_; }
   void set_next_id(BallId n) { next_id_ = n; }
 
-  // Setters that validate and keep mass and inertia consistent.
+  // Mass and moment of inertia follow from radius and density: computed where used, not
+  // stored (16 B a ball), with the same arithmetic as ever, so the same bits.
+  double mass(std::size_t s) const { return density[s] * sphere_volume(radius[s]); }
+  double inertia(std::size_t s) const { return 0.4 * mass(s) * radius[s] * radius[s]; }
+
+  // Setters that validate.
   void set_radius(std::uint32_t s, double r);
   void set_density(std::uint32_t s, double rho);
   void set_damp(std::uint32_t s, double d);
@@ -81,7 +88,7 @@ class Balls {
   // use_applied() before writing them.
   std::vector<Vec3> applied_force, applied_moment;
   std::vector<Vec3> disp;                           // displacement since creation
-  std::vector<double> radius, density, mass, inertia, damp;
+  std::vector<double> radius, density, damp;
   std::vector<std::uint8_t> fix, flags;
   std::vector<GroupMask> groups;
   std::vector<std::int32_t> clump;  // -1: a free ball (clumps will own pebbles)
@@ -98,6 +105,5 @@ class Balls {
   BallId next_id_ = 1;
 };
 
-double sphere_volume(double r);
 
 }  // namespace talus

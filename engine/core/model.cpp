@@ -362,11 +362,11 @@ std::pair<double, double> Model::unbalanced_ratios() const {
     return !(balls.flags[s] & kGhost) && (balls.fix[s] & kFixVel) != kFixVel;
   };
   auto unbalanced = [&](std::size_t s) {
-    return (balls.force[s] + balls.applied_force_at(s) + balls.mass[s] * gravity).norm();
+    return (balls.force[s] + balls.applied_force_at(s) + balls.mass(s) * gravity).norm();
   };
   const std::vector<double> contact = contact_loads();
   auto loads = [&](std::size_t s) {
-    return contact[s] + balls.mass[s] * gravity.norm() + balls.applied_force_at(s).norm();
+    return contact[s] + balls.mass(s) * gravity.norm() + balls.applied_force_at(s).norm();
   };
   const double su = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? unbalanced(s) : 0.0; });
   const double sl = det_sum<double>(n, [&](std::size_t s) { return free_ball(s) ? loads(s) : 0.0; });
@@ -384,7 +384,7 @@ double Model::kinetic_energy() const {
   // a clump counts once, as a rigid body, not as the sum of its overlapping pebbles
   const double free = det_sum<double>(balls.size(), [&](std::size_t s) {
     if (balls.clump[s] >= 0) return 0.0;
-    return 0.5 * (balls.mass[s] * balls.vel[s].squaredNorm() + balls.inertia[s] * balls.spin[s].squaredNorm());
+    return 0.5 * (balls.mass(s) * balls.vel[s].squaredNorm() + balls.inertia(s) * balls.spin[s].squaredNorm());
   });
   double rigid = 0;
   for (const Clump& c : clumps) rigid += c.kinetic_energy();

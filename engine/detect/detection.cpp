@@ -412,7 +412,7 @@ void Model::create_contact(ContactType t, std::uint32_t p) {
   InitContext ic;
   ic.type = t;
   ic.r1 = balls.radius[sa];
-  ic.m1 = balls.mass[sa];
+  ic.m1 = balls.mass(sa);
   auto ball_lookup = [this](std::uint32_t s) {
     return [this, s](std::string_view name) -> std::optional<double> {
       const auto* col = balls.find_attribute(std::string(name));
@@ -425,7 +425,7 @@ void Model::create_contact(ContactType t, std::uint32_t p) {
     const std::uint32_t sb = bb_.b[p];
     c.piece2 = balls.id[sb];
     ic.r2 = balls.radius[sb];
-    ic.m2 = balls.mass[sb];
+    ic.m2 = balls.mass(sb);
     l2 = ball_lookup(sb);
   } else {
     const Wall& w = walls[bf_.wall[p]];

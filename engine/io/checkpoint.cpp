@@ -4,8 +4,9 @@
 // Layout, format_version 8 (N balls, W walls, C contacts of a model; format 6 added
 // domain_periodic, so a build that cannot run a periodic cell refuses its files; format 7
 // dropped the fields that follow from the rest, fj_radius, pb_sigma and pb_tau, and
-// keeps the dashpot force fd as the column dashpot; format 8 dropped the balls' column
-// load, which follows from the contact forces: older files' is not read):
+// keeps the dashpot force fd as the column dashpot; format 8 dropped the balls' columns
+// load, mass and inertia, which follow from the contact forces and from radius and
+// density: older files' are not read):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -463,8 +464,6 @@ void save_all(hid_t file, const Model& m) {
   w.column(B + "/disp", b.disp);
   w.column(B + "/radius", b.radius);
   w.column(B + "/density", b.density);
-  w.column(B + "/mass", b.mass);
-  w.column(B + "/inertia", b.inertia);
   w.column(B + "/damp", b.damp);
   w.column(B + "/fix", b.fix);
   w.column(B + "/flags", b.flags);
@@ -741,7 +740,7 @@ struct Saved {
     BallId next_id = 1;
     std::vector<BallId> id;
     std::vector<Vec3> pos, vel, spin, force, moment, applied_force, applied_moment, disp;
-    std::vector<double> radius, density, mass, inertia, damp;
+    std::vector<double> radius, density, damp;
     std::vector<std::uint8_t> fix, flags;
     std::vector<GroupMask> groups;
     std::vector<std::int32_t> clump;
@@ -1022,8 +1021,6 @@ Saved read_all(const Reader& r) {
   b.disp = r.vectors(B + "/disp", n);
   b.radius = r.column<double>(B + "/radius", n);
   b.density = r.column<double>(B + "/density", n);
-  b.mass = r.column<double>(B + "/mass", n);
-  b.inertia = r.column<double>(B + "/inertia", n);
   b.damp = r.column<double>(B + "/damp", n);
   b.fix = r.column<std::uint8_t>(B + "/fix", n);
   b.flags = r.column<std::uint8_t>(B + "/flags", n);
@@ -1385,8 +1382,6 @@ void apply(Model& m, Saved& s) {
   B.disp = std::move(b.disp);
   B.radius = std::move(b.radius);
   B.density = std::move(b.density);
-  B.mass = std::move(b.mass);
-  B.inertia = std::move(b.inertia);
   B.damp = std::move(b.damp);
   B.fix = std::move(b.fix);
   B.flags = std::move(b.flags);

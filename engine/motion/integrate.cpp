@@ -44,7 +44,7 @@ void Model::integrate(double dt) {
 #pragma omp parallel for schedule(static) reduction(min : bad)
   for (std::size_t s = 0; s < n; ++s) {
     if ((balls.flags[s] & kGhost) || balls.clump[s] >= 0) continue;  // pebbles move with their clump
-    const double m = balls.mass[s], alpha = relaxing_ ? 0.0 : balls.damp[s];
+    const double m = balls.mass(s), alpha = relaxing_ ? 0.0 : balls.damp[s];
     const unsigned fix = balls.fix[s];
     const Vec3 body = (applied ? balls.applied_force[s] : Vec3::Zero()) + m * gravity;
     const Vec3 F = balls.force[s] + body;
@@ -55,10 +55,10 @@ void Model::integrate(double dt) {
     if (alpha == 0 && fix == 0) {
       // The common case, a free undamped ball: the same arithmetic, fewer branches.
       v += F * ((1.0 / m) * dt);
-      w += M * ((1.0 / balls.inertia[s]) * dt);
+      w += M * ((1.0 / balls.inertia(s)) * dt);
     } else {
       fd = advance(v, F, 1.0 / m, alpha, dt, fix & 7u);
-      md = advance(w, M, 1.0 / balls.inertia[s], alpha, dt, fix >> 3);
+      md = advance(w, M, 1.0 / balls.inertia(s), alpha, dt, fix >> 3);
     }
     const Vec3 dx = v * dt;
     balls.pos[s] += dx;

@@ -30,7 +30,7 @@ void Model::fire_adjust(double dt_max) {
   const std::size_t n = balls.size();
   auto moving = [&](std::size_t s) { return !(balls.flags[s] & kGhost) && balls.clump[s] < 0; };
   auto net_force = [&](std::size_t s) {
-    return free_part(balls.force[s] + balls.applied_force_at(s) + balls.mass[s] * gravity, balls.fix[s], 1u);
+    return free_part(balls.force[s] + balls.applied_force_at(s) + balls.mass(s) * gravity, balls.fix[s], 1u);
   };
   auto net_moment = [&](std::size_t s) {
     return free_part(balls.moment[s] + balls.applied_moment_at(s), balls.fix[s], 8u);

@@ -35,12 +35,12 @@ double Model::compute_dt() {
   for (std::size_t s = 0; s < n; ++s) {
     if (balls.flags[s] & kGhost) continue;
     const double kt = balls.k_tran[s], kr = balls.k_rot[s];
-    if (kt > 0) crit = std::min(crit, balls.mass[s] / kt);
-    if (kr > 0) crit = std::min(crit, balls.inertia[s] / kr);
+    if (kt > 0) crit = std::min(crit, balls.mass(s) / kt);
+    if (kr > 0) crit = std::min(crit, balls.inertia(s) / kr);
     if (tol > 0) {
       const double v = balls.vel[s].norm();
       const double a =
-          (balls.force[s] + balls.applied_force_at(s) + balls.mass[s] * gravity).norm() / balls.mass[s];
+          (balls.force[s] + balls.applied_force_at(s) + balls.mass(s) * gravity).norm() / balls.mass(s);
       const double denom = v + std::sqrt(v * v + 4 * a * tol);
       if (denom > 0) kin = std::min(kin, 2 * tol / denom);
     }

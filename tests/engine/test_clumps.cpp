@@ -78,7 +78,7 @@ TEST_CASE("the model's kinetic energy counts a clump once, as a rigid body") {
   BallSpec b = ball_at(Vec3(1, 1, 1), 1e-3);
   b.vel = Vec3(1, 0, 0);
   const BallId id = m.add_ball(b);
-  const double mb = m.balls.mass[m.balls.slot(id)];
+  const double mb = m.balls.mass(m.balls.slot(id));
   CHECK(m.kinetic_energy() == doctest::Approx(m.clumps[0].kinetic_energy() + 0.5 * mb).epsilon(1e-14).scale(0));
 }
 

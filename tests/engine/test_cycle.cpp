@@ -125,8 +125,8 @@ TEST_CASE("the unbalanced-force ratios divide by each ball's contact force magni
     }
     double su = 0, sl = 0, mx = 0;
     for (std::size_t s = 0; s < m.balls.size(); ++s) {
-      const double u = (m.balls.force[s] + m.balls.mass[s] * m.gravity).norm();
-      const double l = load[s] + m.balls.mass[s] * m.gravity.norm();
+      const double u = (m.balls.force[s] + m.balls.mass(s) * m.gravity).norm();
+      const double l = load[s] + m.balls.mass(s) * m.gravity.norm();
       su += u, sl += l, mx = std::max(mx, u / l);
     }
     CHECK(bb > 20);  // a pile, its balls touching

@@ -23,7 +23,7 @@ double sliding_acceleration(const char* model, const std::vector<NamedValue>& pr
   m.balls.damp[s] = 0.7;
   m.cycle(20000);
   m.balls.damp[s] = 0;
-  const double weight = m.balls.mass[s] * 9.81;
+  const double weight = m.balls.mass(s) * 9.81;
   m.balls.use_applied();
   m.balls.applied_force[s] = Vec3(2 * mu * weight, 0, 0);
   m.cycle(2000);

@@ -199,7 +199,7 @@ TEST_CASE("history: a falling ball's height and speed at the multiples of every"
   REQUIRE(n.steps.size() == 50);
   for (std::size_t i = 0; i < n.steps.size(); ++i) CHECK(n.values[i] == double(n.steps[i]));
 
-  const double mass = m.balls.mass[0];
+  const double mass = m.balls.mass(0);
   const History& ke = m.histories.get("ke");
   REQUIRE(ke.steps.size() == 10);
   for (std::size_t i = 0; i < ke.steps.size(); ++i) {

@@ -16,7 +16,7 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
   m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}, {"dp_nratio", beta}});
   m.cycle(1);
-  const double mass = m.balls.mass[0], I = m.balls.inertia[0];
+  const double mass = m.balls.mass(0), I = m.balls.inertia(0);
   const double f = std::sqrt(1 + beta * beta) - beta;
   const double k = kn / (f * f);
   // The contact point is (almost) R from each centre: rotational stiffness k R^2.
@@ -39,7 +39,7 @@ TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed ste
   CHECK(m.balls.k_tran[0] == 0);  // never summed yet
   m.timestep.kind = TimestepMode::Auto;
   m.cycle(1);
-  const double mass = m.balls.mass[0], I = m.balls.inertia[0];
+  const double mass = m.balls.mass(0), I = m.balls.inertia(0);
   const double arm = (m.balls.pos[1] - m.balls.pos[0]).norm() / 2;
   const double expected = 0.8 * std::min(std::sqrt(mass / kn), std::sqrt(I / (kn * arm * arm)));
   CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-6));
@@ -91,8 +91,8 @@ TEST_CASE("fixed components do not move; applied loads accelerate as F/m") {
   m.cycle(1000);
   const std::uint32_t sa = m.balls.slot(a), sb = m.balls.slot(b);
   CHECK(m.balls.pos[sa].z() == 0.0);
-  CHECK(m.balls.vel[sa].x() == doctest::Approx(2e-3 / m.balls.mass[sa] * m.time()).epsilon(1e-12).scale(0));
-  CHECK(m.balls.spin[sb].z() == doctest::Approx(1e-6 / m.balls.inertia[sb] * m.time()).epsilon(1e-12).scale(0));
+  CHECK(m.balls.vel[sa].x() == doctest::Approx(2e-3 / m.balls.mass(sa) * m.time()).epsilon(1e-12).scale(0));
+  CHECK(m.balls.spin[sb].z() == doctest::Approx(1e-6 / m.balls.inertia(sb) * m.time()).epsilon(1e-12).scale(0));
   CHECK(m.balls.vel[sb].z() == doctest::Approx(-9.81 * m.time()).epsilon(1e-12).scale(0));
 }
 

@@ -156,7 +156,7 @@ TEST_CASE("a periodic gas: the same bits on 1 and 2 threads, momentum kept, ball
                              Vec3(u(m.rng) - 0.5, u(m.rng) - 0.5, u(m.rng) - 0.5) * 0.2));
     auto momentum = [&] {
       Vec3 p = Vec3::Zero();
-      for (std::uint32_t s = 0; s < m.balls.size(); ++s) p += m.balls.mass[s] * m.balls.vel[s];
+      for (std::uint32_t s = 0; s < m.balls.size(); ++s) p += m.balls.mass(s) * m.balls.vel[s];
       return p;
     };
     Run r;

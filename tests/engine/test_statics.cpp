@@ -48,7 +48,7 @@ TEST_CASE("floor force equals the weight of balls settled in a facet box") {
         b.damp = 0.7;
         m.add_ball(b);
       }
-  for (double mass : m.balls.mass) weight += mass * 9.81;
+  for (std::size_t s = 0; s < m.balls.size(); ++s) weight += m.balls.mass(s) * 9.81;
   // a ball far away, moving at a fixed velocity: neither damping nor FIRE may change it
   BallSpec driven = ball_at(Vec3(1, 0, 0), 1e-3);
   driven.vel = Vec3(0.01, 0, 0);

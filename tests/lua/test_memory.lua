@@ -59,3 +59,26 @@ test.case("applied loads take memory only once a ball has one, and survive a res
   test.equal(r:memory().balls - talus.restore(dir .. "/plain.h5"):memory().balls, 10 * 48,
              "restored with its columns; a model saved without loads restores without them")
 end)
+
+test.case("a ball's mass and inertia follow its radius and density (computed, not stored)", function()
+  local m = talus.model{}
+  local b = m:ball{ pos = {0, 0, 0}, radius = 2e-3, density = 2650 }
+  local function check(r, rho, what)
+    local mass = rho * (4 / 3 * math.pi * r * r * r)
+    test.near(b.mass, mass, 1e-15, what .. ": m = rho 4/3 pi r^3")
+    test.near(b.inertia, 0.4 * mass * r * r, 1e-15, what .. ": I = 2/5 m r^2")
+    test.equal(m:get("mass")[1], b.mass, what .. ": m:get('mass') is the same number")
+    test.equal(m:get("inertia")[1], b.inertia, what .. ": m:get('inertia') is the same number")
+  end
+  check(2e-3, 2650, "created")
+  b.radius = 3e-3
+  check(3e-3, 2650, "radius changed")
+  b.density = 1000
+  check(3e-3, 1000, "density changed")
+  m:ball{ pos = {1, 0, 0}, radius = 1e-3 }
+  local path = test.out_dir("memory") .. "/one_ball.h5"
+  m:save(path)
+  local r = talus.restore(path)
+  test.equal(r:find_ball(b.id).mass, b.mass, "restored: the same mass, bit for bit")
+  test.equal(r:find_ball(b.id).inertia, b.inertia, "restored: the same inertia, bit for bit")
+end)
