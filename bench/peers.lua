@@ -52,14 +52,16 @@ function peers.run_talus(executable, script, args, threads)
   return rate, bytes, values
 end
 
--- Date, commit and machine for the results table; the path of a new table
--- bench/results/<date>T<hour><minute>-<name>.csv (a second run on one day keeps the first's).
+-- Date, commit and machine for a results table; the path of a new table,
+-- bench/results/<date>T<hhmmss>-<name>.csv (UTC; to the second, so that a later run never
+-- replaces an earlier one's file: by the minute, two short runs shared one name).
 function peers.stamp()
   return os.date("!%Y-%m-%d"), (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown",
     (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
 end
 function peers.results_path(name)
-  return string.format("bench/results/%s-%s.csv", os.date("!%Y-%m-%dT%H%M"), name)
+  os.execute("mkdir -p bench/results")
+  return string.format("bench/results/%s-%s.csv", os.date("!%Y-%m-%dT%H%M%S"), name)
 end
 
 return peers

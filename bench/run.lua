@@ -1,6 +1,6 @@
 -- The Talus side of the benchmark harness (`make bench`): each case at 1 and 2 threads,
 -- particle-steps per second and peak memory per particle, printed as a table and written
--- to bench/results/<date>T<hhmm>-cases.csv (UTC) with the commit and machine. Case 1
+-- to bench/results/<date>T<hhmmss>-cases.csv (UTC) with the commit and machine. Case 1
 -- against the peer codes is bench/granular_peers.lua, case 4 (scaling) bench/scaling.lua:
 -- see bench/README.md.
 --   talus run bench/run.lua [balls=50000] [steps=2000] [cases=granular,bonded,flatjoint]
@@ -9,6 +9,7 @@ local pile = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
 local p = talus.param_table{ balls = 50000, steps = 2000, cases = "granular,bonded,flatjoint", only = "", threads = 1 }
 
 local peak_rss_kb = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/memory.lua")
+local peers = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/peers.lua")
 
 -- Case 1: frictional balls (radii 0.4-0.6 mm) settled in a box, then timed under gravity.
 -- Cases 2 and 3: a bonded cubic-ish block (parallel bonds, flat joints 3 x 1) under gravity
@@ -74,13 +75,10 @@ for case in p.cases:gmatch("[^,]+") do
   end
 end
 
--- bench/results/<date>T<hhmm>-cases.csv, written atomically (a run never replaces an
+-- bench/results/<date>T<hhmmss>-cases.csv, written atomically (a run never replaces an
 -- earlier one's file)
-local date = os.date("!%Y-%m-%d")
-local commit = (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown"
-local machine = (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
-os.execute("mkdir -p bench/results")
-local path = "bench/results/" .. os.date("!%Y-%m-%dT%H%M") .. "-cases.csv"
+local date, commit, machine = peers.stamp()
+local path = peers.results_path("cases")
 local lines = { "date,commit,machine,code,case,threads,balls,contacts,particle_steps_per_s,peak_bytes_per_particle" }
 for _, r in ipairs(rows) do
   lines[#lines + 1] = string.format("%s,%s,%s,talus,%s,%d,%d,%d,%.6g,%.0f", date, commit, machine, r.case, r.threads,

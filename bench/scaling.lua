@@ -14,6 +14,7 @@ local talus = require "talus"
 local here = (debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
 local pile = dofile(here .. "/pile.lua")
 local rss_kb = dofile(here .. "/memory.lua")
+local peers = dofile(here .. "/peers.lua")
 local p = talus.param_table{ sizes = "10000,100000,1000000,2500000", threads = "1,2", tile = 10000, steps = 500,
                              only = 0, nthreads = 1, dt = 1e-6 }
 
@@ -91,15 +92,13 @@ for size in p.sizes:gmatch("[^,]+") do
   end
 end
 
--- bench/results/<date>T<time>-scaling.csv, written atomically
-local commit = (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown"
-local machine = (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
-local date = os.date("!%Y-%m-%d")
+-- bench/results/<date>T<hhmmss>-scaling.csv, written atomically
+local date, commit, machine = peers.stamp()
 local lines = { "date,commit,machine,case,threads,balls,contacts,steps,particle_steps_per_s,peak_bytes_per_ball,engine_bytes_per_ball" }
 for _, r in ipairs(rows) do
   lines[#lines + 1] = string.format("%s,%s,%s,scaling,%d,%d,%d,%d,%.6g,%.0f,%.0f", date, commit, machine, r.threads, r.balls,
     r.contacts, r.steps, r.rate, r.peak, r.engine)
 end
-local path = string.format("bench/results/%s-scaling.csv", os.date("!%Y-%m-%dT%H%M"))
+local path = peers.results_path("scaling")
 require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")
 print("wrote " .. path)
