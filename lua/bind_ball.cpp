@@ -128,6 +128,7 @@ const std::vector<Property<BallHandle>> kBallProps = {
      [](lua_State* L, BallHandle& h) { lua_pushnumber(L, model_of(h).balls.density[ball_slot(L, h)]); },
      [](lua_State* L, BallHandle& h, int i) {
        model_of(h).balls.set_density(ball_slot(L, h), check_number(L, i, "density"));
+       model_of(h).masses_changed();
      }},
     {"mass", "kg", "Mass, from radius and density.",
      [](lua_State* L, BallHandle& h) { lua_pushnumber(L, model_of(h).balls.mass(ball_slot(L, h))); }, nullptr},
@@ -543,6 +544,7 @@ int m_set(lua_State* L) {
     else if (q == "damp") B.set_damp(s, vals[k]);
   }
   if (c && c->geometry) lm.model->geometry_changed();
+  if (q == "density") lm.model->masses_changed();
   lua_pushinteger(L, lua_Integer(slots.size()));
   return 1;
 }

@@ -32,7 +32,8 @@ void Model::gather(bool stiffness) {
   std::size_t bytes = 0;
   for (const auto& g : groups_) bytes += g->size() * (sizeof(ContactCommon) + (stiffness ? sizeof(ContactStiffness) : 0));
   const bool prefetch = bytes > kPrefetchBytes;
-#pragma omp parallel for schedule(static)
+  double least = kInf;  // (a minimum: the same for any order, so for any thread count)
+#pragma omp parallel for schedule(static) reduction(min : least)
   for (std::size_t s = 0; s < n; ++s) {
     if (prefetch && s + kGatherAhead < n) {
       const std::uint32_t t = std::uint32_t(s + kGatherAhead);
@@ -71,11 +72,12 @@ void Model::gather(bool stiffness) {
     });
     balls.force[s] = F;
     balls.moment[s] = M;
-    if (stiffness) {
-      balls.k_tran[s] = kt;
-      balls.k_rot[s] = kr;
+    if (stiffness && !(balls.flags[s] & kGhost)) {
+      if (kt > 0) least = std::min(least, balls.mass(s) / kt);
+      if (kr > 0) least = std::min(least, balls.inertia(s) / kr);
     }
   }
+  if (stiffness) least_m_over_k_ = least;
   for (auto& w : walls) w.force.setZero(), w.moment.setZero(), w.stiffness = 0;
   for (std::size_t p = 0; p < bf_.size(); ++p) {
     if (bf_.contact[p] == kNoContact) continue;

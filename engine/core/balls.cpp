@@ -11,7 +11,7 @@ template <class Self, class F>
 void Balls::for_each_column(Self& b, F&& f) {
   f(b.id); f(b.pos); f(b.vel); f(b.spin); f(b.force); f(b.moment); f(b.applied_force);
   f(b.applied_moment); f(b.disp); f(b.radius); f(b.density); f(b.damp);
-  f(b.fix); f(b.flags); f(b.groups); f(b.clump); f(b.k_tran); f(b.k_rot);
+  f(b.fix); f(b.flags); f(b.groups); f(b.clump);
   for (auto& [name, col] : b.attrs_) f(col);
 }
 
@@ -51,8 +51,6 @@ BallId Balls::create(const BallSpec& s, BallId forced_id) {
   flags.push_back(0);
   groups.push_back(s.groups);
   clump.push_back(-1);
-  k_tran.push_back(0.0);
-  k_rot.push_back(0.0);
   for (auto& [name, col] : attrs_) col.push_back(0.0);
   if (slot_of_id_.size() <= bid) slot_of_id_.resize(bid + 1, kNoSlot);
   slot_of_id_[bid] = static_cast<std::uint32_t>(id.size() - 1);

@@ -92,9 +92,6 @@ class Balls {
   std::vector<std::uint8_t> fix, flags;
   std::vector<GroupMask> groups;
   std::vector<std::int32_t> clump;  // -1: a free ball (clumps will own pebbles)
-  // From the last force gather: timestep stiffness sums. Kept with the ball so they
-  // follow reordering and go into checkpoints.
-  std::vector<double> k_tran, k_rot;
 
  private:
   // f(column) for every per-ball array (Self: Balls or const Balls).

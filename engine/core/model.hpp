@@ -188,6 +188,9 @@ class Model {
   // Call after editing ball or wall positions, radii or velocities directly, so forces are
   // recomputed and detection runs again before the next step.
   void geometry_changed() { invalidate(); }
+  // After a density change: the automatic time step's m/k is summed again before the
+  // next step (a lighter ball needs a shorter step at once).
+  void masses_changed() { stiffness_valid_ = false; }
 
   // ---- contact models
   Assignment assignment;
@@ -280,6 +283,8 @@ class Model {
   // measured), and whether a full rebuild is due at the next force computation.
   double measured_dt() const { return measured_dt_; }
   void set_measured_dt(double dt) { measured_dt_ = dt; }
+  double least_m_over_k() const { return least_m_over_k_; }
+  void set_least_m_over_k(double v) { least_m_over_k_ = v; }
   bool rebuild_pending() const { return need_rebuild_; }
 
  private:
@@ -350,7 +355,11 @@ class Model {
   WallId next_wall_id_ = 1;
   int next_hook_ = 1;
   bool forces_valid_ = false, need_rebuild_ = true, rules_dirty_ = true;
-  bool stiffness_valid_ = false;  // balls.k_tran and k_rot are from the last force gather
+  bool stiffness_valid_ = false;  // least_m_over_k_ is from the last force gather
+  // The least m/k over the balls (mass over the summed translational stiffnesses of its
+  // contacts, inertia over the rotational ones) at the last gather that summed them: the
+  // square of the critical time step. One number, not the sums per ball (16 B a ball).
+  double least_m_over_k_ = kInf;
   bool relaxing_ = false;  // FIRE solve in progress: local damping is off
   FireState fire_;
   int threads_ = 0;

@@ -6,7 +6,8 @@
 // dropped the fields that follow from the rest, fj_radius, pb_sigma and pb_tau, and
 // keeps the dashpot force fd as the column dashpot; format 8 dropped the balls' columns
 // load, mass and inertia, which follow from the contact forces and from radius and
-// density: older files' are not read):
+// density (older files' are not read), and its k_tran and k_rot, whose least m/k is kept
+// as the model attribute timestep_least_m_over_k (older files': computed from them)):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -414,6 +415,7 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "timestep_safety", m.timestep.safety);
   w.attr(M, "timestep_max", m.timestep.max);
   w.attr(M, "timestep_measured_dt", m.measured_dt());
+  w.attr(M, "timestep_least_m_over_k", m.least_m_over_k());
   w.attr(M, "skin", m.skin);
   w.attr(M, "energy_tracking", m.energy_tracking);
   w.attr(M, "reorder_every", std::uint32_t(m.reorder_every));
@@ -469,8 +471,6 @@ void save_all(hid_t file, const Model& m) {
   w.column(B + "/flags", b.flags);
   w.column(B + "/groups", b.groups);
   w.column(B + "/clump", b.clump);
-  w.column(B + "/k_tran", b.k_tran);
-  w.column(B + "/k_rot", b.k_rot);
   std::vector<std::string> attr_names;
   for (const auto& [name, col] : b.attributes()) attr_names.push_back(name);
   w.strings(B + "/attribute_names", attr_names);
@@ -721,7 +721,7 @@ void save_all(hid_t file, const Model& m) {
 struct Saved {
   Vec3 gravity;
   TimestepMode timestep;
-  double measured_dt = kInf, skin = 0;
+  double measured_dt = kInf, least_m_over_k = kInf, skin = 0;
   bool energy_tracking = false;
   std::uint32_t reorder_every = 0;
   Domain domain;
@@ -744,7 +744,6 @@ struct Saved {
     std::vector<std::uint8_t> fix, flags;
     std::vector<GroupMask> groups;
     std::vector<std::int32_t> clump;
-    std::vector<double> k_tran, k_rot;
     std::vector<std::pair<std::string, std::vector<double>>> attributes;
   } balls;
 
@@ -956,6 +955,7 @@ Saved read_all(const Reader& r) {
   s.timestep.safety = r.attr<double>(M, "timestep_safety");
   s.timestep.max = r.attr<double>(M, "timestep_max");
   s.measured_dt = r.attr<double>(M, "timestep_measured_dt");
+  if (r.has_attr(M, "timestep_least_m_over_k")) s.least_m_over_k = r.attr<double>(M, "timestep_least_m_over_k");
   s.skin = r.attr<double>(M, "skin");
   s.energy_tracking = r.attr<bool>(M, "energy_tracking");
   s.reorder_every = r.attr<std::uint32_t>(M, "reorder_every");
@@ -1026,8 +1026,17 @@ Saved read_all(const Reader& r) {
   b.flags = r.column<std::uint8_t>(B + "/flags", n);
   b.groups = r.column<GroupMask>(B + "/groups", n);
   b.clump = r.column<std::int32_t>(B + "/clump", n);
-  b.k_tran = r.column<double>(B + "/k_tran", n);
-  b.k_rot = r.column<double>(B + "/k_rot", n);
+  if (r.exists(B + "/k_tran")) {  // per-ball stiffness sums (before format 8): their least m/k is what the step needs
+    const auto kt = r.column<double>(B + "/k_tran", n), kr = r.column<double>(B + "/k_rot", n);
+    double least = kInf;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (b.flags[s] & kGhost) continue;
+      const double mass = b.density[s] * sphere_volume(b.radius[s]), I = 0.4 * mass * b.radius[s] * b.radius[s];
+      if (kt[s] > 0) least = std::min(least, mass / kt[s]);
+      if (kr[s] > 0) least = std::min(least, I / kr[s]);
+    }
+    s.least_m_over_k = least;
+  }
   const auto attr_names = r.strings(B + "/attribute_names");
   for (std::size_t k = 0; k < attr_names.size(); ++k) {
     if (attr_names[k].empty()) throw Error("dataset '/balls/attribute_names': an empty name");
@@ -1387,8 +1396,6 @@ void apply(Model& m, Saved& s) {
   B.flags = std::move(b.flags);
   B.groups = std::move(b.groups);
   B.clump = std::move(b.clump);
-  B.k_tran = std::move(b.k_tran);
-  B.k_rot = std::move(b.k_rot);
   for (auto& [name, col] : b.attributes) B.attribute(name) = std::move(col);
   B.set_next_id(b.next_id);
 
@@ -1418,6 +1425,7 @@ void apply(Model& m, Saved& s) {
                                                           : m.balls.pos;
   m.wall_travel() = std::move(s.wall_travel);
   m.set_measured_dt(s.measured_dt);
+  m.set_least_m_over_k(s.least_m_over_k);
   m.set_state_after_restore(s.time, s.step, s.dt, s.effective_skin, s.rebuild_count,
                             s.forces_valid, s.energy, s.next_wall_id, s.seed);
   // The restore's detection pass clears the pending flag; the run that was saved would

@@ -30,13 +30,11 @@ double Model::compute_dt() {
   // |v| dt + |a| dt^2 <= tol, so an approaching pair cannot jump deep into overlap and
   // the candidate lists last at least ten steps.
   const double tol = 0.05 * skin_;
-  double crit = kInf, kin = kInf;
-#pragma omp parallel for schedule(static) reduction(min : crit, kin)
+  const double crit = least_m_over_k_;
+  double kin = kInf;
+#pragma omp parallel for schedule(static) reduction(min : kin)
   for (std::size_t s = 0; s < n; ++s) {
     if (balls.flags[s] & kGhost) continue;
-    const double kt = balls.k_tran[s], kr = balls.k_rot[s];
-    if (kt > 0) crit = std::min(crit, balls.mass(s) / kt);
-    if (kr > 0) crit = std::min(crit, balls.inertia(s) / kr);
     if (tol > 0) {
       const double v = balls.vel[s].norm();
       const double a =

@@ -36,14 +36,14 @@ TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed ste
   m.timestep.kind = TimestepMode::Fixed;
   m.timestep.fixed = 1e-7;
   m.cycle(3);
-  CHECK(m.balls.k_tran[0] == 0);  // never summed yet
+  CHECK(m.least_m_over_k() == kInf);  // never summed yet
   m.timestep.kind = TimestepMode::Auto;
   m.cycle(1);
   const double mass = m.balls.mass(0), I = m.balls.inertia(0);
   const double arm = (m.balls.pos[1] - m.balls.pos[0]).norm() / 2;
   const double expected = 0.8 * std::min(std::sqrt(mass / kn), std::sqrt(I / (kn * arm * arm)));
   CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-6));
-  CHECK(m.balls.k_tran[0] > 0);
+  CHECK(m.least_m_over_k() == doctest::Approx(std::min(mass / kn, I / (kn * arm * arm))).epsilon(1e-6));
 }
 
 TEST_CASE("automatic time step: kinematic limit for a fast free ball") {

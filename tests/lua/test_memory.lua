@@ -82,3 +82,24 @@ test.case("a ball's mass and inertia follow its radius and density (computed, no
   test.equal(r:find_ball(b.id).mass, b.mass, "restored: the same mass, bit for bit")
   test.equal(r:find_ball(b.id).inertia, b.inertia, "restored: the same inertia, bit for bit")
 end)
+
+test.case("a density change sets the automatic time step of the very next step", function()
+  -- two touching balls, linear springs: the step is 0.8 sqrt(min(m/k, I/(k arm^2))),
+  -- so a hundredth of the density gives a tenth of the step at once (the model keeps
+  -- only the least m/k of its last force computation, and a density change renews it)
+  for _, how in ipairs{ "property", "m:set" } do
+    local m = talus.model{}
+    m:contact_model{ model = "linear", type = "ball-ball", kn = 1e6, ks = 5e5 }
+    local a = m:ball{ pos = {0, 0, 0}, radius = 0.01 }
+    local b = m:ball{ pos = {0.02 - 1e-7, 0, 0}, radius = 0.01 }
+    m:cycle(1)
+    local dt1 = m.dt
+    if how == "property" then
+      a.density, b.density = a.density / 100, b.density / 100
+    else
+      m:set("density", a.density / 100)
+    end
+    m:cycle(1)
+    test.near(m.dt / dt1, 0.1, 1e-4, how .. ": the step follows the new masses at once")
+  end
+end)
