@@ -72,10 +72,7 @@ void Model::gather(bool stiffness) {
     });
     balls.force[s] = F;
     balls.moment[s] = M;
-    if (stiffness && !(balls.flags[s] & kGhost)) {
-      if (kt > 0) least = std::min(least, balls.mass(s) / kt);
-      if (kr > 0) least = std::min(least, balls.inertia(s) / kr);
-    }
+    if (stiffness) least = std::min(least, balls.least_m_over_k(s, kt, kr));
   }
   if (stiffness) least_m_over_k_ = least;
   for (auto& w : walls) w.force.setZero(), w.moment.setZero(), w.stiffness = 0;

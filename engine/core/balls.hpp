@@ -1,6 +1,7 @@
 #pragma once
 // Balls, stored as a structure of arrays indexed by slot. Ids are stable: deleting a
 // ball or reordering storage changes slots, never ids.
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -56,6 +57,16 @@ class Balls {
   // stored (16 B a ball), with the same arithmetic as ever, so the same bits.
   double mass(std::size_t s) const { return density[s] * sphere_volume(radius[s]); }
   double inertia(std::size_t s) const { return 0.4 * mass(s) * radius[s] * radius[s]; }
+  // The ball's least m/k for the automatic time step, given its summed translational and
+  // rotational timestep stiffnesses: min(m/kt, I/kr), a zero sum not counting; inf for a
+  // ghost (its own domain steps it).
+  double least_m_over_k(std::size_t s, double kt, double kr) const {
+    double least = kInf;
+    if (flags[s] & kGhost) return least;
+    if (kt > 0) least = std::min(least, mass(s) / kt);
+    if (kr > 0) least = std::min(least, inertia(s) / kr);
+    return least;
+  }
 
   // Setters that validate.
   void set_radius(std::uint32_t s, double r);
@@ -101,6 +112,5 @@ class Balls {
   std::map<std::string, std::vector<double>> attrs_;
   BallId next_id_ = 1;
 };
-
 
 }  // namespace talus

@@ -398,8 +398,8 @@ double Model::strain_energy() const {
 }
 
 void Model::set_state_after_restore(double time, std::uint64_t step, double dt, double skin_used,
-                                    std::uint32_t rebuilds, bool forces_valid, Energy e,
-                                    WallId next_wall, std::uint64_t seed) {
+                                    std::uint32_t rebuilds, bool forces_valid, bool stiffness_valid,
+                                    Energy e, WallId next_wall, std::uint64_t seed) {
   time_ = time;
   step_ = step;
   dt_ = dt;
@@ -413,7 +413,7 @@ void Model::set_state_after_restore(double time, std::uint64_t step, double dt, 
   wall_travel_.resize(walls.size(), 0.0);
   if (balls.size() > 0) rebuild(true);
   forces_valid_ = forces_valid;
-  stiffness_valid_ = forces_valid;  // the saved per-ball stiffnesses
+  stiffness_valid_ = forces_valid && stiffness_valid;  // the saved least m/k
 }
 
 }  // namespace talus

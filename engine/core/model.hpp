@@ -274,8 +274,8 @@ class Model {
   double effective_skin() const { return skin_; }
   std::uint32_t rebuild_count() const { return rebuilds_; }
   void set_state_after_restore(double time, std::uint64_t step, double dt, double skin,
-                               std::uint32_t rebuilds, bool forces_valid, Energy e,
-                               WallId next_wall, std::uint64_t seed);
+                               std::uint32_t rebuilds, bool forces_valid, bool stiffness_valid,
+                               Energy e, WallId next_wall, std::uint64_t seed);
   std::size_t wall_index(WallId id) const;
 
   WallId next_wall_id() const { return next_wall_id_; }
@@ -284,6 +284,8 @@ class Model {
   double measured_dt() const { return measured_dt_; }
   void set_measured_dt(double dt) { measured_dt_ = dt; }
   double least_m_over_k() const { return least_m_over_k_; }
+  // whether it is from the forces' last gather (not after fixed steps, which skip the sums)
+  bool stiffness_valid() const { return stiffness_valid_; }
   void set_least_m_over_k(double v) { least_m_over_k_ = v; }
   bool rebuild_pending() const { return need_rebuild_; }
 

@@ -56,6 +56,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -416,6 +417,7 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "timestep_max", m.timestep.max);
   w.attr(M, "timestep_measured_dt", m.measured_dt());
   w.attr(M, "timestep_least_m_over_k", m.least_m_over_k());
+  w.attr(M, "timestep_stiffness_valid", m.stiffness_valid());
   w.attr(M, "skin", m.skin);
   w.attr(M, "energy_tracking", m.energy_tracking);
   w.attr(M, "reorder_every", std::uint32_t(m.reorder_every));
@@ -722,6 +724,7 @@ struct Saved {
   Vec3 gravity;
   TimestepMode timestep;
   double measured_dt = kInf, least_m_over_k = kInf, skin = 0;
+  bool stiffness_valid = false;  // least_m_over_k is from the forces' last gather
   bool energy_tracking = false;
   std::uint32_t reorder_every = 0;
   Domain domain;
@@ -744,6 +747,7 @@ struct Saved {
     std::vector<std::uint8_t> fix, flags;
     std::vector<GroupMask> groups;
     std::vector<std::int32_t> clump;
+    std::vector<double> k_tran, k_rot;  // files before format 8: the timestep stiffness sums
     std::vector<std::pair<std::string, std::vector<double>>> attributes;
   } balls;
 
@@ -955,7 +959,10 @@ Saved read_all(const Reader& r) {
   s.timestep.safety = r.attr<double>(M, "timestep_safety");
   s.timestep.max = r.attr<double>(M, "timestep_max");
   s.measured_dt = r.attr<double>(M, "timestep_measured_dt");
-  if (r.has_attr(M, "timestep_least_m_over_k")) s.least_m_over_k = r.attr<double>(M, "timestep_least_m_over_k");
+  if (r.has_attr(M, "timestep_least_m_over_k")) {
+    s.least_m_over_k = r.attr<double>(M, "timestep_least_m_over_k");
+    s.stiffness_valid = r.attr<bool>(M, "timestep_stiffness_valid");
+  }
   s.skin = r.attr<double>(M, "skin");
   s.energy_tracking = r.attr<bool>(M, "energy_tracking");
   s.reorder_every = r.attr<std::uint32_t>(M, "reorder_every");
@@ -1026,16 +1033,9 @@ Saved read_all(const Reader& r) {
   b.flags = r.column<std::uint8_t>(B + "/flags", n);
   b.groups = r.column<GroupMask>(B + "/groups", n);
   b.clump = r.column<std::int32_t>(B + "/clump", n);
-  if (r.exists(B + "/k_tran")) {  // per-ball stiffness sums (before format 8): their least m/k is what the step needs
-    const auto kt = r.column<double>(B + "/k_tran", n), kr = r.column<double>(B + "/k_rot", n);
-    double least = kInf;
-    for (std::size_t s = 0; s < n; ++s) {
-      if (b.flags[s] & kGhost) continue;
-      const double mass = b.density[s] * sphere_volume(b.radius[s]), I = 0.4 * mass * b.radius[s] * b.radius[s];
-      if (kt[s] > 0) least = std::min(least, mass / kt[s]);
-      if (kr[s] > 0) least = std::min(least, I / kr[s]);
-    }
-    s.least_m_over_k = least;
+  if (r.exists(B + "/k_tran")) {  // before format 8: per-ball sums, whose least m/k apply() takes
+    b.k_tran = r.column<double>(B + "/k_tran", n);
+    b.k_rot = r.column<double>(B + "/k_rot", n);
   }
   const auto attr_names = r.strings(B + "/attribute_names");
   for (std::size_t k = 0; k < attr_names.size(); ++k) {
@@ -1398,6 +1398,10 @@ void apply(Model& m, Saved& s) {
   B.clump = std::move(b.clump);
   for (auto& [name, col] : b.attributes) B.attribute(name) = std::move(col);
   B.set_next_id(b.next_id);
+  for (std::size_t k = 0; k < b.k_tran.size(); ++k)
+    s.least_m_over_k = std::min(s.least_m_over_k, B.least_m_over_k(k, b.k_tran[k], b.k_rot[k]));
+  // (an older file saved after fixed steps holds sums of zero: none to go by)
+  if (!b.k_tran.empty()) s.stiffness_valid = std::isfinite(s.least_m_over_k);
 
   // Walls go straight into the list: add_wall would hand out new ids.
   for (auto& x : s.walls) {
@@ -1427,7 +1431,7 @@ void apply(Model& m, Saved& s) {
   m.set_measured_dt(s.measured_dt);
   m.set_least_m_over_k(s.least_m_over_k);
   m.set_state_after_restore(s.time, s.step, s.dt, s.effective_skin, s.rebuild_count,
-                            s.forces_valid, s.energy, s.next_wall_id, s.seed);
+                            s.forces_valid, s.stiffness_valid, s.energy, s.next_wall_id, s.seed);
   // The restore's detection pass clears the pending flag; the run that was saved would
   // have done a full rebuild (reorder, new reference) at its next force computation.
   if (s.rebuild_pending) m.rules_changed();

@@ -123,5 +123,5 @@ test.case("a file of format 6 (fd and the edge stresses saved as fields) restore
   test.near(c.pb_sigma, -c.pb_fn / (math.pi * 1e-6), 1e-12, "pb_sigma from the saved bond force (no bending)")
   local path = test.out_dir("derived_fields") .. "/format7.h5"
   m:save(path)
-  test.equal(talus.restore(path):contacts()[1].fd.x, c.fd.x, "saved again (format 7) and restored: bit for bit")
+  test.equal(talus.restore(path):contacts()[1].fd.x, c.fd.x, "saved again (current format) and restored: bit for bit")
 end)

@@ -103,3 +103,23 @@ test.case("a density change sets the automatic time step of the very next step",
     test.near(m.dt / dt1, 0.1, 1e-4, how .. ": the step follows the new masses at once")
   end
 end)
+
+test.case("a model saved after fixed steps, restored and switched to the automatic step, sums its stiffnesses", function()
+  -- fixed steps skip the sums; the file says so, and the first automatic step after the
+  -- restore sums them: 0.8 sqrt(min(m/k, I/(k arm^2))), not the step of no stiffness
+  local kn, R = 1e6, 0.01
+  local m = talus.model{ timestep = 1e-7 }
+  m:contact_model{ model = "linear", type = "ball-ball", kn = kn, ks = 0.5 * kn }
+  m:ball{ pos = {0, 0, 0}, radius = R }
+  m:ball{ pos = {2 * R - 1e-5, 0, 0}, radius = R }
+  m:cycle(3)
+  local path = test.out_dir("memory") .. "/fixed_steps.h5"
+  m:save(path)
+  local r = talus.restore(path)
+  r.timestep = "auto"
+  local a, b = r:find_ball(1), r:find_ball(2)
+  local arm = math.abs(b.pos.x - a.pos.x) / 2  -- (the sums are those at the saved positions)
+  r:cycle(1)
+  local expected = 0.8 * math.min(math.sqrt(a.mass / kn), math.sqrt(a.inertia / (kn * arm * arm)))
+  test.near(r.dt, expected, 1e-6, "the first automatic step after the restore")
+end)
