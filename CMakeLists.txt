@@ -34,6 +34,11 @@ target_include_directories(talus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engin
 target_include_directories(talus_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(talus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES})
 target_compile_definitions(talus_engine PUBLIC TALUS_VERSION="${PROJECT_VERSION}")
+# Eigen and the standard headers every file includes, parsed once per target instead of
+# once per file: a clean build on 2 cores takes about a third less time (make test's
+# 10-minute budget includes the build).
+set(TALUS_COMMON_HEADERS <Eigen/Geometry> <vector> <algorithm> <cmath> <functional> <map> <random> <memory>)
+target_precompile_headers(talus_engine PRIVATE ${TALUS_COMMON_HEADERS})
 
 # The Lua layer. Debian's liblua5.4-c++ is Lua compiled as C++: lua_error unwinds with an
 # exception, so destructors in binding functions run. libedit gives the REPL line editing.
@@ -47,6 +52,7 @@ target_include_directories(talus_lua PUBLIC ${LUA_INCLUDE_DIR} ${CMAKE_CURRENT_S
                            PRIVATE ${TALUS_EDITLINE_INCLUDE_DIR})
 target_link_libraries(talus_lua PUBLIC talus_engine ${TALUS_LUA_CXX_LIBRARY} ${TALUS_EDITLINE_LIBRARY})
 target_compile_definitions(talus_lua PRIVATE TALUS_SOURCE_STDLIB="${CMAKE_CURRENT_SOURCE_DIR}/stdlib")
+target_precompile_headers(talus_lua REUSE_FROM talus_engine)
 add_executable(talus lua/main.cpp)
 target_link_libraries(talus PRIVATE talus_lua)
 add_executable(talus-bench-detect bench/detect_sizes.cpp)
@@ -58,6 +64,9 @@ enable_testing()
 file(GLOB TALUS_ENGINE_TESTS CONFIGURE_DEPENDS tests/engine/*.cpp)
 add_executable(engine-tests ${TALUS_ENGINE_TESTS})
 target_link_libraries(engine-tests PRIVATE talus_engine doctest::doctest)
+target_precompile_headers(engine-tests PRIVATE <doctest/doctest.h> ${TALUS_COMMON_HEADERS})
+# main.cpp defines DOCTEST_CONFIG_IMPLEMENT before it includes doctest: no precompiled copy
+set_source_files_properties(tests/engine/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 list(APPEND CMAKE_MODULE_PATH ${doctest_DIR})
 include(doctest)
 # Engine tests run one thread each unless a test sets its own count, so that ctest can

@@ -44,11 +44,13 @@ void print_results(lua_State* L, int base) {
     lua_pushvalue(L, base + i);
     if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
       lua_pop(L, 1);
-      line += (i > 1 ? "\t" : "") + std::string(luaL_tolstring(L, base + i, nullptr));
+      if (i > 1) line += '\t';
+      line += luaL_tolstring(L, base + i, nullptr);
       lua_pop(L, 1);
       continue;
     }
-    line += (i > 1 ? "\t" : "") + std::string(lua_tostring(L, -1));
+    if (i > 1) line += '\t';
+    line += lua_tostring(L, -1);
     lua_pop(L, 1);
   }
   lua_pop(L, 1);

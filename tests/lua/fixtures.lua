@@ -41,14 +41,33 @@ end
 -- A small flat-jointed sample from genesis in a vessel (the options of genesis.vessel
 -- without model and modulus): joints with tensile strength fixtures.TEN and cohesion
 -- 10 TEN, E = 0.1 GPa, seed 5.
+-- Each vessel is packed once per test process: later calls restore the saved sample
+-- (a restore is exact, so they get the same model a new packing would give).
 fixtures.TEN = 1e5
+local packed = setmetatable({}, { __gc = function(t) for _, f in pairs(t) do os.remove(f) end end })
+local function vessel_key(vessel)
+  local keys, parts = {}, {}
+  for k in pairs(vessel) do keys[#keys + 1] = k end
+  table.sort(keys)
+  for _, k in ipairs(keys) do
+    local v = vessel[k]
+    parts[#parts + 1] = k .. "=" .. (type(v) == "table" and table.concat(v, ",") or tostring(v))
+  end
+  return table.concat(parts, ";")
+end
 function fixtures.flat_jointed(vessel)
+  local key = vessel_key(vessel)
+  if packed[key] then return talus.restore(packed[key]) end
   local m = talus.model{ seed = 5 }
   vessel.model, vessel.modulus = m, 1e8
   local v = talus.genesis.vessel(vessel)
   talus.genesis.pack{ model = m, vessel = v, psd = fixtures.uniform_psd, pressure = 1e5, emod = 1e8 }
   talus.genesis.finalise{ model = m, vessel = v, gap_ratio = 0.1, bond = { model = "flatjoint", fj_emod = 1e8,
     fj_kratio = 2, fj_nal = 3, fj_ten = fixtures.TEN, fj_coh = 10 * fixtures.TEN, fj_fric = 0.5 } }
+  local file = os.tmpname()
+  os.remove(file)
+  packed[key] = file .. ".h5"
+  m:save(packed[key])
   return m
 end
 

@@ -83,17 +83,19 @@ test.case("failure envelope: UCS and a confined test from one stored sample, Moh
   local f = assert(io.open(prefix .. "_summary.csv"))
   test.equal(f:read("l"), "confining,peak,E,nu")
   f:close()
-  -- resumable: a stopped envelope had kept its UCS and tension results; run again, it
-  -- takes them up, runs the confined test (now with a checkpoint) and ends the same
+  -- resumable: a stopped envelope had kept its UCS and confined results; run again, it
+  -- takes them up, runs the tension test (the cheapest; a confined test's own resume is
+  -- tested above) and ends the same
   local kept = lab.kept
   local ck = test.out_dir("lab") .. "/envelope_ck"
   kept(ck .. "_ucs.result", function() return e.tests[1] end)
-  kept(ck .. "_tension.result", function() return e.tension_test end)
+  kept(ck .. "_confined_100000.result", function() return e.tests[2] end)
   local again = lab.envelope{ model = m, confining = { 1e5 }, platen = { emod = 1e8 }, rate = 5, settle_steps = 2000,
                               tension = true, checkpoint = ck }
   test.equal(again.tests[1].curve.stress[7], e.tests[1].curve.stress[7], "the kept UCS curve, bit for bit")
-  test.equal(again.points[2][2], e.points[2][2], "the confined test run again ends at the same peak")
+  test.equal(again.points[2][2], e.points[2][2], "the kept confined peak")
   test.equal(again.mohr_coulomb.cohesion, e.mohr_coulomb.cohesion)
+  test.equal(again.tensile, e.tensile, "the tension test run again ends at the same strength")
   test.equal(again.ucs_t, e.ucs_t)
   for _, name in ipairs{ "ucs", "confined_100000", "tension" } do
     test.is_true(io.open(ck .. "_" .. name .. ".result") == nil, name .. ": kept result removed at the end")

@@ -78,13 +78,14 @@ end)
 
 test.case("in a hydrostatically packed sample the vessel's stress is the wall stress; a central sphere reads it", function()
   -- 4,000 grains packed by grain scaling to 0.1 MPa in a frictionless box of 15 grain
-  -- diameters, well equilibrated (mean force ratio 1e-4)
+  -- diameters, equilibrated to a mean force ratio of 1e-3 (6,100 steps; 1e-4 took 17,730
+  -- and read the same within the tolerances below)
   local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
   local L = 0.03
   local m = talus.model{ seed = 4 }
   local v = talus.genesis.vessel{ model = m, shape = "box", lo = {0, 0, 0}, hi = {L, L, L}, modulus = 1e8 }
   local r = talus.genesis.pack{ model = m, vessel = v, psd = fixtures.uniform_psd, pressure = 1e5, emod = 1e8,
-                                ratio = 1e-4 }
+                                ratio = 1e-3 }
   test.is_true(r.balls > 3500, r.balls .. " grains")
   local wall = 0
   for _, w in ipairs(v.walls) do wall = wall + math.abs(w.force.x) + math.abs(w.force.y) + math.abs(w.force.z) end
@@ -92,15 +93,17 @@ test.case("in a hydrostatically packed sample the vessel's stress is the wall st
   local function pressure(x) local s = x.stress; return -(s[1][1] + s[2][2] + s[3][3]) / 3 end
   -- Every contact inside a region around the whole vessel, wall contacts included: the
   -- sum of f (x) l over them is the wall forces times the box size, exactly in static
-  -- equilibrium (the unbalanced forces left at ratio 1e-4 are the difference).
+  -- equilibrium (the unbalanced forces left at ratio 1e-3 are the difference: measured
+  -- 2e-4 at seed 4, -9e-5 and 1.4e-4 at seeds 3 and 5).
   local e = 1e-3
   local all = m:measure{ box = { lo = {-e, -e, -e}, hi = {L + e, L + e, L + e} } }
   test.near(pressure(all) * all.volume / L ^ 3, wall, 1e-3, "the whole vessel's stress is the wall stress")
   -- The walls order the grains beside them into a looser layer that carries less than the
   -- wall stress, so the interior carries more: the outermost tenth of the box on each side
   -- (about 1.5 grain diameters, with the wall contacts) reads below the wall stress and
-  -- the cube inside it above (measured at seeds 3, 4, 5: shell -1.8 to -5.3 %, cube +2 to
-  -- +4 %; at 22 grain diameters instead of 15 the sphere below still read +2.9 to +4.8 %).
+  -- the cube inside it above (measured at seeds 3, 4, 5: shell -0.2 to -6.0 %, cube +0.2
+  -- to +5.8 %; at ratio 1e-4 and 22 grain diameters instead of 15 the sphere below still
+  -- read +2.9 to +4.8 %).
   local function sum(lo, hi)
     local x = m:measure{ box = { lo = {lo, lo, lo}, hi = {hi, hi, hi} } }
     return pressure(x) * x.volume
@@ -110,9 +113,9 @@ test.case("in a hydrostatically packed sample the vessel's stress is the wall st
   test.is_true(shell < wall, string.format("the wall layer carries less: %.4g < %.4g Pa", shell, wall))
   test.is_true(inner / (0.8 * L) ^ 3 > wall, "the interior carries more")
   -- So a central sphere of radius 0.4 L (about 1,100 grains) reads the wall stress within
-  -- that excess (measured: +2.0 % and +5.0 % at seeds 3 and 4; +3.6 % at seed 3
-  -- equilibrated to 1e-5), its components within the scatter of a frictionless packing
-  -- over 1,100 grains (at seed 4: +3.2 to +6.0 %).
+  -- that excess (measured: +0.4, +2.4, +6.1 % at seeds 3, 4, 5), its components within
+  -- the scatter of a frictionless packing over 1,100 grains (at seed 4: -0.2 to +5.7 %;
+  -- at seed 5 up to +8.2 %).
   local sphere = m:measure{ sphere = { center = {L / 2, L / 2, L / 2}, radius = 0.4 * L } }
   test.is_true(sphere.balls > 1000, sphere.balls .. " grains in the sphere")
   test.near(pressure(sphere), wall, 0.07, "the central sphere reads the wall stress")
@@ -120,17 +123,19 @@ test.case("in a hydrostatically packed sample the vessel's stress is the wall st
 end)
 
 test.case("in a periodic cell packed hydrostatically a measurement sphere reads the applied stress within 2 %", function()
-  -- The same grains as above (seed 4, 15 grain diameters) packed in a periodic cell: no
-  -- walls, so no wall layer, and the stress the cell carries is the applied one. A
-  -- sphere then reads it up to the scatter of the force network alone (measured over
-  -- seeds 1 to 5, spheres of 0.45 L at the centre, at the corner and off-centre: -1.9 to
-  -- +0.8 %, RMS 0.9 %; between walls the same sphere reads +2 to +5 % too much).
+  -- The same grains as above (seed 4, 15 grain diameters, ratio 1e-3) packed in a
+  -- periodic cell: no walls, so no wall layer, and the stress the cell carries is the
+  -- applied one. A sphere then reads it up to the scatter of the force network alone
+  -- (measured over seeds 1 to 5, spheres of 0.45 L at the centre and at the corner: -1.4
+  -- to +1.3 %, off-centre up to +2.9 %; equilibrated to 1e-4, all three -1.9 to +0.8 %;
+  -- between walls the same sphere reads +2 to +5 % too much). The cell itself reads
+  -- +2.6 to +3.9 % above the target at 1e-3 (the packing stops within its tolerance).
   local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
   local L = 0.03
   local m = talus.model{ seed = 4 }
   local v = talus.genesis.vessel{ model = m, shape = "periodic", lo = {0, 0, 0}, hi = {L, L, L} }
   local r = talus.genesis.pack{ model = m, vessel = v, psd = fixtures.uniform_psd, pressure = 1e5, emod = 1e8,
-                                ratio = 1e-4 }
+                                ratio = 1e-3 }
   test.is_true(r.converged, "packed to the target pressure")
   test.is_true(r.balls > 3500, r.balls .. " grains")
   local function pressure(x) local s = x.stress; return -(s[1][1] + s[2][2] + s[3][3]) / 3 end
