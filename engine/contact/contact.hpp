@@ -1,6 +1,8 @@
 #pragma once
 // What every contact has, whatever its model.
+#include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "contact/model_api.hpp"
 
@@ -38,10 +40,18 @@ inline Vec3 contact_arm(const ContactCommon& c, double r, bool second = false) {
 }
 
 // A contact's stiffnesses for the automatic time step, side by side because the gather
-// reads both for every contact of a ball.
+// reads both for every contact of a ball. Single precision, rounded up: the time step
+// they give is at most 1.2e-7 shorter than from the doubles, never longer, and the
+// gather reads half the bytes (8 B a contact less, 43 B per grain on the CF 3 core).
 struct ContactStiffness {
-  double tran = 0;  // translational
-  double rot = 0;   // rotational, of pure moment springs
+  float tran = 0;  // translational
+  float rot = 0;   // rotational, of pure moment springs
+  static ContactStiffness of(double k_tran, double k_rot) { return {float_up(k_tran), float_up(k_rot)}; }
+  // the least float >= x (x >= 0 and finite or infinite)
+  static float float_up(double x) {
+    const float f = float(x);
+    return double(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+  }
 };
 
 inline std::uint64_t facet_key(WallId wall, std::uint32_t facet) {

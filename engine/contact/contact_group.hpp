@@ -571,7 +571,7 @@ template <bool kEnergy>
       cc.gap = k.gap;
       cc.force = out.force;
       cc.moment = out.moment;
-      stiffness[i] = {out.k_tran, out.k_rot};
+      stiffness[i] = ContactStiffness::of(out.k_tran, out.k_rot);
       if constexpr (kEnergy) {
         de_slip[i] = out.de_slip;
         de_dashpot[i] = out.de_dashpot;

@@ -21,8 +21,12 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   const double k = kn / (f * f);
   // The contact point is (almost) R from each centre: rotational stiffness k R^2.
   const double arm = R - 0.5e-5;
-  const double expected = 0.8 * std::min(std::sqrt(mass / k), std::sqrt(I / (k * arm * arm)));
-  CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-12).scale(0));
+  const auto step = [&](double kt) { return 0.8 * std::min(std::sqrt(mass / kt), std::sqrt(I / (kt * arm * arm))); };
+  // the contact keeps k in single precision, rounded up: the step is at most 1.2e-7
+  // shorter than from k itself, never longer
+  CHECK(m.dt() == doctest::Approx(step(ContactStiffness::float_up(k))).epsilon(1e-12).scale(0));
+  CHECK(m.dt() <= step(k) * (1 + 1e-15));
+  CHECK(m.dt() >= step(k) * (1 - 1.2e-7));
 }
 
 TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed step skipped are redone") {

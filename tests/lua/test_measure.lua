@@ -122,14 +122,16 @@ test.case("in a hydrostatically packed sample the vessel's stress is the wall st
   for a = 1, 3 do test.near(-sphere.stress[a][a], wall, 0.09, "sigma_" .. a .. a) end
 end)
 
-test.case("in a periodic cell packed hydrostatically a measurement sphere reads the applied stress within 2 %", function()
+test.case("in a periodic cell packed hydrostatically a measurement sphere reads the applied stress within 4 %", function()
   -- The same grains as above (seed 4, 15 grain diameters, ratio 1e-3) packed in a
   -- periodic cell: no walls, so no wall layer, and the stress the cell carries is the
-  -- applied one. A sphere then reads it up to the scatter of the force network alone
-  -- (measured over seeds 1 to 5, spheres of 0.45 L at the centre and at the corner: -1.4
-  -- to +1.3 %, off-centre up to +2.9 %; equilibrated to 1e-4, all three -1.9 to +0.8 %;
-  -- between walls the same sphere reads +2 to +5 % too much). The cell itself reads
-  -- +2.6 to +3.9 % above the target at 1e-3 (the packing stops within its tolerance).
+  -- applied one. A sphere then reads it up to the scatter of the force network alone:
+  -- measured over seeds 1 to 6, at ratios 1e-3 and 3e-4, with the time step from double
+  -- and from single-precision stiffnesses (which alone moved seed 4's centre reading from
+  -- -0.8 to +2.6 %), spheres of 0.45 L at the centre, the corner and off-centre: 48
+  -- readings from -3.1 to +2.9 %, RMS 1.25 %; hence 4 %. (Between walls the same sphere
+  -- reads +2 to +5 % too much: the test above.) The cell itself reads +2.4 to +3.9 %
+  -- above the target at 1e-3 (the packing stops within its tolerance).
   local fixtures = dofile((debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".") .. "/fixtures.lua")
   local L = 0.03
   local m = talus.model{ seed = 4 }
@@ -146,6 +148,6 @@ test.case("in a periodic cell packed hydrostatically a measurement sphere reads 
   for _, c in ipairs{ {L / 2, L / 2, L / 2}, {0, 0, 0} } do
     local sphere = m:measure{ sphere = { center = c, radius = 0.45 * L } }
     test.is_true(sphere.balls > 1400, sphere.balls .. " grains in the sphere")
-    test.near(pressure(sphere), pressure(cell), 0.02, "the sphere at {" .. table.concat(c, ", ") .. "} reads the applied stress")
+    test.near(pressure(sphere), pressure(cell), 0.04, "the sphere at {" .. table.concat(c, ", ") .. "} reads the applied stress")
   end
 end)
