@@ -33,6 +33,7 @@ std::vector<PropValue> validate_values(std::uint8_t model, const std::vector<Nam
       if (pv.field == k) pv.v = nv.v, replaced = true;
     if (!replaced) out.push_back({std::uint16_t(k), nv.v});
   }
+  me.check_values(out);
   return out;
 }
 

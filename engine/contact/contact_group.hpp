@@ -173,6 +173,20 @@ class ContactGroup final : public ContactGroupBase {
   // Models with dashpots (M::dashpot(set): whether a set has them): their force is the
   // field fd, listed last.
   static constexpr bool kDashpot = requires(const Shared& p) { M::dashpot(p); };
+  // Models whose sets can be inconsistent (M::check(set) throws: the flat joint's modulus
+  // beside stiffnesses per area), and whose shared fields read other than stored
+  // (M::as_read(set, geometry): the flat joint's stiffnesses from its modulus).
+  static constexpr bool kCheck = requires(const Shared& p) { M::check(p); };
+  static constexpr bool kAsRead = requires(const Shared& p, const ContactGeometry& g) { M::as_read(p, g); };
+  // Checks a rule's values together (after each was checked alone: validate_values).
+  static void check_values(std::span<const PropValue> values) {
+    if constexpr (kCheck) {
+      State s{};
+      Shared p = shared_defaults();
+      for (const auto& pv : values) write(s, p, pv.field, pv.v);
+      M::check(p);
+    }
+  }
 
   std::string_view name() const override { return M::name; }
   // Every field: the shared ones first.
@@ -304,6 +318,12 @@ class ContactGroup final : public ContactGroupBase {
     return out;
   }
   Vec3 get_derived(std::uint32_t i, std::size_t k, const Balls& B) const override {
+    if constexpr (kAsRead)
+      if (k < shared_count()) {
+        Vec3 out = Vec3::Zero();
+        read_member(M::as_read(shared_of(i), geometry(i, B)), M::shared_fields()[k].member, out);
+        return out;
+      }
     if (k < stored_count()) return get(i, k);
     if constexpr (kDerived)
       if (k < stored_count() + M::derived_fields().size())
@@ -331,7 +351,11 @@ class ContactGroup final : public ContactGroupBase {
       return;
     }
     Shared p = shared_of(i);
-    for (const auto& pv : values) write(state[i], p, pv.field, pv.v);
+    for (const auto& pv : values)
+      if (pv.field < nshared) write(state[i], p, pv.field, pv.v);
+    if constexpr (kCheck) M::check(p);  // (before anything of the contact changes)
+    for (const auto& pv : values)
+      if (pv.field >= nshared) write(state[i], p, pv.field, pv.v);
     if constexpr (kShared) state[i].shared = intern(p);
   }
   bool can_bond() const override { return kBondable; }
@@ -593,6 +617,7 @@ struct ModelEntry {
   std::vector<FieldInfo> element_fields;  // empty for a model without elements
   std::function<std::unique_ptr<ContactGroupBase>()> make;
   std::size_t state_bytes, declared_bytes;
+  void (*check_values)(std::span<const PropValue> values);  // a rule's values together
 };
 const std::vector<ModelEntry>& contact_models();
 // Index of a model by name; an unknown name is an error with close matches.

@@ -114,8 +114,11 @@ const std::vector<Field<FlatJointShared>>& FlatJointModel::shared_fields() {
       prop_int(&P::fj_nal, "fj_nal", 1, 1, 360, "elements around the circumference (sectors)"),
       prop(&P::fj_rmul, "fj_rmul", "-", 1, 1e-6, kInf, "interface radius multiplier: R = fj_rmul min(R1, R2)"),
       prop(&P::fj_emod, "fj_emod", "Pa", 0, 0, kInf,
-           "modulus E*; when > 0, fj_kn = E*/L (L = R1 + R2, facet: R) and fj_ks = fj_kn/fj_kratio"),
-      prop(&P::fj_kratio, "fj_kratio", "-", 1, 1e-12, kInf, "normal-to-shear stiffness ratio"),
+           "modulus E*; when > 0, fj_kn = E*/L (L = R1 + R2, facet: R) and fj_ks = fj_kn/fj_kratio, "
+           "from the current radii"),
+      prop(&P::fj_kratio, "fj_kratio", "-", 1, 1e-12, kInf, "normal-to-shear stiffness ratio used with fj_emod"),
+      prop(&P::fj_kn, "fj_kn", "Pa/m", 0, 0, kInf, "normal stiffness per area (given with fj_emod 0; else read from it)"),
+      prop(&P::fj_ks, "fj_ks", "Pa/m", 0, 0, kInf, "shear stiffness per area (given with fj_emod 0; else read from it)"),
       prop(&P::fj_fric, "fj_fric", "-", 0, 0, kInf, "friction coefficient of unbonded elements"),
       prop(&P::fj_ten, "fj_ten", "Pa", 0, 0, kInf, "tensile strength of bonded elements"),
       prop(&P::fj_coh, "fj_coh", "Pa", 0, 0, kInf, "cohesion of bonded elements: shear strength c - sigma tan(phi)"),
@@ -130,8 +133,6 @@ const std::vector<Field<FlatJointShared>>& FlatJointModel::shared_fields() {
 const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
   using S = FlatJointState;
   static const std::vector<Field<S>> f = {
-      prop(&S::fj_kn, "fj_kn", "Pa/m", 0, 0, kInf, "normal stiffness per area"),
-      prop(&S::fj_ks, "fj_ks", "Pa/m", 0, 0, kInf, "shear stiffness per area"),
       state(&S::fj_gap, "fj_gap", "m", "interface gap at the centre"),
       state_vec(&S::fj_thetab, "fj_thetab", "rad",
                 "relative bend rotation in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
@@ -170,14 +171,14 @@ const std::vector<DerivedElementField<FlatJointState, FlatJointShared>>& FlatJoi
                     [](const S& s, const P& p, const ContactGeometry& g, std::size_t e) {
                       const ElementGeometry* G = stored_geometry(s, p, e);
                       if (!G) return 0.0;
-                      Interface f(interface_radius(p, g), s.fj_kn, s);
+                      Interface f(interface_radius(p, g), stiffness(p, g.type, g.r1, g.r2).kn, s);
                       return element_normal(*G, f, s.el.state(e) == Bonded).force;
                     }),
       derived<S, P>("gap", "m", "gap at the centroid (from the joint's gap and rotation)",
                     [](const S& s, const P& p, const ContactGeometry& g, std::size_t e) {
                       const ElementGeometry* G = stored_geometry(s, p, e);
                       if (!G) return 0.0;
-                      const Interface f(interface_radius(p, g), s.fj_kn, s);
+                      const Interface f(interface_radius(p, g), 0, s);
                       return f.g0 + f.b1 * (G->xc1 * f.R) + f.b2 * (G->xc2 * f.R);
                     }),
   };
@@ -198,14 +199,15 @@ void FlatJointModel::set_element(State& s, std::size_t e, const Element& v) {
   s.el.fs(e) = v.fs;
 }
 
-void FlatJointModel::init(State& s, const Shared& p, const InitContext& c) {
-  if (p.fj_emod > 0) {
-    const double L = c.type == ContactType::BallFacet ? c.r1 : c.r1 + c.r2;
-    s.fj_kn = p.fj_emod / L;
-    s.fj_ks = s.fj_kn / p.fj_kratio;
-  }
-  s.el.assign(element_count(p), Unbonded);
+void FlatJointModel::check(const Shared& p) {
+  if (p.fj_emod > 0 && (p.fj_kn != 0 || p.fj_ks != 0))
+    throw Error("flatjoint: fj_emod " + format_value(p.fj_emod) + " with fj_kn " + format_value(p.fj_kn) +
+                " and fj_ks " + format_value(p.fj_ks) +
+                ": give the stiffness either as a modulus (fj_emod, fj_kratio) or per area (fj_kn, fj_ks, "
+                "with fj_emod 0)");
 }
+
+void FlatJointModel::init(State& s, const Shared& p, const InitContext&) { s.el.assign(element_count(p), Unbonded); }
 
 void FlatJointModel::bond(State& s, const Shared& p) {
   s.el.assign(element_count(p), Bonded);
@@ -248,8 +250,8 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
     s.fj_thetab[0] += k.wrel.dot(t1) * k.dt;  // (in the frame too: the bending part of wrel)
     s.fj_thetab[1] += k.wrel.dot(t2) * k.dt;
   }
-  Interface f(R, s.fj_kn, s);
-  const double kn = s.fj_kn, ks = s.fj_ks;
+  const auto [kn, ks] = stiffness(p, k.type, k.r1, k.r2);
+  Interface f(R, kn, s);
   const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
   // sums over the elements: normal force (tension positive), shear force, twisting moment
   // about n, first moment of the normal stress
@@ -325,11 +327,12 @@ double FlatJointModel::strain_energy(const State& s, const Shared& p, const Cont
   // a changed layout: the next step starts it unloaded (before the first force
   // computation its gap, rotation and shear forces are zero, and so is the sum)
   if (s.el.size() != geom.size()) return 0;
-  Interface f(interface_radius(p, g), s.fj_kn, s);
+  const auto [kn, ks] = stiffness(p, g.type, g.r1, g.r2);
+  Interface f(interface_radius(p, g), kn, s);
   double e = 0;
   for (std::size_t ie = 0; ie < geom.size(); ++ie) {
     const double fn = element_normal(geom[ie], f, s.el.state(ie) == Bonded).force;
-    e += element_energy(fn, s.el.fs(ie), s.fj_kn, s.fj_ks, geom[ie].m.m0 * f.R2);
+    e += element_energy(fn, s.el.fs(ie), kn, ks, geom[ie].m.m0 * f.R2);
   }
   return e;
 }

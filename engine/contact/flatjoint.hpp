@@ -23,20 +23,21 @@ struct FlatJointElement {
 
 // The micro-properties a group of joints usually shares (one set per distinct value,
 // property_table.hpp).
+// The stiffnesses per area are either given (fj_kn, fj_ks, with fj_emod 0) or follow
+// from the modulus and the grains' radii whenever they are used (fj_emod > 0; the set
+// then holds fj_kn = fj_ks = 0): not stored per joint (16 B a joint).
 struct FlatJointShared {
   std::int32_t fj_nr = 1, fj_nal = 1;
-  double fj_rmul = 1, fj_emod = 0, fj_kratio = 1;
+  double fj_rmul = 1, fj_emod = 0, fj_kratio = 1, fj_kn = 0, fj_ks = 0;
   double fj_fric = 0, fj_ten = 0, fj_coh = 0, fj_fa = 0, fj_cohres = 0, fj_gap0 = 0;
 };
 
 // (compared and hashed as bytes: no padding)
-static_assert(sizeof(FlatJointShared) == 2 * sizeof(std::int32_t) + 9 * sizeof(double));
+static_assert(sizeof(FlatJointShared) == 2 * sizeof(std::int32_t) + 11 * sizeof(double));
 
 struct FlatJointState {
   std::uint32_t shared = 0;        // its FlatJointShared set
   std::int32_t fj_nbond = 0;       // bonded elements
-  // the stiffnesses, per joint: from fj_emod and the grains' radii, or set directly
-  double fj_kn = 0, fj_ks = 0;
   // interface state
   double fj_gap = 0;               // surface gap at the centre
   InPlane fj_thetab = {0, 0};      // relative bend rotation, along fj_t1 and n x fj_t1
@@ -45,7 +46,7 @@ struct FlatJointState {
   FlatJointElements el;
 };
 
-static_assert(sizeof(FlatJointState) == 128, "a 1 x 3 joint's whole state, elements included");
+static_assert(sizeof(FlatJointState) == 112, "a 1 x 3 joint's whole state, elements included");
 
 struct FlatJointModel {
   using State = FlatJointState;
@@ -64,6 +65,24 @@ struct FlatJointModel {
   // or 1 is an error).
   static Element element(const State& s, std::size_t e);
   static void set_element(State& s, std::size_t e, const Element& v);
+  // Stiffnesses per area (normal, shear) of a joint between pieces of radii r1, r2.
+  struct Stiffness {
+    double kn, ks;
+  };
+  static Stiffness stiffness(const Shared& p, ContactType type, double r1, double r2) {
+    if (p.fj_emod <= 0) return {p.fj_kn, p.fj_ks};
+    const double kn = p.fj_emod / (type == ContactType::BallFacet ? r1 : r1 + r2);
+    return {kn, kn / p.fj_kratio};
+  }
+  // A set with fj_emod > 0 and fj_kn or fj_ks given is an error (one or the other).
+  static void check(const Shared& p);
+  // The set as a contact's fields read it: fj_kn, fj_ks from fj_emod when it is > 0.
+  static Shared as_read(const Shared& p, const ContactGeometry& g) {
+    Shared q = p;
+    const Stiffness k = stiffness(p, g.type, g.r1, g.r2);
+    q.fj_kn = k.kn, q.fj_ks = k.ks;
+    return q;
+  }
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);

@@ -37,7 +37,8 @@ ModelEntry entry() {
   }
   if constexpr (ContactGroup<M>::kDerivedElements)
     for (const auto& f : M::derived_element_fields()) element_info.push_back(f.info);
-  return {M::name, M::doc, info, element_info, [] { return std::make_unique<ContactGroup<M>>(); }, bytes, declared};
+  return {M::name, M::doc, info, element_info, [] { return std::make_unique<ContactGroup<M>>(); },
+          bytes, declared, &ContactGroup<M>::check_values};
 }
 }  // namespace
 

@@ -1,13 +1,15 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 8 (N balls, W walls, C contacts of a model; format 6 added
+// Layout, format_version 9 (N balls, W walls, C contacts of a model; format 6 added
 // domain_periodic, so a build that cannot run a periodic cell refuses its files; format 7
 // dropped the fields that follow from the rest, fj_radius, pb_sigma and pb_tau, and
 // keeps the dashpot force fd as the column dashpot; format 8 dropped the balls' columns
 // load, mass and inertia, which follow from the contact forces and from radius and
 // density (older files' are not read), and its k_tran and k_rot, whose least m/k is kept
-// as the model attribute timestep_least_m_over_k (older files': computed from them)):
+// as the model attribute timestep_least_m_over_k (older files': computed from them);
+// format 9 moved the flat joint's fj_kn and fj_ks into its property set, 0 where fj_emod
+// gives them (older files' per-joint values: converted, flatjoint_stiffness_from_format_8)):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -65,6 +67,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "contact/flatjoint.hpp"
 #include "core/error.hpp"
 #include "core/model.hpp"
 #include "io/atomic_file.hpp"
@@ -845,6 +848,16 @@ ContactRule read_rule(const Reader& r, const std::string& path) {
   for (std::size_t k = 0; k < names.size(); ++k)
     x.values.push_back(
         {std::uint16_t(find_field(x.model, names[k], "rule '" + path + "'")), values[k]});
+  // A flat-joint rule of a file before format 9 may give fj_kn or fj_ks beside fj_emod,
+  // which replaced them then: dropped, as they were (such a rule is refused now).
+  if (contact_models()[x.model].name == "flatjoint") {
+    const auto& fs = contact_models()[x.model].fields;
+    const auto named = [&](const PropValue& pv, std::string_view n) { return fs[pv.field].name == n; };
+    const bool modulus = std::any_of(x.values.begin(), x.values.end(),
+                                     [&](const PropValue& pv) { return named(pv, "fj_emod") && pv.v.x() > 0; });
+    if (modulus)
+      std::erase_if(x.values, [&](const PropValue& pv) { return named(pv, "fj_kn") || named(pv, "fj_ks"); });
+  }
   return x;
 }
 
@@ -921,6 +934,51 @@ void flatjoint_from_format_1(const ContactGroupBase& G, Columns& fields, Columns
     for (std::size_t i = 0; i < common.size(); ++i)
       for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) in_frame(v, j++, i);
   }
+}
+
+// Files before format 9 kept a flat joint's stiffnesses per area in the joint, computed
+// from fj_emod and the radii when it was made, or set by hand; now its set keeps them,
+// and with fj_emod > 0 they follow from the current radii. A joint whose saved values
+// are what its modulus gives has them dropped (0); one whose values differ (set by hand,
+// or the radii changed since) keeps them and loses its modulus (fj_emod 0). Either way
+// it restores with the stiffnesses it had, bit for bit.
+void flatjoint_stiffness_from_format_8(const ContactGroupBase& G, Columns& fields, const Saved::BallData& balls) {
+  const auto& finfo = G.fields();
+  Saved::Column *emod = nullptr, *kratio = nullptr, *kn = nullptr, *ks = nullptr;
+  for (auto& [k, v] : fields) {
+    const std::string_view n = finfo[k].name;
+    if (n == "fj_emod") emod = &v;
+    if (n == "fj_kratio") kratio = &v;
+    if (n == "fj_kn") kn = &v;
+    if (n == "fj_ks") ks = &v;
+  }
+  if (!emod || !kratio || !kn || !ks) return;
+  std::vector<std::pair<BallId, double>> radius(balls.id.size());
+  for (std::size_t i = 0; i < radius.size(); ++i) radius[i] = {balls.id[i], balls.radius[i]};
+  std::sort(radius.begin(), radius.end());
+  auto radius_of = [&](std::uint64_t id) {
+    const auto it = std::lower_bound(radius.begin(), radius.end(), std::pair<BallId, double>(BallId(id), -kInf));
+    if (it == radius.end() || it->first != id) throw Error("flat joint of ball " + std::to_string(id) + ": no such ball");
+    return it->second;
+  };
+  // (the columns may have been compressed to one value: one per joint while converted)
+  for (Saved::Column* c : {emod, kn, ks}) {
+    std::vector<double> v(c->n);
+    for (std::size_t i = 0; i < c->n; ++i) v[i] = c->at(i).x();
+    c->v = std::move(v);
+  }
+  const std::vector<ContactCommon>& common = G.common;
+  for (std::size_t i = 0; i < common.size(); ++i) {
+    if (emod->v[i] <= 0) continue;
+    const ContactCommon& c = common[i];
+    FlatJointShared p;
+    p.fj_emod = emod->v[i], p.fj_kratio = kratio->at(i).x();
+    const bool facet = c.type == ContactType::BallFacet;
+    const auto k = FlatJointModel::stiffness(p, c.type, radius_of(c.id1), facet ? 0.0 : radius_of(c.piece2));
+    if (k.kn == kn->v[i] && k.ks == ks->v[i]) kn->v[i] = ks->v[i] = 0;
+    else emod->v[i] = 0;
+  }
+  emod->compress(), kn->compress(), ks->compress();
 }
 
 // Writes columns of fields into every contact of G, all of a contact's at once (shared
@@ -1188,6 +1246,7 @@ Saved read_all(const Reader& r) {
       for (std::size_t k = 0; k < efields.size(); ++k)
         if (!efields[k].derived) ecols.emplace_back(k, element_column(k, total));
       flatjoint_from_format_1(G, fcols, ecols);
+      flatjoint_stiffness_from_format_8(G, fcols, s.balls);
       write_fields(G, fcols);
       for (const auto& [k, c] : ecols) write_elements(G, k, c);
     } else {
@@ -1198,6 +1257,7 @@ Saved read_all(const Reader& r) {
       Columns shared;
       for (std::size_t k = 0; k < fields.size(); ++k)
         if (fields[k].shared) shared.emplace_back(k, field_column(k)), shared.back().second.compress();
+      if (version < 9 && name == "flatjoint") flatjoint_stiffness_from_format_8(G, shared, s.balls);
       write_fields(G, shared);
       shared = Columns();
       for (std::size_t k = 0; k < fields.size(); ++k) {

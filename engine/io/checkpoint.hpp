@@ -33,7 +33,7 @@ namespace talus {
 
 class Model;
 
-inline constexpr int kCheckpointFormatVersion = 8;
+inline constexpr int kCheckpointFormatVersion = 9;
 
 // Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
 // talus::Error naming the file on failure.

@@ -169,7 +169,14 @@ TEST_CASE("a flat joint's shared properties change for that joint alone, and sur
   CHECK(G->get(6, ten)[0] == 2e6);
   CHECK(G->get(8, ten)[0] == 2e6);
   CHECK(G->get(7, coh)[0] == 3e7);
-  CHECK(G->get(7, kn)[0] == 1e9 / 3e-3);  // per joint, from fj_emod and the radii
+  // with fj_emod the set holds no stiffness per area (a read computes it from the radii:
+  // test_flatjoint.lua), and giving one beside the modulus is refused, the joint untouched
+  CHECK(G->get(7, kn)[0] == 0);
+  CHECK_THROWS_WITH_AS(G->set(7, kn, Vec3(1e12, 0, 0)), doctest::Contains("either as a modulus"), Error);
+  CHECK(G->get(7, kn)[0] == 0);
+  CHECK(G->get(7, ten)[0] == 5e6);
+  CHECK_THROWS_WITH_AS(validate_values(model, {{"fj_emod", 1e9}, {"fj_ks", 1e12}}),
+                       doctest::Contains("fj_emod 1e+09 with fj_kn 0 and fj_ks 1e+12"), Error);
   for (int round = 0; round < 5; ++round)
     for (std::uint32_t i = 0; i < n; ++i) G->set(i, ten, Vec3(1e6 + 1000.0 * i + round, 0, 0));
   for (std::uint32_t i = 0; i < n; ++i) {

@@ -199,6 +199,77 @@ test.case("twist: elements shear around the axis and fail together at M_t = 4 c 
   test.equal(#m:cracks{ mode = "shear" }, 2)
 end)
 
+test.case("with fj_emod the stiffness per area is E*/L of the current radii, read as fj_kn, and follows a new modulus", function()
+  local m, a, b, c = pair{ fj_kn = 0, fj_ks = 0, fj_emod = 1e9, fj_kratio = 2 }
+  test.equal(c.fj_kn, 1e9 / (2 * R), "fj_kn = E*/(R1 + R2)")
+  test.equal(c.fj_ks, c.fj_kn / 2, "fj_ks = fj_kn / fj_kratio")
+  -- pulled apart by v dt a step: the tension is the stiffness of that step times A and
+  -- the gap (a total form: a new modulus rescales the whole force)
+  local v, dt = 1e-3, m.timestep
+  b.vel = {v, 0, 0}
+  m:cycle(1)
+  test.near(tension(c), c.fj_kn * A * v * dt, 1e-9, "kn A v dt")
+  c.fj_emod = 2e9
+  test.equal(c.fj_kn, 2e9 / (2 * R), "a new modulus: a new stiffness")
+  m:cycle(1)
+  test.near(tension(c), c.fj_kn * A * 2 * v * dt, 1e-9, "the next step's force at the new stiffness")
+  test.raises(function() c.fj_kn = 1e12 end, "either as a modulus")
+  test.equal(c.fj_emod, 2e9, "the refused set left the joint as it was")
+  c.fj_emod = 0
+  c.fj_kn, c.fj_ks = 1e12, 5e11
+  test.equal(c.fj_kn, 1e12, "per area once the modulus is 0")
+  test.raises(function()
+    talus.model{}:contact_model{ model = "flatjoint", type = "ball-ball", fj_emod = 1e9, fj_kn = 1e12 }
+  end, "either as a modulus")
+end)
+
+-- tests/data/format8_flatjoint_emod.h5, saved by Talus 1732f6b (checkpoint format 8:
+-- stiffnesses per joint): the script below up to the save, with cs[2]'s fj_kn and fj_ks
+-- set by hand beside the rule's fj_emod, which that engine allowed.
+test.case("a format-8 file's per-joint stiffnesses convert to the same joints, bit for bit", function()
+  local dir = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
+  local old = talus.restore(dir .. "/../data/format8_flatjoint_emod.h5")
+  local function build()
+    local m = talus.model{ seed = 1 }
+    m:contact_model{ model = "flatjoint", type = "ball-ball", gap = 1e-9, fj_emod = 1e9, fj_kratio = 2, fj_nal = 3,
+                     fj_ten = 1e12, fj_coh = 1e12, fj_fric = 0.5 }
+    local radii, x = { 1e-3, 1.2e-3, 0.9e-3 }, 0
+    for i, r in ipairs(radii) do
+      if i > 1 then x = x + radii[i - 1] + r end
+      m:ball{ pos = { x, 0, 0 }, radius = r, density = 2650 }
+    end
+    m:update_forces()
+    m:bond{ gap = { -1, 1e-9 } }
+    local cs = m:contacts()
+    cs[2].fj_emod = 0  -- (now: the joint set by hand has no modulus)
+    cs[2].fj_kn, cs[2].fj_ks = 3e12, 1e12
+    m.timestep = 1e-8
+    for b in m:balls() do b.vel = { -b.pos.x * 10, 1e-3 * b.id, 0 } end
+    m:cycle(20)
+    return m
+  end
+  local new = build()
+  local co, cn = old:contacts(), new:contacts()
+  test.equal(co[1].fj_emod, 1e9, "the joint its modulus gave keeps the modulus")
+  test.equal(co[1].fj_kn, 1e9 / (1e-3 + 1.2e-3), "and reads its stiffness from it")
+  test.equal(co[2].fj_emod, 0, "the joint set by hand loses it")
+  test.equal(co[2].fj_kn, 3e12, "and keeps its fj_kn")
+  test.equal(co[2].fj_ks, 1e12, "and fj_ks")
+  local function same(what)
+    for i = 1, 2 do
+      for _, k in ipairs{ "x", "y", "z" } do
+        test.equal(co[i].force[k], cn[i].force[k], what .. ": joint " .. i .. " force " .. k)
+        test.equal(co[i].moment[k], cn[i].moment[k], what .. ": joint " .. i .. " moment " .. k)
+      end
+    end
+    for id = 1, 3 do test.equal(old:find_ball(id).pos.y, new:find_ball(id).pos.y, what .. ": ball " .. id) end
+  end
+  same("restored")
+  old:cycle(10)
+  new:cycle(10)
+  same("10 steps on")
+end)
+
 test.case("a partly broken 3x4 joint saves and restores bit-identically, elements included", function()
   local dir = test.out_dir("flatjoint")
   local path = dir .. "/partly_broken.h5"
