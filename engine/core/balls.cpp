@@ -21,14 +21,43 @@ std::size_t Balls::held_bytes() const {
   return n;
 }
 
-BallId Balls::create(const BallSpec& s, BallId forced_id) {
+namespace {
+void check_ball(const Vec3& pos, double radius, double density, const Vec3& vel, const Vec3& spin, double damp) {
   const std::string obj = "ball";
-  require_finite(obj, "position", s.pos);
-  require_positive(obj, "radius", s.radius);
-  require_positive(obj, "density", s.density);
-  require_finite(obj, "velocity", s.vel);
-  require_finite(obj, "spin", s.spin);
-  require_range(obj, "damp", s.damp, 0.0, 1.0);
+  require_finite(obj, "position", pos);
+  require_positive(obj, "radius", radius);
+  require_positive(obj, "density", density);
+  require_finite(obj, "velocity", vel);
+  require_finite(obj, "spin", spin);
+  require_range(obj, "damp", damp, 0.0, 1.0);
+}
+}  // namespace
+
+void Balls::adopt(std::vector<BallId> ids) {
+  const std::size_t n = ids.size();
+  if (size() != 0 || !attrs_.empty()) throw Error("balls: adopt needs an empty set of balls");
+  id = std::move(ids);
+  for_each_column(*this, [&](const auto& col) {
+    const void* c = &col;
+    const bool optional = c == &applied_force || c == &applied_moment;
+    if (col.size() != n && !(optional && col.empty()))
+      throw Error("balls: a column of " + std::to_string(col.size()) + " rows for " + std::to_string(n) + " balls");
+  });
+  if (applied_force.size() != applied_moment.size()) throw Error("balls: applied force and moment columns differ");
+  const BallId top = n ? *std::max_element(id.begin(), id.end()) : 0;
+  slot_of_id_.assign(std::size_t(top) + 1, kNoSlot);  // (exactly: no growth by doubling)
+  for (std::size_t s = 0; s < n; ++s) {
+    check_ball(pos[s], radius[s], density[s], vel[s], spin[s], damp[s]);
+    const BallId bid = id[s];
+    if (bid == 0) throw Error("ball id 0 is not an id");
+    if (slot_of_id_[bid] != kNoSlot) throw Error("ball " + std::to_string(bid) + ": id in use");
+    slot_of_id_[bid] = std::uint32_t(s);
+    next_id_ = std::max(next_id_, bid + 1);
+  }
+}
+
+BallId Balls::create(const BallSpec& s, BallId forced_id) {
+  check_ball(s.pos, s.radius, s.density, s.vel, s.spin, s.damp);
   const BallId bid = forced_id ? forced_id : next_id_;
   if (forced_id) {
     if (exists(forced_id)) throw Error("ball " + std::to_string(forced_id) + ": id in use");

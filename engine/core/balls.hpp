@@ -43,6 +43,10 @@ class Balls {
 
   // Creates a ball (validated) and returns its id. `forced_id` restores a saved id.
   BallId create(const BallSpec& spec, BallId forced_id = 0);
+  // Takes the balls whose columns were just moved in (a restore: no second copy of a whole
+  // sample at its peak), with these ids: every column must hold one row per id (applied
+  // loads: none, or one too), and each ball passes the checks `create` makes.
+  void adopt(std::vector<BallId> ids);
   // Removes the ball; the last ball moves into its slot.
   void remove(BallId id);
 

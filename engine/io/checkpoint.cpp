@@ -259,6 +259,26 @@ class Reader {
     return out;
   }
 
+  // Rows [first, first + count) of a dataset of `cols` columns (0: one-dimensional) as
+  // doubles (integers converted by HDF5, exactly below 2^53): a long column read in parts.
+  std::vector<double> row_range(const std::string& path, std::size_t cols, std::size_t first,
+                                std::size_t count) const {
+    Hid d = open(path);
+    const std::size_t n = shape(path, d, cols, npos);
+    if (first > n || count > n - first) throw Error("dataset '" + path + "' has too few rows");
+    const std::size_t w = cols ? cols : 1;
+    std::vector<double> out(count * w);
+    if (count == 0) return out;
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    const hsize_t start[2] = {first, 0}, size[2] = {count, w};
+    Hid mem(H5Screate_simple(cols ? 2 : 1, size, nullptr), H5Sclose);
+    if (!space.valid() || !mem.valid() ||
+        H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr) < 0 ||
+        H5Dread(d.get(), H5T_NATIVE_DOUBLE, mem.get(), space.get(), H5P_DEFAULT, out.data()) < 0)
+      throw Error("cannot read dataset '" + path + "'");
+    return out;
+  }
+
   std::vector<std::string> strings(const std::string& path, std::size_t rows = npos) const {
     Hid d = open(path);
     Hid space(H5Dget_space(d.get()), H5Sclose);
@@ -897,10 +917,7 @@ Saved::Column read_column(const Reader& r, const std::string& path, FieldKind ki
     }
     if (c.planar) c.v = r.components(path, n, 0, 2);
     else r.data(path, c.v, 3, n);
-  } else if (kind == FieldKind::Int) {
-    c.v.reserve(n);
-    for (auto q : r.column<std::int64_t>(path, n)) c.v.push_back(double(q));
-  } else {
+  } else {  // (an integer column converted by HDF5 as it reads: no second copy)
     c.v = r.column<double>(path, n);
   }
   return c;
@@ -996,6 +1013,42 @@ void write_elements(ContactGroupBase& G, std::size_t k, const Saved::Column& c) 
   std::size_t j = 0;
   for (std::size_t i = 0; i < G.size(); ++i)
     for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) G.set_element(std::uint32_t(i), e, k, c.at(j++));
+}
+
+// A column read a part at a time, row by row: a whole column of a CF 3 core (1.4 million
+// joints, 4.2 million elements) would add 11-100 MB to the restore's peak.
+class ColumnParts {
+ public:
+  ColumnParts(const Reader& r, std::string path, FieldKind kind, std::size_t rows)
+      : r_(r), path_(std::move(path)), w_(kind == FieldKind::Vector ? 3 : 1), rows_(rows) {
+    const std::size_t n = r_.rows(path_, w_ == 3 ? 3 : 0);
+    if (n != rows_)
+      throw Error("dataset '" + path_ + "' has " + std::to_string(n) + " rows, expected " + std::to_string(rows_));
+  }
+  Vec3 next() {
+    if (j_ == first_ + part_.size() / w_) {
+      first_ = j_;
+      part_ = r_.row_range(path_, w_ == 3 ? 3 : 0, first_, std::min(kPart, rows_ - first_));
+    }
+    const double* v = &part_[(j_++ - first_) * w_];
+    return w_ == 3 ? Vec3(v[0], v[1], v[2]) : Vec3(v[0], 0, 0);
+  }
+
+ private:
+  static constexpr std::size_t kPart = std::size_t(1) << 16;
+  const Reader& r_;
+  std::string path_;
+  std::size_t w_, rows_, j_ = 0, first_ = 0;  // row j_ next; the part holds rows [first_, ...)
+  std::vector<double> part_;
+};
+
+void stream_field(ContactGroupBase& G, std::size_t k, ColumnParts column) {
+  for (std::size_t i = 0; i < G.size(); ++i) G.set(std::uint32_t(i), k, column.next());
+}
+
+void stream_elements(ContactGroupBase& G, std::size_t k, ColumnParts column) {
+  for (std::size_t i = 0; i < G.size(); ++i)
+    for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) G.set_element(std::uint32_t(i), e, k, column.next());
 }
 
 Saved read_all(const Reader& r) {
@@ -1260,14 +1313,12 @@ Saved read_all(const Reader& r) {
       if (version < 9 && name == "flatjoint") flatjoint_stiffness_from_format_8(G, shared, s.balls);
       write_fields(G, shared);
       shared = Columns();
-      for (std::size_t k = 0; k < fields.size(); ++k) {
-        if (fields[k].shared || fields[k].derived) continue;
-        Columns one;
-        one.emplace_back(k, field_column(k));
-        write_fields(G, one);
-      }
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        if (!fields[k].shared && !fields[k].derived)
+          stream_field(G, k, ColumnParts(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
       for (std::size_t k = 0; k < efields.size(); ++k)
-        if (!efields[k].derived) write_elements(G, k, element_column(k, total));
+        if (!efields[k].derived)
+          stream_elements(G, k, ColumnParts(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
     }
     s.contacts.push_back(std::move(cd));
   }
@@ -1422,22 +1473,11 @@ void apply(Model& m, Saved& s) {
   for (int t = 0; t < kContactTypes; ++t) m.assignment.set_default_rule(ContactType(t), s.defaults[t]);
   for (auto& r : s.rules) m.assignment.add_rule(std::move(r));
 
-  // Balls: created with their saved ids, then every column overwritten exactly (create
-  // recomputes mass and inertia, which may have been set otherwise).
+  // Balls: the saved columns moved in whole, then checked as creating them would check
+  // them (a second copy of every column would add 190 B a ball to the restore's peak).
   Balls& B = m.balls;
   auto& b = s.balls;
   const std::size_t n = b.id.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    BallSpec spec;
-    spec.pos = b.pos[i];
-    spec.radius = b.radius[i];
-    spec.density = b.density[i];
-    spec.vel = b.vel[i];
-    spec.spin = b.spin[i];
-    spec.damp = b.damp[i];
-    spec.groups = b.groups[i];
-    B.create(spec, b.id[i]);
-  }
   B.pos = std::move(b.pos);
   B.vel = std::move(b.vel);
   B.spin = std::move(b.spin);
@@ -1456,6 +1496,7 @@ void apply(Model& m, Saved& s) {
   B.flags = std::move(b.flags);
   B.groups = std::move(b.groups);
   B.clump = std::move(b.clump);
+  B.adopt(std::move(b.id));
   for (auto& [name, col] : b.attributes) B.attribute(name) = std::move(col);
   B.set_next_id(b.next_id);
   for (std::size_t k = 0; k < b.k_tran.size(); ++k)
@@ -1490,6 +1531,12 @@ void apply(Model& m, Saved& s) {
   m.wall_travel() = std::move(s.wall_travel);
   m.set_measured_dt(s.measured_dt);
   m.set_least_m_over_k(s.least_m_over_k);
+#ifdef __GLIBC__
+  // The columns read so far are freed but still resident (glibc keeps freed heap memory):
+  // handed back before the pair mapping allocates its lists, they no longer add to the
+  // restore's peak.
+  malloc_trim(0);
+#endif
   m.set_state_after_restore(s.time, s.step, s.dt, s.effective_skin, s.rebuild_count,
                             s.forces_valid, s.stiffness_valid, s.energy, s.next_wall_id, s.seed);
   // The restore's detection pass clears the pending flag; the run that was saved would
