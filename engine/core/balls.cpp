@@ -45,14 +45,22 @@ void Balls::adopt(std::vector<BallId> ids) {
   });
   if (applied_force.size() != applied_moment.size()) throw Error("balls: applied force and moment columns differ");
   const BallId top = n ? *std::max_element(id.begin(), id.end()) : 0;
-  slot_of_id_.assign(std::size_t(top) + 1, kNoSlot);  // (exactly: no growth by doubling)
-  for (std::size_t s = 0; s < n; ++s) {
-    check_ball(pos[s], radius[s], density[s], vel[s], spin[s], damp[s]);
-    const BallId bid = id[s];
-    if (bid == 0) throw Error("ball id 0 is not an id");
-    if (slot_of_id_[bid] != kNoSlot) throw Error("ball " + std::to_string(bid) + ": id in use");
-    slot_of_id_[bid] = std::uint32_t(s);
-    next_id_ = std::max(next_id_, bid + 1);
+  try {
+    slot_of_id_.assign(std::size_t(top) + 1, kNoSlot);  // (exactly: no growth by doubling)
+    for (std::size_t s = 0; s < n; ++s) {
+      check_ball(pos[s], radius[s], density[s], vel[s], spin[s], damp[s]);
+      const BallId bid = id[s];
+      if (bid == 0) throw Error("ball id 0 is not an id");
+      if (slot_of_id_[bid] != kNoSlot) throw Error("ball " + std::to_string(bid) + ": id in use");
+      slot_of_id_[bid] = std::uint32_t(s);
+      next_id_ = std::max(next_id_, bid + 1);
+    }
+  } catch (...) {
+    // no balls rather than columns without a consistent index (the caller had none)
+    for_each_column(*this, [](auto& col) { col = std::decay_t<decltype(col)>(); });
+    slot_of_id_ = std::vector<std::uint32_t>();
+    next_id_ = 1;
+    throw;
   }
 }
 

@@ -427,6 +427,34 @@ TEST_CASE("restore errors name the file and the item") {
     CHECK(ok.group(model_index("flatjoint")).element_count(0) == 3);
   }
   {
+    // balls that could not have been made: refused, and the model keeps no balls
+    const std::string twice = dir.file("id_twice.h5"), negative = dir.file("negative_radius.h5");
+    fs::copy_file(good, twice);
+    fs::copy_file(good, negative);
+    std::vector<std::uint64_t> ids(40);
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i + 1;
+    ids[7] = 3;
+    edit_file(twice, [&](hid_t f) { replace_column<std::uint64_t>(f, "/balls/id", ids); });
+    edit_file(negative, [](hid_t f) {
+      hid_t d = H5Dopen2(f, "/balls/radius", H5P_DEFAULT);
+      std::vector<double> r(40);
+      REQUIRE(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()) >= 0);
+      r[5] = -r[5];
+      REQUIRE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()) >= 0);
+      H5Dclose(d);
+    });
+    for (const auto& [file, what] : {std::pair(twice, "ball 3: id in use"), std::pair(negative, "radius")}) {
+      Model m;
+      const std::string e = error_of([&] { restore_checkpoint(m, file); });
+      CAPTURE(e);
+      CHECK(contains(e, file));
+      CHECK(contains(e, what));
+      CHECK(m.balls.size() == 0);
+      CHECK(m.balls.pos.empty());
+      CHECK(m.add_ball(BallSpec{Vec3::Zero(), 1e-3}) == 1);  // a usable, empty set of balls
+    }
+  }
+  {
     // a damaged random-number state: found while reading, before the model is touched
     const std::string bad = dir.file("bad_rng.h5");
     fs::copy_file(good, bad);
