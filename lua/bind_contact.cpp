@@ -528,7 +528,8 @@ const std::vector<Method> kModelContactMethods = {
     {"scatter", guarded<m_scatter>, "m:scatter{model = name, property = p, uniform = fraction | sd = s [, range]} -> n",
      "Strength (or stiffness) scatter: redraws a property of each contact of the model around its current value, uniform "
      "within +- fraction or Gaussian with standard deviation s (redrawn while negative), from the model's seeded generator "
-     "in a fixed contact order."},
+     "in a fixed contact order. A property the contacts read from others (a flat joint's fj_kn and fj_ks under fj_emod > "
+     "0) is refused: scatter those."},
     {"cracks", guarded<m_cracks>, "m:cracks{[mode = \"tension\" | \"shear\", range, from = t0, to = t1]} -> {crack, ...}",
      "Crack records (one per bond failure): index, time, step, pos, normal, size, mode, type, ball1, ball2 or wall and facet, "
      "element (flat joints), model, energy."},

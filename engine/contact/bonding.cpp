@@ -77,6 +77,12 @@ std::size_t Model::scatter(std::string_view model, std::string_view field, const
     const ContactCommon &x = G.common[a], &y = G.common[b];
     return std::tie(x.type, x.id1, x.piece2) < std::tie(y.type, y.id1, y.piece2);
   });
+  // (a property a contact reads from others, the flat joint's fj_kn under fj_emod, would
+  // scatter its stored 0: refused before any contact changes)
+  for (std::uint32_t i : order)
+    if (G.get_derived(i, k, balls)[0] != G.get(i, k)[0])
+      throw Error(obj + ": the contacts' " + std::string(field) + " follows from their other properties (" +
+                  (model == "flatjoint" ? "fj_emod" : "see the model") + "): scatter those instead");
   for (std::uint32_t i : order) {
     const double v0 = G.get(i, k)[0];
     double v = v0;

@@ -214,6 +214,11 @@ test.case("with fj_emod the stiffness per area is E*/L of the current radii, rea
   m:cycle(1)
   test.near(tension(c), c.fj_kn * A * 2 * v * dt, 1e-9, "the next step's force at the new stiffness")
   test.raises(function() c.fj_kn = 1e12 end, "either as a modulus")
+  test.raises(function() m:scatter{ model = "flatjoint", property = "fj_ks", uniform = 0.1 } end,
+              "follows from their other properties (fj_emod): scatter those instead")
+  test.equal(m:scatter{ model = "flatjoint", property = "fj_emod", uniform = 0.1 }, 1, "the modulus scatters")
+  test.is_true(c.fj_emod ~= 2e9 and math.abs(c.fj_emod / 2e9 - 1) <= 0.1, "within 10 %: " .. c.fj_emod)
+  c.fj_emod = 2e9
   test.equal(c.fj_emod, 2e9, "the refused set left the joint as it was")
   c.fj_emod = 0
   c.fj_kn, c.fj_ks = 1e12, 5e11
