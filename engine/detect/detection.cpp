@@ -194,6 +194,7 @@ void Model::map_contacts_to_pairs(bool sort) {
   };
 
   for (int pass = 0; pass < 2; ++pass) {
+    if (pass > 0) lists_ = BallPairLists();  // (not both passes' lists at a restore's peak)
     build_lists(balls, walls, bb_, bf_, lists_);
     // Contacts whose pieces are out of reach: persistent ones (bonds) get their pair
     // added back; the others are gone.
