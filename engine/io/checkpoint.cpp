@@ -1008,11 +1008,12 @@ void write_fields(ContactGroupBase& G, const Columns& columns) {
   }
 }
 
-// Writes a flattened column of element field k into G's elements.
-void write_elements(ContactGroupBase& G, std::size_t k, const Saved::Column& c) {
-  std::size_t j = 0;
+// Writes element field k into G's elements, each value from next(), in contact order (a
+// flattened column read whole, or one read in parts: ColumnParts).
+template <class Next>
+void write_elements(ContactGroupBase& G, std::size_t k, Next&& next) {
   for (std::size_t i = 0; i < G.size(); ++i)
-    for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) G.set_element(std::uint32_t(i), e, k, c.at(j++));
+    for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) G.set_element(std::uint32_t(i), e, k, next());
 }
 
 // A column read a part at a time, row by row: a whole column of a CF 3 core (1.4 million
@@ -1046,10 +1047,6 @@ void stream_field(ContactGroupBase& G, std::size_t k, ColumnParts column) {
   for (std::size_t i = 0; i < G.size(); ++i) G.set(std::uint32_t(i), k, column.next());
 }
 
-void stream_elements(ContactGroupBase& G, std::size_t k, ColumnParts column) {
-  for (std::size_t i = 0; i < G.size(); ++i)
-    for (std::size_t e = 0; e < G.element_count(std::uint32_t(i)); ++e) G.set_element(std::uint32_t(i), e, k, column.next());
-}
 
 Saved read_all(const Reader& r) {
   Saved s;
@@ -1301,7 +1298,7 @@ Saved read_all(const Reader& r) {
       flatjoint_from_format_1(G, fcols, ecols);
       flatjoint_stiffness_from_format_8(G, fcols, s.balls);
       write_fields(G, fcols);
-      for (const auto& [k, c] : ecols) write_elements(G, k, c);
+      for (const auto& [k, c] : ecols) write_elements(G, k, [&c, j = std::size_t(0)]() mutable { return c.at(j++); });
     } else {
       // The shared properties together (one set a contact; their columns are small, one
       // value each in a uniform sample), then each field of the contacts' own state and
@@ -1317,8 +1314,10 @@ Saved read_all(const Reader& r) {
         if (!fields[k].shared && !fields[k].derived)
           stream_field(G, k, ColumnParts(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
       for (std::size_t k = 0; k < efields.size(); ++k)
-        if (!efields[k].derived)
-          stream_elements(G, k, ColumnParts(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total));
+        if (!efields[k].derived) {
+          ColumnParts column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total);
+          write_elements(G, k, [&] { return column.next(); });
+        }
     }
     s.contacts.push_back(std::move(cd));
   }
