@@ -327,7 +327,7 @@ class ContactGroup final : public ContactGroupBase {
     if (k < stored_count()) return get(i, k);
     if constexpr (kDerived)
       if (k < stored_count() + M::derived_fields().size())
-        return Vec3(M::derived_fields()[k - stored_count()].get(state[i], shared_of(i), geometry(i, B)), 0, 0);
+        return M::derived_fields()[k - stored_count()].read(state[i], shared_of(i), geometry(i, B));
     return dashpot.empty() ? Vec3::Zero() : dashpot[i];  // fd
   }
   void set(std::uint32_t i, std::size_t k, const Vec3& v) override {
@@ -445,7 +445,7 @@ class ContactGroup final : public ContactGroupBase {
     const ContactCommon& c = common[i];
     const double r1 = B.radius[B.slot(c.id1)];
     const double r2 = c.type == ContactType::BallBall ? B.radius[B.slot(c.piece2)] : 0;
-    return {c.type, c.gap, r1, r2};
+    return {c.type, c.gap, r1, r2, c.normal};
   }
   // Whether any set has dashpots (then the loop keeps their forces; a set no contact uses
   // any more counts until the table is compacted). Sets are only ever added, or dropped
@@ -580,7 +580,7 @@ template <bool kEnergy>
       k.vrel = v2c - v1c;
       k.dt = x.dt;
       k.first = cc.fresh;
-      k.n_old = cc.fresh ? k.n : cc.normal;
+      k.n_old = cc.normal;
       ForceResult out;
       const std::size_t before = mine.size();
       out.breaks = &mine;

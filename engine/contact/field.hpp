@@ -79,19 +79,31 @@ Field<S> state_vec(V S::*m, std::string_view name, std::string_view unit,
 }
 
 // A read-only field that follows from a contact's stored state (state S, shared set P)
-// and its geometry (the pieces' radii): computed when read, so it costs no memory per
-// contact.
+// and its geometry (the pieces' radii, the normal): computed when read, so it costs no
+// memory per contact. A number (or count) has `get`, a vector `get_vector`.
 template <class S, class P>
 struct DerivedField {
   FieldInfo info;
-  double (*get)(const S& s, const P& p, const ContactGeometry& g);
+  double (*get)(const S& s, const P& p, const ContactGeometry& g) = nullptr;
+  Vec3 (*get_vector)(const S& s, const P& p, const ContactGeometry& g) = nullptr;
+  Vec3 read(const S& s, const P& p, const ContactGeometry& g) const {
+    return get_vector ? get_vector(s, p, g) : Vec3(get(s, p, g), 0, 0);
+  }
 };
 template <class S, class P>
 DerivedField<S, P> derived_field(std::string_view name, std::string_view unit, std::string_view doc,
-                                 double (*get)(const S&, const P&, const ContactGeometry&)) {
-  FieldInfo info{name, unit, doc, FieldKind::Real, false, 0, -kInf, kInf, Inherit::None};
+                                 double (*get)(const S&, const P&, const ContactGeometry&),
+                                 FieldKind kind = FieldKind::Real) {
+  FieldInfo info{name, unit, doc, kind, false, 0, -kInf, kInf, Inherit::None};
   info.derived = true;
-  return {info, get};
+  return {info, get, nullptr};
+}
+template <class S, class P>
+DerivedField<S, P> derived_vector(std::string_view name, std::string_view unit, std::string_view doc,
+                                  Vec3 (*get)(const S&, const P&, const ContactGeometry&)) {
+  FieldInfo info{name, unit, doc, FieldKind::Vector, false, 0, -kInf, kInf, Inherit::None};
+  info.derived = true;
+  return {info, nullptr, get};
 }
 
 // The same for one element of a joint.

@@ -136,8 +136,9 @@ const std::vector<Field<FlatJointState>>& FlatJointModel::fields() {
       state(&S::fj_gap, "fj_gap", "m", "interface gap at the centre"),
       state_vec(&S::fj_thetab, "fj_thetab", "rad",
                 "relative bend rotation in the interface frame: x along fj_t1, y along n x fj_t1, z = 0"),
-      state_vec(&S::fj_t1, "fj_t1", "-", "in-plane reference direction of the element layout"),
-      state_int(&S::fj_nbond, "fj_nbond", "number of bonded elements"),
+      state_vec(&S::fj_t1_local, "fj_t1_local", "-",
+                "fj_t1 as kept: along e1 = n x X normalised (n x Y where |n.x| >= 0.9) and n x e1; 0 until "
+                "the first force computation"),
   };
   return f;
 }
@@ -148,6 +149,11 @@ const std::vector<DerivedField<FlatJointState, FlatJointShared>>& FlatJointModel
   static const std::vector<DerivedField<S, P>> f = {
       derived_field<S, P>("fj_radius", "m", "interface radius (from fj_rmul and the grains' radii)",
                           [](const S&, const P& p, const ContactGeometry& g) { return interface_radius(p, g); }),
+      derived_vector<S, P>("fj_t1", "-", "in-plane reference direction of the element layout (from fj_t1_local)",
+                           [](const S& s, const P&, const ContactGeometry& g) { return t1_of(s, g.normal); }),
+      derived_field<S, P>(
+          "fj_nbond", "-", "number of bonded elements",
+          [](const S& s, const P&, const ContactGeometry&) { return double(s.el.count(Bonded)); }, FieldKind::Int),
   };
   return f;
 }
@@ -213,14 +219,12 @@ void FlatJointModel::bond(State& s, const Shared& p) {
   s.el.assign(element_count(p), Bonded);
   s.fj_gap = 0;
   s.fj_thetab = {0, 0};
-  s.fj_nbond = std::int32_t(s.el.size());
 }
 
 void FlatJointModel::unbond(State& s, const Shared& p) {
   s.el.assign(element_count(p), Unbonded);
   s.fj_gap = p.fj_gap0;
   s.fj_thetab = {0, 0};
-  s.fj_nbond = 0;
 }
 
 // The elements work in the interface's own frame (t1, t2 = n x t1), which turns with the
@@ -232,19 +236,24 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   if (s.el.size() != ne) s.el.assign(ne, Unbonded);  // layout changed: fresh, unbonded
   const Vec3& n = k.n;
   const double R = interface_radius(p, k.type, k.r1, k.r2);
-  if (s.fj_t1.squaredNorm() == 0) {
-    const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-    s.fj_t1 = n.cross(axis).normalized();
+  // t1 was kept in the frame of the normal at the last force computation, n_old
+  Vec3 t1 = t1_of(s, k.n_old);
+  if (t1.squaredNorm() == 0) {
+    t1 = reference_axis(n);
+  } else if (k.first) {  // (given before any force computation: laid into the plane)
+    t1 -= t1.dot(n) * n;
+    t1 = t1.squaredNorm() > 0 ? Vec3(t1.normalized()) : reference_axis(n);
   } else {
     // (the rotation projects into the new plane and keeps the length: t1 stays a unit
     // vector, to rounding, without normalising it again)
-    s.fj_t1 = rotate_into_plane(s.fj_t1, k);
+    t1 = rotate_into_plane(t1, k);
   }
-  const Vec3 t1 = s.fj_t1, t2 = n.cross(t1);
+  s.fj_t1_local = local_t1(t1, n);
+  const Vec3 t2 = n.cross(t1);
   const double vn = k.vrel.dot(n), vs1 = k.vrel.dot(t1), vs2 = k.vrel.dot(t2);
   const double wt = k.wrel.dot(n);
   if (k.first) {
-    if (s.fj_nbond == 0) s.fj_gap = k.gap + p.fj_gap0;  // a new unbonded interface meets at its gap
+    if (s.el.count(Bonded) == 0) s.fj_gap = k.gap + p.fj_gap0;  // a new unbonded interface meets at its gap
   } else {
     s.fj_gap += vn * k.dt;
     s.fj_thetab[0] += k.wrel.dot(t1) * k.dt;  // (in the frame too: the bending part of wrel)
@@ -256,7 +265,6 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   // sums over the elements: normal force (tension positive), shear force, twisting moment
   // about n, first moment of the normal stress
   double sum_fn = 0, sum_fs1 = 0, sum_fs2 = 0, sum_mt = 0, sum_p1 = 0, sum_p2 = 0;
-  std::int32_t nbond = 0;
   bool slip_changed = false;
   const auto& geom = layout(p.fj_nr, p.fj_nal);
   for (std::size_t ie = 0; ie < ne; ++ie) {
@@ -296,8 +304,6 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
           f2 *= limit / mag;
           slip = true;
         }
-      } else {
-        ++nbond;
       }
     } else {
       const double cohres = (state == BrokenTension || state == BrokenShear) ? p.fj_cohres * Ae : 0;
@@ -314,7 +320,6 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   }
   // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
   // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
-  s.fj_nbond = nbond;
   out.force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
   out.moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
   out.slip_changed = slip_changed;

@@ -35,18 +35,20 @@ struct FlatJointShared {
 // (compared and hashed as bytes: no padding)
 static_assert(sizeof(FlatJointShared) == 2 * sizeof(std::int32_t) + 11 * sizeof(double));
 
+// The direction the element layout starts from, t1, lies in the contact plane; it is
+// kept as its two components in a frame that follows from the contact's normal alone
+// (reference_axis), 8 B a joint less than the vector (43 B per grain of the CF 3 core).
 struct FlatJointState {
-  std::uint32_t shared = 0;        // its FlatJointShared set
-  std::int32_t fj_nbond = 0;       // bonded elements
   // interface state
   double fj_gap = 0;               // surface gap at the centre
   InPlane fj_thetab = {0, 0};      // relative bend rotation, along fj_t1 and n x fj_t1
-  Vec3 fj_t1 = Vec3::Zero();       // in-plane reference direction of the elements
+  InPlane fj_t1_local = {0, 0};    // fj_t1 along reference_axis(n) and n x it; 0 until first used
   // fj_nr * fj_nal elements, annulus-major; the thesis's 1 x 3 layout needs no allocation
-  FlatJointElements el;
+  [[no_unique_address]] FlatJointElements el;
+  std::uint32_t shared = 0;        // its FlatJointShared set (in the elements' last 4 bytes)
 };
 
-static_assert(sizeof(FlatJointState) == 112, "a 1 x 3 joint's whole state, elements included");
+static_assert(sizeof(FlatJointState) == 96, "a 1 x 3 joint's whole state, elements included");
 
 struct FlatJointModel {
   using State = FlatJointState;
@@ -86,7 +88,22 @@ struct FlatJointModel {
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
-  static bool persistent(const State& s) { return s.fj_nbond > 0; }
+  static bool persistent(const State& s) { return s.el.count(Bonded) > 0; }
+  // The in-plane axis a contact plane of normal n measures fj_t1 from (and the first t1 of
+  // a joint): n x X, or n x Y where n is within 26 degrees of X, normalised.
+  static Vec3 reference_axis(const Vec3& n) {
+    return n.cross(std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).normalized();
+  }
+  // fj_t1 of a joint in the plane of normal n (zero before its first force computation),
+  // and the components that keep it.
+  static Vec3 t1_of(const State& s, const Vec3& n) {
+    const Vec3 e1 = reference_axis(n);
+    return s.fj_t1_local[0] * e1 + s.fj_t1_local[1] * n.cross(e1);
+  }
+  static InPlane local_t1(const Vec3& t1, const Vec3& n) {
+    const Vec3 e1 = reference_axis(n);
+    return {t1.dot(e1), t1.dot(n.cross(e1))};
+  }
   // Bonded type: every element bonded, gap and rotation zero, no stress. Unbonding makes
   // every element unbonded with the interface gap fj_gap0: slit when 0, gapped when > 0.
   // Both lay the elements out as fj_nr and fj_nal say now (they may have been set since

@@ -14,7 +14,7 @@ inline constexpr int kContactTypes = 2;
 // Geometry and kinematics of one contact. Piece 1 is a ball; piece 2 a ball or a facet.
 struct Kinematics {
   Vec3 n;          // unit normal from piece 1 to piece 2
-  Vec3 n_old;      // normal at the previous step (== n on the first step)
+  Vec3 n_old;      // normal at the previous step (on the first step, the one it was made with)
   double gap;      // surface gap, negative when overlapping
   Vec3 point;      // contact point (middle of the overlap)
   Vec3 vrel;       // velocity of piece 2 relative to piece 1 at the contact point
@@ -61,6 +61,7 @@ struct ContactGeometry {
   ContactType type;
   double gap;
   double r1, r2;   // r2 = 0 for a facet
+  Vec3 normal;     // of the last force computation
 };
 
 // What init() sees when a contact is created: the pieces' sizes and masses.

@@ -32,7 +32,8 @@ ModelEntry entry() {
   // declarations must cover the element struct.
   if constexpr (ContactGroup<M>::kHasElements) {
     for (const auto& f : M::element_fields()) element_info.push_back(f.info);
-    bytes -= sizeof(std::declval<typename M::State>().el);
+    // (the bytes it uses: a member after it may sit in the rest of its size)
+    bytes -= decltype(std::declval<typename M::State>().el)::kDataBytes;
     if (sizeof(typename M::Element) != declared_bytes(M::element_fields())) declared = ~std::size_t{0};
   }
   if constexpr (ContactGroup<M>::kDerivedElements)

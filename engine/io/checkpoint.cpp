@@ -1,7 +1,7 @@
 // Checkpoint writing and reading with the HDF5 C API. Every double is stored as a native
 // IEEE double and read back without conversion, so restored values are bit-identical.
 //
-// Layout, format_version 9 (N balls, W walls, C contacts of a model; format 6 added
+// Layout, format_version 10 (N balls, W walls, C contacts of a model; format 6 added
 // domain_periodic, so a build that cannot run a periodic cell refuses its files; format 7
 // dropped the fields that follow from the rest, fj_radius, pb_sigma and pb_tau, and
 // keeps the dashpot force fd as the column dashpot; format 8 dropped the balls' columns
@@ -9,7 +9,9 @@
 // density (older files' are not read), and its k_tran and k_rot, whose least m/k is kept
 // as the model attribute timestep_least_m_over_k (older files': computed from them);
 // format 9 moved the flat joint's fj_kn and fj_ks into its property set, 0 where fj_emod
-// gives them (older files' per-joint values: converted, flatjoint_stiffness_from_format_8)):
+// gives them (older files' per-joint values: converted, flatjoint_stiffness_from_format_8);
+// format 10 keeps a flat joint's fj_t1 as fj_t1_local, its components in the frame of the
+// contact's normal, and derives fj_nbond (older files' fj_t1: converted, local_t1)):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -930,16 +932,12 @@ using Columns = std::vector<std::pair<std::size_t, Saved::Column>>;
 // vectors, and each element's bending moment mb (now not kept: it follows from the
 // interface's gap and rotation). Format 2 stores the rotation and the shear forces in
 // the interface frame: along fj_t1 and along n x fj_t1.
-void flatjoint_from_format_1(const ContactGroupBase& G, Columns& fields, Columns& elements) {
+void flatjoint_from_format_1(const ContactGroupBase& G, const Saved::Column& t1, Columns& fields, Columns& elements) {
   const auto& finfo = G.fields();
   const auto& efields = G.element_fields();
   const std::vector<ContactCommon>& common = G.common;
-  const Saved::Column* t1 = nullptr;
-  for (const auto& [k, v] : fields)
-    if (finfo[k].name == "fj_t1") t1 = &v;
-  if (!t1) return;
   auto in_frame = [&](Saved::Column& v, std::size_t j, std::size_t i) {
-    const Vec3 a = t1->at(i), b = common[i].normal.cross(a), x = v.at(j);
+    const Vec3 a = t1.at(i), b = common[i].normal.cross(a), x = v.at(j);
     v.put(j, Vec3(x.dot(a), x.dot(b), 0));
   };
   for (auto& [k, v] : fields)
@@ -1045,6 +1043,14 @@ class ColumnParts {
 
 void stream_field(ContactGroupBase& G, std::size_t k, ColumnParts column) {
   for (std::size_t i = 0; i < G.size(); ++i) G.set(std::uint32_t(i), k, column.next());
+}
+
+// Files before format 10 kept a flat joint's fj_t1 as a vector; now its two components
+// in the frame of the contact's normal, fj_t1_local (FlatJointState): converted to
+// rounding (a joint's t1 moves by about 1e-16 rad).
+Vec3 local_t1(const Vec3& t1, const ContactCommon& c) {
+  const InPlane l = FlatJointModel::local_t1(t1, c.normal);
+  return Vec3(l[0], l[1], 0);
 }
 
 
@@ -1291,11 +1297,20 @@ Saved read_all(const Reader& r) {
     if (convert) {
       // format 1: every column is read and converted first, then written
       Columns fcols, ecols;
-      for (std::size_t k = 0; k < fields.size(); ++k)
-        if (!fields[k].derived) fcols.emplace_back(k, field_column(k));
+      const Saved::Column t1 = read_column(r, C + "/fields/fj_t1", FieldKind::Vector, nc, false);
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        if (fields[k].derived) continue;
+        if (fields[k].name != "fj_t1_local") {
+          fcols.emplace_back(k, field_column(k));
+          continue;
+        }
+        Saved::Column local = t1;
+        for (std::size_t i = 0; i < nc; ++i) local.put(i, local_t1(t1.at(i), G.common[i]));
+        fcols.emplace_back(k, std::move(local));
+      }
       for (std::size_t k = 0; k < efields.size(); ++k)
         if (!efields[k].derived) ecols.emplace_back(k, element_column(k, total));
-      flatjoint_from_format_1(G, fcols, ecols);
+      flatjoint_from_format_1(G, t1, fcols, ecols);
       flatjoint_stiffness_from_format_8(G, fcols, s.balls);
       write_fields(G, fcols);
       for (const auto& [k, c] : ecols) write_elements(G, k, [&c, j = std::size_t(0)]() mutable { return c.at(j++); });
@@ -1310,9 +1325,16 @@ Saved read_all(const Reader& r) {
       if (version < 9 && name == "flatjoint") flatjoint_stiffness_from_format_8(G, shared, s.balls);
       write_fields(G, shared);
       shared = Columns();
-      for (std::size_t k = 0; k < fields.size(); ++k)
-        if (!fields[k].shared && !fields[k].derived)
-          stream_field(G, k, ColumnParts(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
+      const bool vector_t1 = version < 10 && name == "flatjoint";
+      for (std::size_t k = 0; k < fields.size(); ++k) {
+        if (fields[k].shared || fields[k].derived) continue;
+        if (vector_t1 && fields[k].name == "fj_t1_local") {
+          ColumnParts t1(r, C + "/fields/fj_t1", FieldKind::Vector, nc);
+          for (std::size_t i = 0; i < nc; ++i) G.set(std::uint32_t(i), k, local_t1(t1.next(), G.common[i]));
+          continue;
+        }
+        stream_field(G, k, ColumnParts(r, C + "/fields/" + std::string(fields[k].name), fields[k].kind, nc));
+      }
       for (std::size_t k = 0; k < efields.size(); ++k)
         if (!efields[k].derived) {
           ColumnParts column(r, C + "/elements/" + std::string(efields[k].name), efields[k].kind, total);

@@ -18,9 +18,9 @@
 // re-attaches a sampler and keeps the data; until then the history is not sampled).
 // Built-in history probes get their sampler rebuilt from the saved spec.
 //
-// Layout (format_version 7; 1 to 6 are still read, 4 and older with a contact point per
-// contact, now derived from the normal and gap, 6 and older with contact fields now
-// derived or kept as results): root attributes `format` ("talus checkpoint"),
+// Layout (format_version 10; 1 to 9 are still read, 4 and older with a contact point per
+// contact, now derived from the normal and gap, 9 and older with contact fields now
+// derived, kept as results or kept another way: see checkpoint.cpp): root attributes `format` ("talus checkpoint"),
 // `format_version`, `talus_version`; groups /model, /balls, /walls/<index>,
 // /assignment, /contacts/<model name>, /histories/<index>, /cracks (see checkpoint.cpp).
 // /histories, /cracks and the model attribute energy_bond_break were added later without
@@ -33,7 +33,7 @@ namespace talus {
 
 class Model;
 
-inline constexpr int kCheckpointFormatVersion = 9;
+inline constexpr int kCheckpointFormatVersion = 10;
 
 // Writes the checkpoint atomically (a temporary file renamed onto `path`). Throws
 // talus::Error naming the file on failure.

@@ -199,6 +199,52 @@ test.case("twist: elements shear around the axis and fail together at M_t = 4 c 
   test.equal(#m:cracks{ mode = "shear" }, 2)
 end)
 
+-- fj_t1 is kept as two components in a frame that follows from the normal alone, and
+-- that frame switches where the normal comes within 26 degrees of x (FlatJointModel::
+-- reference_axis): the layout must still turn with the pair, through the switch.
+test.case("the element layout turns with the pair: a rigid rotation through the frame switch and a twist", function()
+  local m, a, b, c = pair()
+  local centre = { x = R, y = 0, z = 0 }
+  local function drive(w)  -- both balls spin at w and move as one body about the centre
+    for _, ball in ipairs{ a, b } do
+      local p = ball.pos
+      local r = { p.x - centre.x, p.y - centre.y, p.z - centre.z }
+      ball.vel = { w[2] * r[3] - w[3] * r[2], w[3] * r[1] - w[1] * r[3], w[1] * r[2] - w[2] * r[1] }
+      ball.spin = w
+    end
+    m:cycle(1)
+  end
+  local function near_vec(v, want, what)
+    for _, k in ipairs{ "x", "y", "z" } do test.near(v[k], want[k], 1e-6, what .. " " .. k) end
+  end
+  m.timestep = 1e-4
+  local n0, t0 = c.normal, c.fj_t1  -- before any rotation: the normal x, t1 = n x y = z
+  test.near(t0.z, 1, 1e-15, "the first t1 is n x y")
+  -- about y, 1e-3 rad a step, to 60 degrees: the normal leaves the x cap at 25.8
+  for _ = 1, 1047 do drive{ 0, 10, 0 } end
+  local n = c.normal
+  test.near(math.deg(math.acos(n.x)), 60, 0.1, "the pair turned 60 degrees")
+  near_vec(c.fj_t1, n:cross(talus.vec(0, 1, 0)), "t1 turned with it: n x y")
+  test.near(c.fj_t1:norm(), 1, 1e-12, "a unit vector")
+  test.near(c.fj_t1:dot(n), 0, 1e-12, "in the plane")
+  test.near(c.fj_thetab:norm(), 0, 1e-12, "a rigid rotation does not bend the joint")
+  -- twist both about the normal by 30 degrees: t1 turns about n by as much
+  -- twist both about the normal by 30 degrees: t1 turns about n by as much, and the
+  -- elements' shear forces (from the orbit's integration), kept along t1 and n x t1, do
+  -- not change: nothing moves relative to the joint
+  local t1, fs = c.fj_t1, {}
+  for k = 1, c:element_count() do fs[k] = c:element(k).fs end
+  for _ = 1, 524 do drive{ 10 * n.x, 10 * n.y, 10 * n.z } end
+  local th = 524e-3
+  local want = t1 * math.cos(th) + n:cross(t1) * math.sin(th)
+  near_vec(c.fj_t1, want, "t1 twisted with the pair")
+  for k = 1, c:element_count() do
+    local e, f0 = c:element(k).fs, fs[k]:norm()
+    test.is_true(f0 > 0 and (e - fs[k]):norm() <= 1e-9 * f0,
+                 string.format("element %d: shear %.17g N before, changed by %.3g N", k, f0, (e - fs[k]):norm()))
+  end
+end)
+
 test.case("with fj_emod the stiffness per area is E*/L of the current radii, read as fj_kn, and follows a new modulus", function()
   local m, a, b, c = pair{ fj_kn = 0, fj_ks = 0, fj_emod = 1e9, fj_kratio = 2 }
   test.equal(c.fj_kn, 1e9 / (2 * R), "fj_kn = E*/(R1 + R2)")
@@ -273,6 +319,38 @@ test.case("a format-8 file's per-joint stiffnesses convert to the same joints, b
   old:cycle(10)
   new:cycle(10)
   same("10 steps on")
+end)
+
+-- tests/data/format9_flatjoint_t1.h5, saved by Talus ba69f4b (checkpoint format 9: fj_t1
+-- as a vector), from the script below up to the save: a joint sheared, bent and twisted
+-- for 300 steps, so that its t1 has turned away from the axes.
+test.case("a format-9 file's fj_t1 converts to the two components this build keeps, to rounding", function()
+  local dir = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
+  local old = talus.restore(dir .. "/../data/format9_flatjoint_t1.h5")
+  local new = talus.model{ timestep = 1e-6 }
+  new:contact_model{ model = "flatjoint", type = "ball-ball", gap = 1e-9, fj_kn = 1e12, fj_ks = 1e12,
+                     fj_ten = 1e12, fj_coh = 1e12, fj_nal = 3 }
+  new:ball{ pos = {0, 0, 0}, radius = 0.01, fix = "all" }
+  local b = new:ball{ pos = {0.02, 0, 0}, radius = 0.01, fix = "all" }
+  new:update_forces()
+  new:bond{}
+  b.vel = {0, 0.3, -0.2}
+  b.spin = {40, 25, -15}
+  new:cycle(300)
+  local co, cn = old:contacts()[1], new:contacts()[1]
+  local function same(what, tol)
+    for _, k in ipairs{ "x", "y", "z" } do
+      test.near(co.fj_t1[k], cn.fj_t1[k], tol, what .. ": fj_t1 " .. k)
+      test.near(co.force[k], cn.force[k], tol, what .. ": force " .. k)
+      test.near(co.moment[k], cn.moment[k], tol, what .. ": moment " .. k)
+    end
+  end
+  test.is_true(math.abs(cn.fj_t1.y) > 5e-3, "t1 turned away from z (" .. cn.fj_t1.y .. ")")
+  test.equal(co.fj_t1_local.z, 0, "kept in the plane")
+  same("restored", 1e-13)
+  old:cycle(100)
+  new:cycle(100)
+  same("100 steps on", 1e-12)
 end)
 
 test.case("a partly broken 3x4 joint saves and restores bit-identically, elements included", function()
