@@ -114,7 +114,7 @@ const std::vector<Property<ContactHandle>> kContactProps = {
        push_vec3(L, contact_point(c, B.pos[s1], B.radius[s1]));
      },
      nullptr},
-    {"gap", "m", "Surface gap (negative when overlapping).",
+    {"gap", "m", "Surface gap (negative when overlapping) at the last force computation, kept in single precision (7 digits).",
      [](lua_State* L, ContactHandle& h) { lua_pushnumber(L, common(L, h).gap); }, nullptr},
     CONTACT_VEC("force", force, "N", "Contact force on piece 2 (minus on piece 1)."),
     CONTACT_VEC("moment", moment, "N m", "Pure contact moment on piece 2."),

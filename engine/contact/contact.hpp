@@ -11,19 +11,24 @@ namespace talus {
 inline constexpr std::uint16_t kDefaultRuleBase = 0xff00;  // + type: the type's default
 
 struct ContactCommon {
-  BallId id1 = 0;           // piece 1: a ball
+  std::uint32_t id1 = 0;    // piece 1: a ball (ids fit 32 bits: kMaxBallId)
+  std::uint32_t pair = 0;   // index into the current pair list of its type
   std::uint64_t piece2 = 0; // a ball id, or facet_key(wall id, facet)
   ContactType type = ContactType::BallBall;
-  bool fresh = true;        // no force computed yet (beside type: 8 bytes for the four)
+  bool fresh = true;        // no force computed yet
   std::uint16_t rule = 0;   // the assignment rule that created it
-  std::uint32_t pair = 0;   // index into the current pair list of its type
+  // Surface gap at the last force computation, in single precision (4 B a contact where
+  // a double would cost 8 with its padding: 43 B per grain of the CF 3 core). The force
+  // law gets the gap in double from the positions; this copy gives the contact point
+  // (the gather's lever arms: an error below 1e-7 of the gap, some 1e-11 of the arm)
+  // and what is reported.
+  float gap = 0;
   Vec3 normal = Vec3::UnitX();
-  double gap = 0;
   Vec3 force = Vec3::Zero();   // on piece 2
   Vec3 moment = Vec3::Zero();  // pure moment on piece 2
 };
 
-static_assert(sizeof(ContactCommon) == 104, "keep the small members together: every byte is paid per contact");
+static_assert(sizeof(ContactCommon) == 96, "keep the small members together: every byte is paid per contact");
 
 // The contact point: on the normal n from piece 1's centre x1 (radius r1), half-way
 // through the gap or overlap. The force law puts it there; it is not stored (24 bytes a

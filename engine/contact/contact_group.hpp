@@ -592,7 +592,7 @@ template <bool kEnergy>
         (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
       cc.fresh = false;
       cc.normal = k.n;
-      cc.gap = k.gap;
+      cc.gap = float(k.gap);
       cc.force = out.force;
       cc.moment = out.moment;
       stiffness[i] = ContactStiffness::of(out.k_tran, out.k_rot);

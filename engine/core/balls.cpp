@@ -46,6 +46,7 @@ void Balls::adopt(std::vector<BallId> ids) {
   if (applied_force.size() != applied_moment.size()) throw Error("balls: applied force and moment columns differ");
   const BallId top = n ? *std::max_element(id.begin(), id.end()) : 0;
   try {
+    if (top > kMaxBallId) throw Error("ball id " + std::to_string(top) + " is beyond the largest, 2^32 - 1");
     slot_of_id_.assign(std::size_t(top) + 1, kNoSlot);  // (exactly: no growth by doubling)
     for (std::size_t s = 0; s < n; ++s) {
       check_ball(pos[s], radius[s], density[s], vel[s], spin[s], damp[s]);
@@ -67,6 +68,8 @@ void Balls::adopt(std::vector<BallId> ids) {
 BallId Balls::create(const BallSpec& s, BallId forced_id) {
   check_ball(s.pos, s.radius, s.density, s.vel, s.spin, s.damp);
   const BallId bid = forced_id ? forced_id : next_id_;
+  if (bid > kMaxBallId)
+    throw Error("ball id " + std::to_string(bid) + " is beyond the largest, 2^32 - 1 (ids are not reused)");
   if (forced_id) {
     if (exists(forced_id)) throw Error("ball " + std::to_string(forced_id) + ": id in use");
     next_id_ = std::max(next_id_, forced_id + 1);

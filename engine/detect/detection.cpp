@@ -406,7 +406,7 @@ void Model::create_contact(ContactType t, std::uint32_t p) {
   const ContactRule& rule = assignment.rule(rule_index);
   const std::uint32_t sa = bb ? bb_.a[p] : bf_.ball[p];
   ContactCommon c;
-  c.id1 = balls.id[sa];
+  c.id1 = std::uint32_t(balls.id[sa]);  // (ids fit: kMaxBallId)
   c.type = t;
   c.rule = rule_index;
   c.pair = p;

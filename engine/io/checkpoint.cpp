@@ -1237,9 +1237,11 @@ Saved read_all(const Reader& r) {
         if (!rule_ok)
           throw Error("dataset '" + C + "/rule': contact " + std::to_string(i) +
                       " names rule " + std::to_string(rule[i]) + ", which does not exist");
-        c.id1 = id1[i], c.piece2 = piece2[i], c.type = ContactType(type[i]);
+        if (id1[i] > kMaxBallId)
+          throw Error("dataset '" + C + "/id1': ball id " + std::to_string(id1[i]) + " is beyond the largest, 2^32 - 1");
+        c.id1 = std::uint32_t(id1[i]), c.piece2 = piece2[i], c.type = ContactType(type[i]);
         c.rule = rule[i], c.pair = pair[i], c.fresh = fresh[i] != 0;
-        c.normal = normal[i], c.gap = gap[i];
+        c.normal = normal[i], c.gap = float(gap[i]);  // (exact for files since 2026-12-21: floats saved)
         c.force = force[i], c.moment = moment[i];
       }
     }

@@ -19,8 +19,10 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   const double mass = m.balls.mass(0), I = m.balls.inertia(0);
   const double f = std::sqrt(1 + beta * beta) - beta;
   const double k = kn / (f * f);
-  // The contact point is (almost) R from each centre: rotational stiffness k R^2.
-  const double arm = R - 0.5e-5;
+  // The contact point is (almost) R from each centre: rotational stiffness k R^2, with
+  // the arm R + gap/2 from the gap the contact keeps in single precision.
+  const double gap = (2 * R - 1e-5) - R - R;
+  const double arm = R + 0.5 * double(float(gap));
   const auto step = [&](double kt) { return 0.8 * std::min(std::sqrt(mass / kt), std::sqrt(I / (kt * arm * arm))); };
   // the contact keeps k in single precision, rounded up: the step is at most 1.2e-7
   // shorter than from k itself, never longer

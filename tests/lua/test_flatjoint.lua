@@ -277,7 +277,7 @@ end)
 -- tests/data/format8_flatjoint_emod.h5, saved by Talus 1732f6b (checkpoint format 8:
 -- stiffnesses per joint): the script below up to the save, with cs[2]'s fj_kn and fj_ks
 -- set by hand beside the rule's fj_emod, which that engine allowed.
-test.case("a format-8 file's per-joint stiffnesses convert to the same joints, bit for bit", function()
+test.case("a format-8 file's per-joint stiffnesses convert to the same joints", function()
   local dir = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
   local old = talus.restore(dir .. "/../data/format8_flatjoint_emod.h5")
   local function build()
@@ -306,14 +306,17 @@ test.case("a format-8 file's per-joint stiffnesses convert to the same joints, b
   test.equal(co[2].fj_emod, 0, "the joint set by hand loses it")
   test.equal(co[2].fj_kn, 3e12, "and keeps its fj_kn")
   test.equal(co[2].fj_ks, 1e12, "and fj_ks")
+  -- (the same to rounding, not bit for bit: the file's 20 steps ran with the gap in
+  -- double precision, kept in single since, which moves the lever arms by ~1e-11)
   local function same(what)
     for i = 1, 2 do
-      for _, k in ipairs{ "x", "y", "z" } do
-        test.equal(co[i].force[k], cn[i].force[k], what .. ": joint " .. i .. " force " .. k)
-        test.equal(co[i].moment[k], cn[i].moment[k], what .. ": joint " .. i .. " moment " .. k)
+      for _, f in ipairs{ "force", "moment" } do
+        local a, b = co[i][f], cn[i][f]
+        test.is_true((a - b):norm() <= 1e-9 * b:norm(),
+                     string.format("%s: joint %d %s off by %.3g of %.3g", what, i, f, (a - b):norm(), b:norm()))
       end
     end
-    for id = 1, 3 do test.equal(old:find_ball(id).pos.y, new:find_ball(id).pos.y, what .. ": ball " .. id) end
+    for id = 1, 3 do test.near(old:find_ball(id).pos.y, new:find_ball(id).pos.y, 1e-12, what .. ": ball " .. id) end
   end
   same("restored")
   old:cycle(10)

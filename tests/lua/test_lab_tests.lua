@@ -111,8 +111,10 @@ test.case("a direct tension test resumes from its checkpoint; a checkpoint of an
   -- a checkpoint left by a test on the bar, offered to a test on the lattice
   local path = test.out_dir("lab") .. "/other_checkpoint"
   local m = bar()
-  m:every(200, function() error("stopped here") end)
+  local start = m.step  -- (the sample's own steps: stopped 200 steps into the test, after its first save)
+  m:every(10, function(mm) if mm.step >= start + 200 then error("stopped here") end end)
   pcall(lab.direct_tension, { model = m, rate = 2, checkpoint = path, checkpoint_every = 0 })
+  test.is_true(io.open(path .. ".h5") ~= nil, "the test on the bar left its checkpoint")
   local other = lattice()
   local n = other.ball_count
   test.raises(function() lab.ucs{ model = other, rate = 10, platen = { emod = 1e8 }, checkpoint = path } end,

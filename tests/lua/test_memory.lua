@@ -25,7 +25,7 @@ test.case("m:memory() after a restore: each part is its entries times their size
   end
   test.equal(t.total, sum, "the parts add up to the total")
   test.equal(t["broad phase"], nil, "detection's grids live only during a rebuild")
-  test.equal(t["contacts.linearpbond.common"], 104 * nc, "common data: 104 B a contact")
+  test.equal(t["contacts.linearpbond.common"], 96 * nc, "common data: 96 B a contact")
   -- the diagonal neighbours lie beyond the reach: each pair is a bond
   test.equal(t.pairs, 16 * nc, "pairs: 16 B each, one per bond")
   test.equal(t["pair lists"], 2 * 4 * (nb + 1) + 2 * 4 * nc, "pair lists: two offsets a ball, two entries a pair")
