@@ -429,12 +429,24 @@ TEST_CASE("restore errors name the file and the item") {
   {
     // balls that could not have been made: refused, and the model keeps no balls
     const std::string twice = dir.file("id_twice.h5"), negative = dir.file("negative_radius.h5");
+    const std::string huge = dir.file("id_beyond_32_bits.h5");
     fs::copy_file(good, twice);
     fs::copy_file(good, negative);
+    fs::copy_file(good, huge);
     std::vector<std::uint64_t> ids(40);
     for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i + 1;
     ids[7] = 3;
     edit_file(twice, [&](hid_t f) { replace_column<std::uint64_t>(f, "/balls/id", ids); });
+    ids[7] = kMaxBallId + 1;  // (contacts keep ids in 32 bits; the index of slots is by id)
+    edit_file(huge, [&](hid_t f) {
+      replace_column<std::uint64_t>(f, "/balls/id", ids);
+      const std::uint64_t next = kMaxBallId + 2;  // (past the check against the next id)
+      hid_t g = H5Gopen2(f, "/balls", H5P_DEFAULT);
+      hid_t a = H5Aopen(g, "next_id", H5P_DEFAULT);
+      REQUIRE(H5Awrite(a, H5T_NATIVE_UINT64, &next) >= 0);
+      H5Aclose(a);
+      H5Gclose(g);
+    });
     edit_file(negative, [](hid_t f) {
       hid_t d = H5Dopen2(f, "/balls/radius", H5P_DEFAULT);
       std::vector<double> r(40);
@@ -443,7 +455,8 @@ TEST_CASE("restore errors name the file and the item") {
       REQUIRE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r.data()) >= 0);
       H5Dclose(d);
     });
-    for (const auto& [file, what] : {std::pair(twice, "ball 3: id in use"), std::pair(negative, "radius")}) {
+    for (const auto& [file, what] : {std::pair(twice, "ball 3: id in use"), std::pair(negative, "radius"),
+                                     std::pair(huge, "ball id 4294967296 is beyond the largest")}) {
       Model m;
       const std::string e = error_of([&] { restore_checkpoint(m, file); });
       CAPTURE(e);
