@@ -2,6 +2,9 @@
 // keep their history across rebuilds, and the per-step narrow phase that creates and
 // deletes contacts.
 #include <omp.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -194,7 +197,6 @@ void Model::map_contacts_to_pairs(bool sort) {
   };
 
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass > 0) lists_ = BallPairLists();  // (not both passes' lists at a restore's peak)
     build_lists(balls, walls, bb_, bf_, lists_);
     // Contacts whose pieces are out of reach: persistent ones (bonds) get their pair
     // added back; the others are gone.
@@ -230,7 +232,14 @@ void Model::map_contacts_to_pairs(bool sort) {
         }
       }
     }
+    // The second pass lists the pairs anew: these lists go before the pairs grow, and the
+    // heap they and the pairs' old arrays leave goes back to the system (glibc would keep
+    // it: 40 B per grain of the CF 3 core at the restore's peak).
+    if (added) lists_ = BallPairLists();
     bb_.append(kept);
+#ifdef __GLIBC__
+    if (added) malloc_trim(0);
+#endif
     if (!added) break;
   }
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {

@@ -1526,6 +1526,9 @@ void apply(Model& m, Saved& s) {
     s.least_m_over_k = std::min(s.least_m_over_k, B.least_m_over_k(k, b.k_tran[k], b.k_rot[k]));
   // (an older file saved after fixed steps holds sums of zero: none to go by)
   if (!b.k_tran.empty()) s.stiffness_valid = std::isfinite(s.least_m_over_k);
+  // What was not moved in is freed before the pair mapping (the zero applied loads of a
+  // model without any: 48 B a ball at the restore's peak).
+  b = Saved::BallData();
 
   // Walls go straight into the list: add_wall would hand out new ids.
   for (auto& x : s.walls) {
