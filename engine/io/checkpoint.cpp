@@ -110,6 +110,7 @@ Hid vlen_string_type() {
 class Writer {
  public:
   explicit Writer(hid_t file) : f_(file) {}
+  static constexpr std::size_t kPart = std::size_t(1) << 16;  // rows a streamed column writes at once
 
   void group(const std::string& path) {
     Hid g(H5Gcreate2(f_, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
@@ -133,19 +134,43 @@ class Writer {
   void column(const std::string& path, const std::vector<T>& v) {
     data(path, v.data(), v.size());
   }
-  void column(const std::string& path, const std::vector<Vec3>& v) {
-    std::vector<double> flat(3 * v.size());
-    for (std::size_t i = 0; i < v.size(); ++i)
-      for (int k = 0; k < 3; ++k) flat[3 * i + k] = v[i][k];
-    data(path, flat.data(), v.size(), 3);
+  void column(const std::string& path, const std::vector<Vec3>& v) {  // (Vec3: three packed doubles)
+    data(path, v.empty() ? nullptr : v.data()->data(), v.size(), 3);
+  }
+  // A column of `rows` values of type T (a Vec3: three numbers a row), each from next(),
+  // written a part at a time: saving a CF 3 core would otherwise hold a copy of every
+  // contact column (some 1.4 kB a grain on top of the model).
+  template <class T, class Next>
+  void stream(const std::string& path, std::size_t rows, Next&& next) {
+    constexpr bool vec = std::is_same_v<T, Vec3>;
+    using Value = std::conditional_t<vec, double, T>;
+    const std::size_t w = vec ? 3 : 1;
+    const hsize_t dims[2] = {hsize_t(rows), hsize_t(w)};
+    Hid space(H5Screate_simple(vec ? 2 : 1, dims, nullptr), H5Sclose);
+    Hid d(H5Dcreate2(f_, path.c_str(), native_type<Value>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                     H5P_DEFAULT),
+          H5Dclose);
+    if (!space.valid() || !d.valid()) throw Error("cannot create dataset '" + path + "'");
+    std::vector<Value> part(std::min(rows, kPart) * w);
+    for (std::size_t first = 0; first < rows; first += kPart) {
+      const std::size_t count = std::min(kPart, rows - first);
+      for (std::size_t j = 0; j < count; ++j) {
+        const T x = next();
+        if constexpr (vec) part[3 * j] = x[0], part[3 * j + 1] = x[1], part[3 * j + 2] = x[2];
+        else part[j] = x;
+      }
+      const hsize_t start[2] = {first, 0}, size[2] = {count, w};
+      Hid mem(H5Screate_simple(vec ? 2 : 1, size, nullptr), H5Sclose);
+      if (!mem.valid() || H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr) < 0 ||
+          H5Dwrite(d.get(), native_type<Value>(), mem.get(), space.get(), H5P_DEFAULT, part.data()) < 0)
+        throw Error("cannot write dataset '" + path + "'");
+    }
   }
   // A column of one member of each record: column_of(path, cracks, [](const Crack& c) { return c.time; }).
   template <class Item, class Get>
   void column_of(const std::string& path, const std::vector<Item>& items, Get get) {
-    std::vector<std::decay_t<decltype(get(items.front()))>> v;
-    v.reserve(items.size());
-    for (const Item& x : items) v.push_back(get(x));
-    column(path, v);
+    using T = std::decay_t<decltype(get(items.front()))>;
+    stream<T>(path, items.size(), [&, i = std::size_t(0)]() mutable { return get(items[i++]); });
   }
 
   void strings(const std::string& path, const std::vector<std::string>& v) {
@@ -424,6 +449,15 @@ void save_rule(Writer& w, const std::string& path, const ContactRule& r) {
   w.column(path + "/value_data", values);
 }
 
+// A contact (or element) field's column of `rows` values from next(), stored as its
+// kind says: vectors as three doubles, integers as int64, numbers as doubles.
+template <class Next>
+void write_field(Writer& w, const std::string& path, FieldKind kind, std::size_t rows, Next& next) {
+  if (kind == FieldKind::Vector) w.stream<Vec3>(path, rows, next);
+  else if (kind == FieldKind::Int) w.stream<std::int64_t>(path, rows, [&] { return std::int64_t(next()[0]); });
+  else w.stream<double>(path, rows, [&] { return next()[0]; });
+}
+
 void save_all(hid_t file, const Model& m) {
   Writer w(file);
 
@@ -484,11 +518,13 @@ void save_all(hid_t file, const Model& m) {
   w.column(B + "/spin", b.spin);
   w.column(B + "/force", b.force);
   w.column(B + "/moment", b.moment);
-  {
-    // (absent columns are zeros: the format keeps one per ball)
-    const std::vector<Vec3> none(b.has_applied() ? 0 : b.size(), Vec3::Zero());
-    w.column(B + "/applied_force", b.has_applied() ? b.applied_force : none);
-    w.column(B + "/applied_moment", b.has_applied() ? b.applied_moment : none);
+  if (b.has_applied()) {
+    w.column(B + "/applied_force", b.applied_force);
+    w.column(B + "/applied_moment", b.applied_moment);
+  } else {  // (absent columns are zeros: the format keeps one per ball)
+    auto zero = [] { return Vec3(Vec3::Zero()); };
+    w.stream<Vec3>(B + "/applied_force", b.size(), zero);
+    w.stream<Vec3>(B + "/applied_moment", b.size(), zero);
   }
   w.column(B + "/disp", b.disp);
   w.column(B + "/radius", b.radius);
@@ -562,29 +598,21 @@ void save_all(hid_t file, const Model& m) {
     const std::size_t n = G.size();
     w.group(C);
     w.attr(C, "count", std::uint64_t(n));
-    std::vector<std::uint64_t> id1(n), piece2(n);
-    std::vector<std::uint8_t> type(n), fresh(n);
-    std::vector<std::uint16_t> rule(n);
-    std::vector<std::uint32_t> pair(n);
-    std::vector<Vec3> normal(n), force(n), moment(n);
-    std::vector<double> gap(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const ContactCommon& c = G.common[i];
-      id1[i] = c.id1, piece2[i] = c.piece2, type[i] = std::uint8_t(c.type);
-      rule[i] = c.rule, pair[i] = c.pair, fresh[i] = c.fresh ? 1 : 0;
-      normal[i] = c.normal, gap[i] = c.gap;
-      force[i] = c.force, moment[i] = c.moment;
-    }
-    w.column(C + "/id1", id1);
-    w.column(C + "/piece2", piece2);
-    w.column(C + "/type", type);
-    w.column(C + "/rule", rule);
-    w.column(C + "/pair", pair);
-    w.column(C + "/fresh", fresh);
-    w.column(C + "/normal", normal);
-    w.column(C + "/gap", gap);
-    w.column(C + "/force", force);
-    w.column(C + "/moment", moment);
+    // (each column streamed from the contacts: no copy of them)
+    auto common = [&](const char* column, auto get) {
+      using T = std::decay_t<decltype(get(G.common[0]))>;
+      w.stream<T>(C + "/" + column, n, [&, i = std::size_t(0)]() mutable { return get(G.common[i++]); });
+    };
+    common("id1", [](const ContactCommon& c) { return std::uint64_t(c.id1); });
+    common("piece2", [](const ContactCommon& c) { return c.piece2; });
+    common("type", [](const ContactCommon& c) { return std::uint8_t(c.type); });
+    common("rule", [](const ContactCommon& c) { return c.rule; });
+    common("pair", [](const ContactCommon& c) { return c.pair; });
+    common("fresh", [](const ContactCommon& c) { return std::uint8_t(c.fresh ? 1 : 0); });
+    common("normal", [](const ContactCommon& c) { return c.normal; });
+    common("gap", [](const ContactCommon& c) { return double(c.gap); });
+    common("force", [](const ContactCommon& c) { return c.force; });
+    common("moment", [](const ContactCommon& c) { return c.moment; });
     // What the last force computation reported for events (its energy increments are
     // already in the model's totals).
     w.column(C + "/slip_changed", G.slip_changed);
@@ -597,30 +625,18 @@ void save_all(hid_t file, const Model& m) {
       if (f.derived) continue;  // (follows from what is saved)
       require_link_name("contact field", f.name);
       fnames.emplace_back(f.name);
-      const std::string path = C + "/fields/" + std::string(f.name);
-      if (f.kind == FieldKind::Vector) {
-        std::vector<Vec3> v(n);
-        for (std::size_t i = 0; i < n; ++i) v[i] = G.get(std::uint32_t(i), k);
-        w.column(path, v);
-      } else if (f.kind == FieldKind::Int) {
-        std::vector<std::int64_t> v(n);
-        for (std::size_t i = 0; i < n; ++i) v[i] = std::int64_t(G.get(std::uint32_t(i), k)[0]);
-        w.column(path, v);
-      } else {
-        std::vector<double> v(n);
-        for (std::size_t i = 0; i < n; ++i) v[i] = G.get(std::uint32_t(i), k)[0];
-        w.column(path, v);
-      }
+      auto value = [&, i = std::uint32_t(0)]() mutable { return G.get(i++, k); };
+      write_field(w, C + "/fields/" + std::string(f.name), f.kind, n, value);
     }
     w.strings(C + "/field_names", fnames);
     // Elements (flat joints): a count per contact, then each element field flattened in
     // contact order.
     const auto& efields = G.element_fields();
     if (!efields.empty()) {
-      std::vector<std::uint64_t> count(n);
+      auto count = [&](std::uint32_t i) { return std::uint64_t(G.element_count(i)); };
       std::size_t total = 0;
-      for (std::size_t i = 0; i < n; ++i) total += count[i] = G.element_count(std::uint32_t(i));
-      w.column(C + "/element_count", count);
+      for (std::uint32_t i = 0; i < n; ++i) total += count(i);
+      w.stream<std::uint64_t>(C + "/element_count", n, [&, i = std::uint32_t(0)]() mutable { return count(i++); });
       w.group(C + "/elements");
       std::vector<std::string> enames;
       for (std::size_t k = 0; k < efields.size(); ++k) {
@@ -628,22 +644,12 @@ void save_all(hid_t file, const Model& m) {
         if (f.derived) continue;  // (follows from what is saved)
         require_link_name("element field", f.name);
         enames.emplace_back(f.name);
-        std::vector<Vec3> v;
-        v.reserve(total);
-        for (std::size_t i = 0; i < n; ++i)
-          for (std::size_t e = 0; e < count[i]; ++e) v.push_back(G.get_element(std::uint32_t(i), e, k));
-        const std::string path = C + "/elements/" + std::string(f.name);
-        if (f.kind == FieldKind::Vector) {
-          w.column(path, v);
-        } else if (f.kind == FieldKind::Int) {
-          std::vector<std::int64_t> x(total);
-          for (std::size_t j = 0; j < total; ++j) x[j] = std::int64_t(v[j][0]);
-          w.column(path, x);
-        } else {
-          std::vector<double> x(total);
-          for (std::size_t j = 0; j < total; ++j) x[j] = v[j][0];
-          w.column(path, x);
-        }
+        // in contact order, element by element
+        auto value = [&, i = std::uint32_t(0), e = std::size_t(0)]() mutable {
+          while (e == count(i)) ++i, e = 0;
+          return G.get_element(i, e++, k);
+        };
+        write_field(w, C + "/elements/" + std::string(f.name), f.kind, total, value);
       }
       w.strings(C + "/element_names", enames);
     }
