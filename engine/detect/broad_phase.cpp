@@ -20,10 +20,10 @@ std::uint64_t hash64(std::uint64_t k, int shift) { return (k * 0x9E3779B97F4A7C1
 
 std::int64_t cell_coord(double x, double h) { return std::int64_t(std::floor(x / h)); }
 
-// Runs body(lo, hi, out) on contiguous chunks, one per thread, and concatenates the
-// outputs in chunk order: the result is the same for any thread count.
+// Runs body(lo, hi, out) on contiguous chunks, one per thread: the parts, in chunk order,
+// are the same for any thread count.
 template <class T, class F>
-std::vector<T> chunked(std::size_t n, F&& body) {
+std::vector<std::vector<T>> chunks(std::size_t n, F&& body) {
   const int nt = omp_get_max_threads();
   std::vector<std::vector<T>> parts(nt);
 #pragma omp parallel num_threads(nt)
@@ -31,6 +31,12 @@ std::vector<T> chunked(std::size_t n, F&& body) {
     const int t = omp_get_thread_num(), nth = omp_get_num_threads();
     body(n * t / nth, n * (t + 1) / nth, parts[t]);
   }
+  return parts;
+}
+// The same, concatenated.
+template <class T, class F>
+std::vector<T> chunked(std::size_t n, F&& body) {
+  const std::vector<std::vector<T>> parts = chunks<T>(n, body);
   std::vector<T> out;
   std::size_t total = 0;
   for (auto& p : parts) total += p.size();
@@ -156,7 +162,7 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
     }
   }
 
-  pairs_ = chunked<std::array<std::uint32_t, 2>>(
+  pairs_ = chunks<std::array<std::uint32_t, 2>>(
       n, [&](std::size_t lo, std::size_t hi, std::vector<std::array<std::uint32_t, 2>>& out) {
         std::vector<std::uint32_t> found;
         for (std::size_t s = lo; s < hi; ++s) {
@@ -260,6 +266,18 @@ std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+void BroadPhase::take_pairs(BallBallPairs& out) {
+  std::size_t total = 0;
+  for (const auto& part : pairs_) total += part.size();
+  out.resize(total);
+  std::size_t p = 0;
+  for (auto& part : pairs_) {
+    for (const auto& [a, b] : part) out.a[p] = a, out.b[p] = b, ++p;
+    part = std::vector<std::array<std::uint32_t, 2>>();
+  }
+  pairs_.clear();
 }
 
 }  // namespace talus

@@ -10,6 +10,7 @@
 #include "core/balls.hpp"
 #include "core/periodic.hpp"
 #include "core/wall.hpp"
+#include "detect/pairs.hpp"
 
 namespace talus {
 
@@ -19,7 +20,9 @@ class BroadPhase {
   // with id[a] < id[b], in an order that depends only on the input.
   // Along the cell's periodic axes distances are to the nearest image, and the grid wraps.
   void build(const Balls& balls, const std::vector<Vec3>& pos, double margin, const PeriodicCell& cell = {});
-  const std::vector<std::array<std::uint32_t, 2>>& ball_pairs() const { return pairs_; }
+  // Moves the pairs into out (a, b; the other columns reset), each thread's part freed as
+  // it is copied: never the pairs twice over beside the pair arrays.
+  void take_pairs(BallBallPairs& out);
 
   // Ball-facet candidates (ball slot, wall index, facet) within R + margin, sorted.
   std::vector<std::array<std::uint32_t, 3>> facet_pairs(const Balls& balls,
@@ -54,7 +57,7 @@ class BroadPhase {
   static std::uint64_t key_of(std::int64_t i, std::int64_t j, std::int64_t k);
   std::vector<Level> levels_;
   std::vector<std::uint8_t> level_of_;
-  std::vector<std::array<std::uint32_t, 2>> pairs_;
+  std::vector<std::vector<std::array<std::uint32_t, 2>>> pairs_;  // per thread, in ball order
   double margin_ = 0;
 };
 

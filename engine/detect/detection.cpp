@@ -110,13 +110,15 @@ void Model::rebuild(bool restoring) {
   const std::vector<Vec3>& at = restoring && ref_pos_.size() == balls.size() ? ref_pos_ : balls.pos;
   const double margin = skin_ + assignment.max_gap();
   {
-    // (its grids and pair list live only while the pairs are copied out: between
-    // rebuilds they would cost some 50 bytes a grain in a bonded sample)
+    // The broad phase's grids and pairs live only while the pairs are moved out (between
+    // rebuilds they would cost some 50 B a grain in a bonded sample). The old pairs and
+    // lists go first: contacts find their new pairs by their pieces' ids, and kept they
+    // would sit beside the broad phase (the rebuild's peak: 70 B per grain above the
+    // model's on the CF 3 core, now 14).
+    bb_ = BallBallPairs(), bf_ = BallFacetPairs(), lists_ = BallPairLists();
     BroadPhase broad;
     broad.build(balls, at, margin, domain.cell());
-    const auto& raw = broad.ball_pairs();
-    bb_.resize(raw.size());
-    for (std::size_t p = 0; p < raw.size(); ++p) bb_.a[p] = raw[p][0], bb_.b[p] = raw[p][1];
+    broad.take_pairs(bb_);
     const auto fraw = broad.facet_pairs(balls, at, walls, margin);
     bf_.resize(fraw.size());
     for (std::size_t p = 0; p < fraw.size(); ++p) {
