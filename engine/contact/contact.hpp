@@ -15,7 +15,10 @@ struct ContactCommon {
   std::uint32_t pair = 0;   // index into the current pair list of its type
   std::uint64_t piece2 = 0; // a ball id, or facet_key(wall id, facet)
   ContactType type = ContactType::BallBall;
-  bool fresh = true;        // no force computed yet
+  bool fresh : 1 = true;    // no force computed yet
+  // the last force computation changed whether it (or an element) slides: a slip_changed
+  // event when someone listens (a bit beside `fresh`, where a column would cost 1 B)
+  bool slip_changed : 1 = false;
   std::uint16_t rule = 0;   // the assignment rule that created it
   // Surface gap at the last force computation, in single precision (4 B a contact where
   // a double would cost 8 with its padding: 43 B per grain of the CF 3 core). The force

@@ -118,7 +118,7 @@ class ContactGroupBase {
   std::size_t common_bytes() const { return held_bytes(common); }
   std::size_t result_bytes() const {
     return held_bytes(breaks) + held_bytes(stiffness) + held_bytes(de_slip) + held_bytes(de_dashpot) +
-           held_bytes(slip_changed) + held_bytes(dashpot);
+           held_bytes(dashpot);
   }
 
   // Per contact: pieces, geometry and, after a compute, its force and moment.
@@ -130,7 +130,6 @@ class ContactGroupBase {
   // Indexed by contact, as `common`: each thread writes its own block of contacts.
   std::vector<ContactStiffness> stiffness;
   std::vector<double> de_slip, de_dashpot;
-  std::vector<std::uint8_t> slip_changed;
   // The dashpot force on piece 2 (field fd): kept only while a property set of the model
   // has dashpots (empty otherwise, and then read as zero); while kept, one per contact.
   // Unlike the other results it is carried when contacts are made, moved or removed,
@@ -427,7 +426,6 @@ class ContactGroup final : public ContactGroupBase {
     common.resize(n);
     state.resize(n);  // (new contacts have the default shared set, 0)
     stiffness.resize(n);
-    slip_changed.resize(n);
     if (!dashpot.empty()) dashpot.resize(n);
   }
 
@@ -521,7 +519,6 @@ template <bool kEnergy>
   stiffness.resize(n);
   de_slip.resize(kEnergy ? n : 0);
   de_dashpot.resize(kEnergy ? n : 0);
-  slip_changed.resize(n);
   const bool keep_dashpot = dashpots_used();
   if (keep_dashpot) dashpot.resize(n);
   else dashpot = std::vector<Vec3>();  // (frees it: `= {}` would keep the capacity)
@@ -600,7 +597,7 @@ template <bool kEnergy>
         de_slip[i] = out.de_slip;
         de_dashpot[i] = out.de_dashpot;
       }
-      slip_changed[i] = out.slip_changed;
+      cc.slip_changed = out.slip_changed;
       if constexpr (kDashpot)
         if (keep_dashpot) dashpot[i] = out.dashpot;
     }

@@ -222,7 +222,7 @@ void Model::deliver_events() {
     for (std::uint8_t g = 0; g < groups_.size(); ++g) {
       const auto& G = *groups_[g];
       for (std::size_t i = 0; i < G.size(); ++i)
-        if (G.slip_changed[i])
+        if (G.common[i].slip_changed)
           events_.push_back({ContactEvent::SlipChanged, G.common[i].type, G.common[i].id1,
                              G.common[i].piece2, g});
     }

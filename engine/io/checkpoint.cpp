@@ -615,7 +615,7 @@ void save_all(hid_t file, const Model& m) {
     common("moment", [](const ContactCommon& c) { return c.moment; });
     // What the last force computation reported for events (its energy increments are
     // already in the model's totals).
-    w.column(C + "/slip_changed", G.slip_changed);
+    common("slip_changed", [](const ContactCommon& c) { return std::uint8_t(c.slip_changed ? 1 : 0); });
     if (!G.dashpot.empty()) w.column(C + "/dashpot", G.dashpot);
     const auto& fields = G.fields();
     std::vector<std::string> fnames;
@@ -1252,9 +1252,12 @@ Saved read_all(const Reader& r) {
       }
     }
     G.resize(nc);
-    // (as the last force computation left it: longer than the contacts after deletions,
-    // shorter after creations; the next computation rewrites it, one per contact)
-    G.slip_changed = r.column<std::uint8_t>(C + "/slip_changed");
+    {
+      // (files before 2026-12-21 kept it as the last force computation left it: longer
+      // than the contacts after deletions, shorter after creations)
+      const auto slip = r.column<std::uint8_t>(C + "/slip_changed");
+      for (std::size_t i = 0; i < std::min(nc, slip.size()); ++i) G.common[i].slip_changed = slip[i] != 0;
+    }
     const auto& fields = contact_models()[cd.model].fields;
     const auto& efields = contact_models()[cd.model].element_fields;
     // The dashpot forces of a model with dashpots: since format 7 the column dashpot,
