@@ -158,7 +158,7 @@ std::vector<MemoryPart> Model::memory_use() const {
                               held_bytes(bf_.closest)});
   out.push_back({"pair lists", held_bytes(lists_.bb_start) + held_bytes(lists_.bb) + held_bytes(lists_.bf_start) +
                                    held_bytes(lists_.bf)});
-  out.push_back({"rebuild reference", held_bytes(ref_pos_) + held_bytes(wall_travel_)});
+  out.push_back({"rebuild reference", ref_pos_.held_bytes() + held_bytes(wall_travel_)});
   std::size_t w = held_bytes(walls) + held_bytes(wall_slot_);
   for (const Wall& x : walls)
     w += held_bytes(x.vertices) + held_bytes(x.facets) + held_bytes(x.normal) + held_bytes(x.edge_neighbor) +

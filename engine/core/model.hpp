@@ -23,6 +23,7 @@
 #include "core/wall.hpp"
 #include "detect/broad_phase.hpp"
 #include "detect/pairs.hpp"
+#include "detect/rebuild_reference.hpp"
 #include "core/range.hpp"
 #include "measure/crack.hpp"
 #include "measure/energy.hpp"
@@ -267,8 +268,8 @@ class Model {
   // ---- internals exposed for checkpoints and output
   const BallBallPairs& ball_pairs() const { return bb_; }
   const BallFacetPairs& facet_pairs() const { return bf_; }
-  std::vector<Vec3>& rebuild_reference() { return ref_pos_; }
-  const std::vector<Vec3>& rebuild_reference() const { return ref_pos_; }
+  RebuildReference& rebuild_reference() { return ref_pos_; }
+  const RebuildReference& rebuild_reference() const { return ref_pos_; }
   std::vector<double>& wall_travel() { return wall_travel_; }
   const std::vector<double>& wall_travel() const { return wall_travel_; }
   double effective_skin() const { return skin_; }
@@ -343,7 +344,7 @@ class Model {
   BallBallPairs bb_;
   BallFacetPairs bf_;
   BallPairLists lists_;
-  std::vector<Vec3> ref_pos_;          // ball positions at the last rebuild
+  RebuildReference ref_pos_;           // ball positions at the last rebuild
   std::vector<double> wall_travel_;    // wall vertex travel bound since the last rebuild
   std::vector<std::uint32_t> wall_slot_;  // wall id -> index into walls, or kNoWall
   std::vector<Hook> hooks_;

@@ -98,7 +98,7 @@ std::pair<std::uint32_t, std::uint32_t> BroadPhase::Level::row(std::uint64_t fir
   return {cell_start[lo], cell_start[hi + 1]};
 }
 
-void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double margin,
+void BroadPhase::build(const Balls& balls, const RebuildReference& pos, double margin,
                        const PeriodicCell& cell) {
   margin_ = margin;
   const std::size_t n = balls.size();
@@ -208,7 +208,7 @@ void BroadPhase::build(const Balls& balls, const std::vector<Vec3>& pos, double 
 }
 
 std::vector<std::array<std::uint32_t, 3>> BroadPhase::facet_pairs(
-    const Balls& balls, const std::vector<Vec3>& pos, const std::vector<Wall>& walls,
+    const Balls& balls, const RebuildReference& pos, const std::vector<Wall>& walls,
     double margin) const {
   std::vector<std::array<std::uint32_t, 2>> facets;  // (wall, facet)
   for (std::size_t w = 0; w < walls.size(); ++w)

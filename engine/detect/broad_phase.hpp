@@ -11,6 +11,7 @@
 #include "core/periodic.hpp"
 #include "core/wall.hpp"
 #include "detect/pairs.hpp"
+#include "detect/rebuild_reference.hpp"
 
 namespace talus {
 
@@ -19,14 +20,14 @@ class BroadPhase {
   // Finds every pair of balls with |x_a - x_b| <= R_a + R_b + margin, as slots (a, b)
   // with id[a] < id[b], in an order that depends only on the input.
   // Along the cell's periodic axes distances are to the nearest image, and the grid wraps.
-  void build(const Balls& balls, const std::vector<Vec3>& pos, double margin, const PeriodicCell& cell = {});
+  void build(const Balls& balls, const RebuildReference& pos, double margin, const PeriodicCell& cell = {});
   // Moves the pairs into out (a, b; the other columns reset), each thread's part freed as
   // it is copied: never the pairs twice over beside the pair arrays.
   void take_pairs(BallBallPairs& out);
 
   // Ball-facet candidates (ball slot, wall index, facet) within R + margin, sorted.
   std::vector<std::array<std::uint32_t, 3>> facet_pairs(const Balls& balls,
-                                                        const std::vector<Vec3>& pos,
+                                                        const RebuildReference& pos,
                                                         const std::vector<Wall>& walls,
                                                         double margin) const;
 

@@ -105,9 +105,11 @@ void Model::rebuild(bool restoring) {
   }
   if (!restoring && reorder_every > 0 && rebuilds_ > 0 && rebuilds_ % reorder_every == 0)
     reorder_balls();
-  // Restoring: the positions of the last rebuild, so the lists are the ones the saved
-  // run had (balls added since have no reference yet: a rebuild is pending for them).
-  const std::vector<Vec3>& at = restoring && ref_pos_.size() == balls.size() ? ref_pos_ : balls.pos;
+  // The lists are built at the reference positions: a new reference (the positions,
+  // rounded), or restoring, the saved one, so that they are the ones the saved run had
+  // (with balls added since the saved run's last rebuild, the current positions: a
+  // rebuild is pending then).
+  if (!restoring) ref_pos_.set(balls.pos);
   const double margin = skin_ + assignment.max_gap();
   {
     // The broad phase's grids and pairs live only while the pairs are moved out (between
@@ -117,9 +119,9 @@ void Model::rebuild(bool restoring) {
     // model's on the CF 3 core, now 14).
     bb_ = BallBallPairs(), bf_ = BallFacetPairs(), lists_ = BallPairLists();
     BroadPhase broad;
-    broad.build(balls, at, margin, domain.cell());
+    broad.build(balls, ref_pos_, margin, domain.cell());
     broad.take_pairs(bb_);
-    const auto fraw = broad.facet_pairs(balls, at, walls, margin);
+    const auto fraw = broad.facet_pairs(balls, ref_pos_, walls, margin);
     bf_.resize(fraw.size());
     for (std::size_t p = 0; p < fraw.size(); ++p) {
       bf_.ball[p] = fraw[p][0];
@@ -130,7 +132,6 @@ void Model::rebuild(bool restoring) {
   map_contacts_to_pairs(!restoring);
   match_rules();
   if (!restoring) {
-    ref_pos_ = balls.pos;
     std::fill(wall_travel_.begin(), wall_travel_.end(), 0.0);
     ++rebuilds_;
   }

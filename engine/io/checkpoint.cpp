@@ -11,7 +11,9 @@
 // format 9 moved the flat joint's fj_kn and fj_ks into its property set, 0 where fj_emod
 // gives them (older files' per-joint values: converted, flatjoint_stiffness_from_format_8);
 // format 10 keeps a flat joint's fj_t1 as fj_t1_local, its components in the frame of the
-// contact's normal, and derives fj_nbond (older files' fj_t1: converted, local_t1)):
+// contact's normal, and derives fj_nbond (older files' fj_t1: converted, local_t1), and
+// the rebuild reference as float offsets (older files': rounded); files before it restore
+// to rounding, not bit for bit (also the contacts' gap, now single precision)):
 //   /                 attrs format, format_version, talus_version (format 1: flat joints
 //                     held a global fj_thetab and element shear forces: converted when
 //                     read; formats 1 to 3 held flat-joint fields this one does not
@@ -20,8 +22,9 @@
 //                     reorder_every, domain_* with its periodic axes), state (time, step, dt, effective_skin, rebuild_count,
 //                     forces_valid, rebuild_pending, next_wall_id, seed, energy_*;
 //                     energy_bond_break is optional: older files lack it, read as 0)
-//                     datasets rng (string), group_names (strings),
-//                     rebuild_reference (R x 3), wall_travel (W)
+//                     rebuild_origin; datasets rng (string), group_names (strings),
+//                     rebuild_reference (R x 3 floats: offsets from rebuild_origin;
+//                     before format 10 the positions, doubles), wall_travel (W)
 //   /balls            attrs count, next_id; one dataset per column (N or N x 3),
 //                     attribute_names (strings), attributes/<k> (N) for the k-th name
 //   /walls            attr count; /walls/<k>: attrs id, name, velocity, spin, pivot, force,
@@ -88,6 +91,7 @@ constexpr const char* kFormatName = "talus checkpoint";
 template <class T>
 hid_t native_type() {
   if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, float>) return H5T_NATIVE_FLOAT;
   else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
   else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
   else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
@@ -503,7 +507,11 @@ void save_all(hid_t file, const Model& m) {
   w.attr(M, "energy_bond_break", e.bond_break);
   w.strings(M + "/rng", {rng_text(m.rng)});
   w.strings(M + "/group_names", m.group_names.names());
-  w.column(M + "/rebuild_reference", m.rebuild_reference());
+  {
+    const RebuildReference& ref = m.rebuild_reference();
+    w.attr(M, "rebuild_origin", ref.origin());
+    w.data(M + "/rebuild_reference", ref.size() ? ref.offsets().data()->data() : nullptr, ref.size(), 3);
+  }
   w.column(M + "/wall_travel", m.wall_travel());
 
   // ---- balls, every column in slot order
@@ -767,7 +775,7 @@ struct Saved {
   Energy energy;
   std::mt19937_64 rng;
   std::vector<std::string> group_names;
-  std::vector<Vec3> rebuild_reference;
+  RebuildReference rebuild_reference;
   std::vector<double> wall_travel;
 
   struct BallData {
@@ -1130,7 +1138,18 @@ Saved read_all(const Reader& r) {
   }
   if (s.group_names.size() > std::size_t(GroupNames::kMax))
     throw Error("dataset '/model/group_names': more than 64 groups");
-  s.rebuild_reference = r.vectors(M + "/rebuild_reference");
+  {
+    // (float offsets from an origin, read as doubles: exact; before format 10 the
+    // positions themselves, rounded as a rebuild now keeps them)
+    const std::vector<Vec3> ref = r.vectors(M + "/rebuild_reference");
+    if (version >= 10) {
+      std::vector<RebuildReference::Offset> offsets(ref.size());
+      for (std::size_t i = 0; i < ref.size(); ++i) offsets[i] = ref[i].cast<float>();
+      s.rebuild_reference.assign(r.attr<Vec3>(M, "rebuild_origin"), std::move(offsets));
+    } else {
+      s.rebuild_reference.set(ref);
+    }
+  }
 
   // ---- balls
   const std::string B = "/balls";
@@ -1561,8 +1580,8 @@ void apply(Model& m, Saved& s) {
 
   // While a rebuild is pending the saved reference may be stale (balls added since the
   // last rebuild); the restore's pair mapping then runs at the current positions.
-  m.rebuild_reference() = s.rebuild_reference.size() == n ? std::move(s.rebuild_reference)
-                                                          : m.balls.pos;
+  if (s.rebuild_reference.size() == n) m.rebuild_reference() = std::move(s.rebuild_reference);
+  else m.rebuild_reference().set(m.balls.pos);
   m.wall_travel() = std::move(s.wall_travel);
   m.set_measured_dt(s.measured_dt);
   m.set_least_m_over_k(s.least_m_over_k);

@@ -32,9 +32,16 @@ TEST_CASE("broad phase equals brute force for radii spread over a factor of 15")
       found.insert({m.balls.id[bb.a[p]], m.balls.id[bb.b[p]]});
     CHECK(found.size() == bb.size());  // no duplicates
     const auto& B = m.balls;
+    // at the reference positions: the balls' rounded to single-precision offsets from
+    // the centre of their box, within 1e-6 of them here (6 from the centre)
+    const RebuildReference& at = m.rebuild_reference();
+    double rounding = 0;
+    for (std::size_t i = 0; i < B.size(); ++i) rounding = std::max(rounding, (at[i] - B.pos[i]).norm());
+    CHECK(rounding > 0);
+    CHECK(rounding < 1e-6);
     for (std::size_t i = 0; i < B.size(); ++i)
       for (std::size_t j = i + 1; j < B.size(); ++j)
-        if ((B.pos[i] - B.pos[j]).norm() <= B.radius[i] + B.radius[j] + margin)
+        if ((at[i] - at[j]).norm() <= B.radius[i] + B.radius[j] + margin)
           brute.insert({std::min(B.id[i], B.id[j]), std::max(B.id[i], B.id[j])});
     CHECK(found == brute);
     CHECK(brute.size() > 1000);

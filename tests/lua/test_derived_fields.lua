@@ -81,7 +81,7 @@ test.case("the dashpot force: -2 beta sqrt(mc kn) vn, kept only while the model 
   m:cycle(1)
   local c = m:contacts()[1]
   local results = m:memory()["contacts.linear.results"]
-  test.equal(results, 9 * m.contact_count, "no dashpots: the results are a stiffness pair (two floats) and a slip flag")
+  test.equal(results, 8 * m.contact_count, "no dashpots: the results are a stiffness pair (two floats)")
   test.equal(c.fd.x, 0, "no dashpots: 0")
   -- the same contact with a normal dashpot: a set of its own, and 24 B a contact
   c.dp_nratio = beta
