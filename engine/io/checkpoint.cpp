@@ -1671,8 +1671,10 @@ void restore_checkpoint(Model& model, const std::string& path) {
     throw Error(where + ": " + e.what());
   }
   // Free the read buffers and hand the heap they leave back to the system (glibc keeps
-  // freed heap memory otherwise: some 120 MB after restoring a CF 3 core).
+  // freed heap memory otherwise: some 120 MB after restoring a CF 3 core; HDF5 its free
+  // lists, 2 MB).
   saved = Saved{};
+  H5garbage_collect();
 #ifdef __GLIBC__
   malloc_trim(0);
 #endif
