@@ -78,9 +78,10 @@ class ContactGroupBase {
                                const PieceLookup& p2) = 0;
   // Removes contact i; the last one moves into its place.
   virtual void remove(std::uint32_t i) = 0;
-  // Reorders the contacts: new index k holds the contact that was at order[k]. The
+  // Reorders the contacts: each moves to the index its pair's entry gives, in bb for a
+  // ball-ball contact and bf for a ball-facet one (a permutation of the contacts). The
   // results of the last compute are not carried (the next compute rewrites them).
-  virtual void permute(const std::vector<std::uint32_t>& order) = 0;
+  virtual void permute(const std::vector<std::int32_t>& bb, const std::vector<std::int32_t>& bf) = 0;
   virtual bool persistent(std::uint32_t i) const = 0;
   virtual void compute(ForceContext& ctx) = 0;
   // Strain energy stored in the contacts, from their state and the geometry of the last
@@ -267,26 +268,18 @@ class ContactGroup final : public ContactGroupBase {
     }
   }
 
-  void permute(const std::vector<std::uint32_t>& order) override {
-    // In place, cycle by cycle: no second copy of the contacts at the memory peak.
-    std::vector<bool> placed(order.size(), false);
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      if (placed[k] || order[k] == k) continue;
-      ContactCommon c = common[k];
-      State s = std::move(state[k]);
-      const Vec3 fd = dashpot.empty() ? Vec3::Zero() : dashpot[k];
-      std::size_t j = k;
-      for (std::size_t from = order[j]; from != k; j = from, from = order[j]) {
-        common[j] = common[from];
-        state[j] = std::move(state[from]);
-        if (!dashpot.empty()) dashpot[j] = dashpot[from];
-        placed[j] = true;
+  void permute(const std::vector<std::int32_t>& bb, const std::vector<std::int32_t>& bf) override {
+    // In place: each swap puts one contact where it belongs (no second copy of the
+    // contacts, nor an array of their places, at the memory peak).
+    auto place = [&](const ContactCommon& c) {
+      return std::size_t((c.type == ContactType::BallBall ? bb : bf)[c.pair]);
+    };
+    for (std::size_t k = 0; k < common.size(); ++k)
+      for (std::size_t d = place(common[k]); d != k; d = place(common[k])) {
+        std::swap(common[k], common[d]);
+        std::swap(state[k], state[d]);
+        if (!dashpot.empty()) std::swap(dashpot[k], dashpot[d]);
       }
-      common[j] = c;
-      state[j] = std::move(s);
-      if (!dashpot.empty()) dashpot[j] = fd;
-      placed[j] = true;
-    }
   }
 
   bool persistent(std::uint32_t i) const override { return M::persistent(state[i]); }

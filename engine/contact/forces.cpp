@@ -36,18 +36,14 @@ void Model::gather(bool stiffness) {
 #pragma omp parallel for schedule(static) reduction(min : least)
   for (std::size_t s = 0; s < n; ++s) {
     if (prefetch && s + kGatherAhead < n) {
-      const std::uint32_t t = std::uint32_t(s + kGatherAhead);
-      for (std::uint32_t k = lists_.bb_start[t]; k < lists_.bb_start[t + 1]; ++k) {
-        const std::uint32_t p = lists_.bb[k] >> 1;
-        if (bb_.contact[p] == kNoContact) continue;
-        const ContactGroupBase& G = *groups_[bb_.model[p]];
-        const std::uint32_t c = std::uint32_t(bb_.contact[p]);
+      for_each_listed_contact(std::uint32_t(s + kGatherAhead), [&](std::uint8_t g, std::uint32_t c, bool) {
+        const ContactGroupBase& G = *groups_[g];
         const char* cc = reinterpret_cast<const char*>(&G.common[c]);
         __builtin_prefetch(cc);
         __builtin_prefetch(cc + sizeof(ContactCommon) - 1);
         if (stiffness) __builtin_prefetch(&G.stiffness[c]);
         asm volatile("");  // (a loop of prefetches alone counts as no work: GCC would drop it)
-      }
+      });
     }
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0;

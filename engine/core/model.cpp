@@ -156,8 +156,8 @@ std::vector<MemoryPart> Model::memory_use() const {
                               held_bytes(bf_.wall) + held_bytes(bf_.facet) + held_bytes(bf_.contact) +
                               held_bytes(bf_.model) + held_bytes(bf_.rule) + held_bytes(bf_.persistent) +
                               held_bytes(bf_.closest)});
-  out.push_back({"pair lists", held_bytes(lists_.bb_start) + held_bytes(lists_.bb) + held_bytes(lists_.bf_start) +
-                                   held_bytes(lists_.bf)});
+  out.push_back({"pair lists", held_bytes(lists_.first) + held_bytes(lists_.second_start) +
+                                   held_bytes(lists_.second) + held_bytes(lists_.bf_start) + held_bytes(lists_.bf)});
   out.push_back({"rebuild reference", ref_pos_.held_bytes() + held_bytes(wall_travel_)});
   std::size_t w = held_bytes(walls) + held_bytes(wall_slot_);
   for (const Wall& x : walls)
@@ -181,7 +181,7 @@ std::vector<ContactRef> Model::contacts_of_ball(BallId id) const {
   // contacts took six minutes). While a rebuild is pending (balls added or deleted) the
   // lists may be stale, and the scan below answers.
   const auto slot = balls.find(id);
-  if (slot && !need_rebuild_ && *slot + 1 < lists_.bb_start.size() && *slot + 1 < lists_.bf_start.size()) {
+  if (slot && !need_rebuild_ && *slot + 1 < lists_.first.size() && *slot + 1 < lists_.bf_start.size()) {
     for_each_listed_contact(*slot, [&](std::uint8_t g, std::uint32_t c, bool) { out.push_back({g, c}); });
     // in storage order, as the scan gives them
     std::sort(out.begin(), out.end(), [](const ContactRef& a, const ContactRef& b) {

@@ -325,10 +325,13 @@ class Model {
   // `second` when the ball is piece 2.
   template <class F>
   void for_each_listed_contact(std::uint32_t s, F&& f) const {
-    for (std::uint32_t k = lists_.bb_start[s]; k < lists_.bb_start[s + 1]; ++k) {
-      const std::uint32_t e = lists_.bb[k], p = e >> 1;
-      if (bb_.contact[p] != kNoContact) f(bb_.model[p], std::uint32_t(bb_.contact[p]), (e & 1) != 0);
+    // by partner id: first the partners with lower ids (the ball is piece 2), then the rest
+    for (std::uint32_t k = lists_.second_start[s]; k < lists_.second_start[s + 1]; ++k) {
+      const std::uint32_t p = lists_.second[k];
+      if (bb_.contact[p] != kNoContact) f(bb_.model[p], std::uint32_t(bb_.contact[p]), true);
     }
+    for (std::uint32_t p = lists_.first[s]; p < lists_.first[s + 1]; ++p)
+      if (bb_.contact[p] != kNoContact) f(bb_.model[p], std::uint32_t(bb_.contact[p]), false);
     for (std::uint32_t k = lists_.bf_start[s]; k < lists_.bf_start[s + 1]; ++k) {
       const std::uint32_t p = lists_.bf[k];
       if (bf_.contact[p] != kNoContact) f(bf_.model[p], std::uint32_t(bf_.contact[p]), false);

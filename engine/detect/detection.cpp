@@ -138,22 +138,40 @@ void Model::rebuild(bool restoring) {
   need_rebuild_ = false;
 }
 
-// Per-ball pair lists, sorted by partner id (ball-ball) and by (wall id, facet)
-// (ball-facet), so that force sums do not depend on storage order.
-static void build_lists(const Balls& balls, const std::vector<Wall>& walls,
-                        const BallBallPairs& bb, const BallFacetPairs& bf, BallPairLists& L) {
-  const std::size_t n = balls.size();
-  L.bb_start.assign(n + 1, 0);
-  for (std::size_t p = 0; p < bb.size(); ++p) ++L.bb_start[bb.a[p] + 1], ++L.bb_start[bb.b[p] + 1];
-  std::partial_sum(L.bb_start.begin(), L.bb_start.end(), L.bb_start.begin());
-  L.bb.assign(L.bb_start[n], 0);
-  {
-    std::vector<std::uint32_t> fill(L.bb_start.begin(), L.bb_start.end() - 1);
-    for (std::size_t p = 0; p < bb.size(); ++p) {
-      L.bb[fill[bb.a[p]]++] = std::uint32_t(2 * p);
-      L.bb[fill[bb.b[p]]++] = std::uint32_t(2 * p + 1);
+// Sorts the ball-ball pairs by piece 1 and then piece 2's id (before any contact is
+// mapped to them: only a and b hold anything) and lists them per ball (BallPairLists);
+// ball-facet pairs by (wall id, facet). Force sums then do not depend on storage order.
+static void build_lists(const Balls& balls, const std::vector<Wall>& walls, BallBallPairs& bb,
+                        const BallFacetPairs& bf, BallPairLists& L) {
+  const std::size_t n = balls.size(), np = bb.size();
+  L.first.assign(n + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) ++L.first[bb.a[p] + 1];
+  std::partial_sum(L.first.begin(), L.first.end(), L.first.begin());
+  // In place, by piece 1: each swap puts a pair into the next free place of its ball's
+  // range (no copy of the columns at the rebuild's peak), then each range by partner id.
+  std::vector<std::uint32_t> next(L.first.begin(), L.first.end() - 1);
+  for (std::uint32_t s = 0; s < n; ++s)
+    while (next[s] < L.first[s + 1]) {
+      const std::uint32_t p = next[s], d = bb.a[p];
+      if (d == s) {
+        ++next[s];
+        continue;
+      }
+      const std::uint32_t q = next[d]++;
+      std::swap(bb.a[p], bb.a[q]);
+      std::swap(bb.b[p], bb.b[q]);
     }
-  }
+  const auto& id = balls.id;
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < n; ++s)
+    std::sort(bb.b.begin() + L.first[s], bb.b.begin() + L.first[s + 1],
+              [&](std::uint32_t x, std::uint32_t y) { return id[x] < id[y]; });
+  L.second_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) ++L.second_start[bb.b[p] + 1];
+  std::partial_sum(L.second_start.begin(), L.second_start.end(), L.second_start.begin());
+  L.second.resize(np);
+  next.assign(L.second_start.begin(), L.second_start.end() - 1);
+  for (std::uint32_t p = 0; p < np; ++p) L.second[next[bb.b[p]]++] = p;
   L.bf_start.assign(n + 1, 0);
   for (std::size_t p = 0; p < bf.size(); ++p) ++L.bf_start[bf.ball[p] + 1];
   std::partial_sum(L.bf_start.begin(), L.bf_start.end(), L.bf_start.begin());
@@ -161,12 +179,8 @@ static void build_lists(const Balls& balls, const std::vector<Wall>& walls,
   std::iota(L.bf.begin(), L.bf.end(), 0u);  // bf pairs are sorted by ball slot already
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n; ++s) {
-    auto partner = [&](std::uint32_t e) {
-      const std::uint32_t p = e >> 1;
-      return balls.id[(e & 1) ? bb.a[p] : bb.b[p]];
-    };
-    std::sort(L.bb.begin() + L.bb_start[s], L.bb.begin() + L.bb_start[s + 1],
-              [&](std::uint32_t x, std::uint32_t y) { return partner(x) < partner(y); });
+    std::sort(L.second.begin() + L.second_start[s], L.second.begin() + L.second_start[s + 1],
+              [&](std::uint32_t x, std::uint32_t y) { return id[bb.a[x]] < id[bb.a[y]]; });
     std::sort(L.bf.begin() + L.bf_start[s], L.bf.begin() + L.bf_start[s + 1],
               [&](std::uint32_t x, std::uint32_t y) {
                 const WallId wx = walls[bf.wall[x]].id, wy = walls[bf.wall[y]].id;
@@ -181,14 +195,10 @@ void Model::map_contacts_to_pairs(bool sort) {
     if (!sa) return -1;
     if (c.type == ContactType::BallBall) {
       if (!balls.find(c.piece2)) return -1;
-      auto b = lists_.bb.begin() + lists_.bb_start[*sa], e = lists_.bb.begin() + lists_.bb_start[*sa + 1];
-      auto it = std::lower_bound(b, e, c.piece2, [&](std::uint32_t x, std::uint64_t id) {
-        const std::uint32_t p = x >> 1;
-        return balls.id[(x & 1) ? bb_.a[p] : bb_.b[p]] < id;
-      });
-      if (it == e) return -1;
-      const std::uint32_t p = *it >> 1;
-      return balls.id[(*it & 1) ? bb_.a[p] : bb_.b[p]] == c.piece2 ? std::int64_t(p) : -1;
+      // (piece 2 has the higher id: among the pairs of piece 1's range)
+      auto b = bb_.b.begin() + lists_.first[*sa], e = bb_.b.begin() + lists_.first[*sa + 1];
+      auto it = std::lower_bound(b, e, c.piece2, [&](std::uint32_t t, std::uint64_t id) { return balls.id[t] < id; });
+      return it != e && balls.id[*it] == c.piece2 ? std::int64_t(it - bb_.b.begin()) : -1;
     }
     const WallId wid = key_wall(c.piece2);
     const std::uint32_t facet = key_facet(c.piece2);
@@ -245,6 +255,7 @@ void Model::map_contacts_to_pairs(bool sort) {
 #endif
     if (!added) break;
   }
+  bb_.columns();
   for (std::uint8_t g = 0; g < groups_.size(); ++g) {
     auto& G = *groups_[g];
     for (auto& c : G.common) c.pair = std::uint32_t(find_pair(c));
@@ -257,11 +268,16 @@ void Model::map_contacts_to_pairs(bool sort) {
     };
     // (bonded samples, whose contacts rarely change, mostly skip the sort)
     if (sort && !std::is_sorted(G.common.begin(), G.common.end(), before)) {
-      std::vector<std::uint32_t> order(G.size());
-      std::iota(order.begin(), order.end(), 0u);
-      std::sort(order.begin(), order.end(),
-                [&](std::uint32_t x, std::uint32_t y) { return before(G.common[x], G.common[y]); });
-      G.permute(order);
+      // Each contact's place: the rank of its pair among the group's, ball-ball pairs
+      // first, kept in the pairs' contact column until the loop below sets it (no array
+      // of contacts' worth beside them at the rebuild's peak).
+      constexpr std::int32_t kMarked = -2;
+      for (const auto& c : G.common) (c.type == ContactType::BallBall ? bb_.contact : bf_.contact)[c.pair] = kMarked;
+      std::int32_t rank = 0;
+      for (auto* column : {&bb_.contact, &bf_.contact})
+        for (auto& x : *column)
+          if (x == kMarked) x = rank++;
+      G.permute(bb_.contact, bf_.contact);
     }
     for (std::uint32_t i = 0; i < G.size(); ++i) {
       const ContactCommon& c = G.common[i];

@@ -12,7 +12,8 @@ namespace talus {
 
 inline constexpr std::int32_t kNoContact = -1;
 
-// Ball-ball candidates: slots a, b with id[a] < id[b] (piece 1 is the lower id).
+// Ball-ball candidates: slots a, b with id[a] < id[b] (piece 1 is the lower id), sorted by
+// a and then by id[b] once listed (BallPairLists).
 struct BallBallPairs {
   std::vector<std::uint32_t> a, b;
   std::vector<std::int32_t> contact;  // index in its model's group, or kNoContact
@@ -22,25 +23,26 @@ struct BallBallPairs {
   // phase keeps it without reading the contact's state; 0: ask the contact's group.
   std::vector<std::uint8_t> persistent;
   std::size_t size() const { return a.size(); }
+  // n pairs, their slots to be filled in; the other columns come once the set is final
+  // (columns()), so that they do not grow beside it while bonds are added back.
   void resize(std::size_t n) {
     a.reserve(n), b.reserve(n);  // (exactly n: resize alone may double the capacity)
     a.resize(n);
     b.resize(n);
-    contact.assign(n, kNoContact);
-    model.assign(n, 0);
-    rule.assign(n, 0);
-    persistent.assign(n, 0);
+    contact = decltype(contact)(), model = decltype(model)(), rule = decltype(rule)();  // (freed: `= {}` keeps them)
+    persistent = decltype(persistent)();
   }
-  // Appends pairs (slots a, b) with no contact yet, each array growing to the exact size:
-  // the bonds a restore adds back, out of the detection's reach, are a fifth of the CF 3
-  // core's pairs.
+  // Appends pairs (slots a, b), each array growing to the exact size: the bonds a restore
+  // adds back, out of the detection's reach, are a fifth of the CF 3 core's pairs.
   void append(const std::vector<std::array<std::uint32_t, 2>>& ab) {
     const std::size_t n = size() + ab.size();
-    a.reserve(n), b.reserve(n), contact.reserve(n), model.reserve(n), rule.reserve(n), persistent.reserve(n);
-    for (const auto& [x, y] : ab) {
-      a.push_back(x), b.push_back(y);
-      contact.push_back(kNoContact), model.push_back(0), rule.push_back(0), persistent.push_back(0);
-    }
+    a.reserve(n), b.reserve(n);
+    for (const auto& [x, y] : ab) a.push_back(x), b.push_back(y);
+  }
+  // The columns of a final set (after resize: exactly its size): no contact yet.
+  void columns() {
+    const std::size_t n = size();
+    contact.assign(n, kNoContact), model.assign(n, 0), rule.assign(n, 0), persistent.assign(n, 0);
   }
 };
 
@@ -67,11 +69,16 @@ struct BallFacetPairs {
   }
 };
 
-// Per-ball lists (CSR) of the pairs a ball takes part in, sorted by partner id (ball-ball)
-// and by (wall id, facet) (ball-facet). Entry for ball-ball: pair index * 2 + (1 if the
-// ball is piece 2).
+// Per-ball lists (CSR) of the pairs a ball takes part in. Ball-ball: the pairs where the
+// ball in slot s is piece 1 are the range [first[s], first[s + 1]) of the (sorted) pair
+// arrays, in partner id order; those where it is piece 2, whose partners have the lower
+// ids, are listed in `second`, [second_start[s], second_start[s + 1]), in partner id
+// order too. The two in turn give a ball's pairs by partner id, as force sums take them
+// (one entry a pair where a list of both would take two: 18 B per grain of the CF 3
+// core). Ball-facet: by (wall id, facet).
 struct BallPairLists {
-  std::vector<std::uint32_t> bb_start, bb;
+  std::vector<std::uint32_t> first;
+  std::vector<std::uint32_t> second_start, second;
   std::vector<std::uint32_t> bf_start, bf;
 };
 

@@ -70,10 +70,19 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
     const std::size_t marker = field_index(model, joint ? "fj_gap" : "fn");
     // the element's shear force: stored, two components in the joint's frame
     const std::size_t fs = joint ? field_index(G->element_fields(), "fs", "element field", name) : 0;
+    // contact i holds pair i; the new place of the contact at order[k] is k (contacts 4
+    // and 6 are ball-facet ones)
+    std::vector<std::int32_t> bb(order.size(), kNoContact), bf(order.size(), kNoContact);
+    for (std::uint32_t k = 0; k < order.size(); ++k) {
+      const bool facet = order[k] == 4 || order[k] == 6;
+      (facet ? bf : bb)[order[k]] = std::int32_t(k);
+    }
     for (std::uint32_t i = 0; i < order.size(); ++i) {
       ContactCommon c;
       c.id1 = 10 + i;
       c.piece2 = 100 + i;
+      c.pair = i;
+      c.type = i == 4 || i == 6 ? ContactType::BallFacet : ContactType::BallBall;
       REQUIRE(G->create(c, rule, ic, none, none) == i);
       G->set(i, marker, Vec3(0.5 + i, 0, 0));
       if (joint) {
@@ -81,7 +90,7 @@ TEST_CASE("reordering a model's contacts moves each contact's state and elements
         G->set_element(i, i, fs, Vec3(7.0 + i, 0, 0));  // the last element's
       }
     }
-    G->permute(order);
+    G->permute(bb, bf);
     REQUIRE(G->size() == order.size());
     for (std::uint32_t k = 0; k < order.size(); ++k) {
       CAPTURE(k);

@@ -28,7 +28,7 @@ test.case("m:memory() after a restore: each part is its entries times their size
   test.equal(t["contacts.linearpbond.common"], 96 * nc, "common data: 96 B a contact")
   -- the diagonal neighbours lie beyond the reach: each pair is a bond
   test.equal(t.pairs, 16 * nc, "pairs: 16 B each, one per bond")
-  test.equal(t["pair lists"], 2 * 4 * (nb + 1) + 2 * 4 * nc, "pair lists: two offsets a ball, two entries a pair")
+  test.equal(t["pair lists"], 3 * 4 * (nb + 1) + 4 * nc, "pair lists: three offsets a ball, one entry a pair")
   test.equal(t["rebuild reference"], 12 * nb, "rebuild reference: a position a ball, in single precision")
   local state = t["contacts.linearpbond.state"]
   test.is_true(state > 0 and state % nc == 0, "state: the same bytes for every contact")
