@@ -399,7 +399,7 @@ double Model::strain_energy() const {
 
 void Model::set_state_after_restore(double time, std::uint64_t step, double dt, double skin_used,
                                     std::uint32_t rebuilds, bool forces_valid, bool stiffness_valid,
-                                    Energy e, WallId next_wall, std::uint64_t seed) {
+                                    Energy e, WallId next_wall, std::uint64_t seed, bool keep_order) {
   time_ = time;
   step_ = step;
   dt_ = dt;
@@ -411,7 +411,7 @@ void Model::set_state_after_restore(double time, std::uint64_t step, double dt, 
   wall_slot_.assign(next_wall_id_, kNoWall);
   for (std::size_t k = 0; k < walls.size(); ++k) wall_slot_[walls[k].id] = std::uint32_t(k);
   wall_travel_.resize(walls.size(), 0.0);
-  if (balls.size() > 0) rebuild(true);
+  if (balls.size() > 0) rebuild(true, keep_order);
   forces_valid_ = forces_valid;
   stiffness_valid_ = forces_valid && stiffness_valid;  // the saved least m/k
 }

@@ -274,9 +274,11 @@ class Model {
   const std::vector<double>& wall_travel() const { return wall_travel_; }
   double effective_skin() const { return skin_; }
   std::uint32_t rebuild_count() const { return rebuilds_; }
+  // keep_order: the contacts stay in the saved order (a file of this format, whose run
+  // sorted them as its pairs are sorted), else they are sorted into pair order.
   void set_state_after_restore(double time, std::uint64_t step, double dt, double skin,
                                std::uint32_t rebuilds, bool forces_valid, bool stiffness_valid,
-                               Energy e, WallId next_wall, std::uint64_t seed);
+                               Energy e, WallId next_wall, std::uint64_t seed, bool keep_order);
   std::size_t wall_index(WallId id) const;
 
   WallId next_wall_id() const { return next_wall_id_; }
@@ -306,8 +308,9 @@ class Model {
   void apply_domain();
   void apply_pressure_layers();
   bool rebuild_needed() const;
-  // restoring: rebuild from the saved reference positions without resetting them.
-  void rebuild(bool restoring = false);
+  // restoring: rebuild from the saved reference positions without resetting them;
+  // keep_order: the contacts keep their order (else sorted into pair order).
+  void rebuild(bool restoring = false, bool keep_order = false);
   void map_contacts_to_pairs(bool sort);
   void match_rules();
   void narrow_phase();

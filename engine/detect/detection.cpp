@@ -91,7 +91,7 @@ void Model::reorder_balls() {
   balls.permute(order);
 }
 
-void Model::rebuild(bool restoring) {
+void Model::rebuild(bool restoring, bool keep_order) {
   if (skin_ <= 0) {
     if (skin > 0) {
       skin_ = skin;
@@ -129,7 +129,7 @@ void Model::rebuild(bool restoring) {
       bf_.facet[p] = fraw[p][2];
     }
   }
-  map_contacts_to_pairs(!restoring);
+  map_contacts_to_pairs(!keep_order);
   match_rules();
   if (!restoring) {
     std::fill(wall_travel_.begin(), wall_travel_.end(), 0.0);

@@ -776,6 +776,7 @@ struct Saved {
   std::mt19937_64 rng;
   std::vector<std::string> group_names;
   RebuildReference rebuild_reference;
+  int version = 0;  // of the file's format
   std::vector<double> wall_travel;
 
   struct BallData {
@@ -1070,7 +1071,7 @@ Vec3 local_t1(const Vec3& t1, const ContactCommon& c) {
 
 Saved read_all(const Reader& r) {
   Saved s;
-  const int version = r.attr<std::int32_t>("/", "format_version");
+  const int version = s.version = r.attr<std::int32_t>("/", "format_version");
   if (version > kCheckpointFormatVersion || version < 1)
     throw Error("checkpoint format version " + std::to_string(version) +
                 " is not supported (this build reads version " +
@@ -1591,8 +1592,10 @@ void apply(Model& m, Saved& s) {
   // restore's peak.
   malloc_trim(0);
 #endif
-  m.set_state_after_restore(s.time, s.step, s.dt, s.effective_skin, s.rebuild_count,
-                            s.forces_valid, s.stiffness_valid, s.energy, s.next_wall_id, s.seed);
+  // (files before format 10 list their pairs in another order: their contacts, restored
+  // to rounding anyway, are sorted into this build's)
+  m.set_state_after_restore(s.time, s.step, s.dt, s.effective_skin, s.rebuild_count, s.forces_valid,
+                            s.stiffness_valid, s.energy, s.next_wall_id, s.seed, s.version >= 10);
   // The restore's detection pass clears the pending flag; the run that was saved would
   // have done a full rebuild (reorder, new reference) at its next force computation.
   if (s.rebuild_pending) m.rules_changed();
