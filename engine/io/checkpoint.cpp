@@ -124,12 +124,7 @@ class Writer {
   // A dataset of rows x cols values (cols 0: one-dimensional).
   template <class T>
   void data(const std::string& path, const T* v, std::size_t rows, std::size_t cols = 0) {
-    const hsize_t dims[2] = {hsize_t(rows), hsize_t(cols)};
-    Hid space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
-    Hid d(H5Dcreate2(f_, path.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                     H5P_DEFAULT),
-          H5Dclose);
-    if (!space.valid() || !d.valid()) throw Error("cannot create dataset '" + path + "'");
+    const auto [d, space] = create<T>(path, rows, cols);
     if (rows * (cols ? cols : 1) > 0 &&
         H5Dwrite(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
       throw Error("cannot write dataset '" + path + "'");
@@ -149,12 +144,7 @@ class Writer {
     constexpr bool vec = std::is_same_v<T, Vec3>;
     using Value = std::conditional_t<vec, double, T>;
     const std::size_t w = vec ? 3 : 1;
-    const hsize_t dims[2] = {hsize_t(rows), hsize_t(w)};
-    Hid space(H5Screate_simple(vec ? 2 : 1, dims, nullptr), H5Sclose);
-    Hid d(H5Dcreate2(f_, path.c_str(), native_type<Value>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                     H5P_DEFAULT),
-          H5Dclose);
-    if (!space.valid() || !d.valid()) throw Error("cannot create dataset '" + path + "'");
+    const auto [d, space] = create<Value>(path, rows, vec ? 3 : 0);
     std::vector<Value> part(std::min(rows, kPart) * w);
     for (std::size_t first = 0; first < rows; first += kPart) {
       const std::size_t count = std::min(kPart, rows - first);
@@ -213,6 +203,17 @@ class Writer {
   }
 
  private:
+  // An empty dataset of rows x cols values of type T (cols 0: one-dimensional), and its space.
+  template <class T>
+  std::pair<Hid, Hid> create(const std::string& path, std::size_t rows, std::size_t cols) {
+    const hsize_t dims[2] = {hsize_t(rows), hsize_t(cols)};
+    Hid space(H5Screate_simple(cols ? 2 : 1, dims, nullptr), H5Sclose);
+    Hid d(H5Dcreate2(f_, path.c_str(), native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                     H5P_DEFAULT),
+          H5Dclose);
+    if (!space.valid() || !d.valid()) throw Error("cannot create dataset '" + path + "'");
+    return {std::move(d), std::move(space)};
+  }
   void attr_raw(const std::string& obj, const std::string& name, hid_t type, hsize_t n,
                 const void* v) {
     Hid space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_SCALAR), H5Sclose);
