@@ -276,6 +276,10 @@ class ContactGroup final : public ContactGroupBase {
     };
     for (std::size_t k = 0; k < common.size(); ++k)
       for (std::size_t d = place(common[k]); d != k; d = place(common[k])) {
+        // (two contacts on one pair, from a damaged file, would make this loop forever)
+        if (d >= common.size() || place(common[d]) == d)
+          throw Error("contacts: two contacts of ball " + std::to_string(common[k].id1) + " and piece " +
+                      std::to_string(common[k].piece2) + " share one pair");
         std::swap(common[k], common[d]);
         std::swap(state[k], state[d]);
         if (!dashpot.empty()) std::swap(dashpot[k], dashpot[d]);

@@ -92,6 +92,9 @@ void Model::reorder_balls() {
 }
 
 void Model::rebuild(bool restoring, bool keep_order) {
+  // (cleared at the end: a broad phase that throws, a periodic cell grown too small,
+  // leaves the pairs freed below, and the next step must rebuild again)
+  need_rebuild_ = true;
   if (skin_ <= 0) {
     if (skin > 0) {
       skin_ = skin;
@@ -110,13 +113,13 @@ void Model::rebuild(bool restoring, bool keep_order) {
   // (with balls added since the saved run's last rebuild, the current positions: a
   // rebuild is pending then).
   if (!restoring) ref_pos_.set(balls.pos);
-  const double margin = skin_ + assignment.max_gap();
+  const double margin = skin_ + assignment.max_gap() + 2 * ref_pos_.rounding();
   {
     // The broad phase's grids and pairs live only while the pairs are moved out (between
     // rebuilds they would cost some 50 B a grain in a bonded sample). The old pairs and
     // lists go first: contacts find their new pairs by their pieces' ids, and kept they
     // would sit beside the broad phase (the rebuild's peak: 70 B per grain above the
-    // model's on the CF 3 core, now 14).
+    // model's on the CF 3 core, now 3).
     bb_ = BallBallPairs(), bf_ = BallFacetPairs(), lists_ = BallPairLists();
     BroadPhase broad;
     broad.build(balls, ref_pos_, margin, domain.cell());

@@ -25,7 +25,7 @@ TEST_CASE("broad phase equals brute force for radii spread over a factor of 15")
     }
     m.skin = 0.05;
     m.update_forces();
-    const double margin = m.effective_skin() + m.assignment.max_gap();
+    const double margin = m.effective_skin() + m.assignment.max_gap() + 2 * m.rebuild_reference().rounding();
     std::set<std::pair<BallId, BallId>> found, brute;
     const auto& bb = m.ball_pairs();
     for (std::size_t p = 0; p < bb.size(); ++p)
@@ -62,7 +62,8 @@ TEST_CASE("ball-facet candidates equal brute force for a faceted cylinder and it
   }
   m.skin = 0.05;
   m.update_forces();
-  const double margin = m.effective_skin() + m.assignment.max_gap();
+  const double margin = m.effective_skin() + m.assignment.max_gap() + 2 * m.rebuild_reference().rounding();
+  const RebuildReference& at = m.rebuild_reference();  // (where the lists were built)
   std::set<std::array<std::uint64_t, 3>> found, brute;
   const auto& bf = m.facet_pairs();
   for (std::size_t p = 0; p < bf.size(); ++p)
@@ -71,11 +72,36 @@ TEST_CASE("ball-facet candidates equal brute force for a faceted cylinder and it
   for (std::size_t s = 0; s < m.balls.size(); ++s)
     for (const Wall& w : m.walls)
       for (std::uint32_t f = 0; f < w.facet_count(); ++f) {
-        const Vec3 p = closest_on_triangle(m.balls.pos[s], w.vertex(f, 0), w.vertex(f, 1), w.vertex(f, 2)).p;
-        if ((p - m.balls.pos[s]).norm() <= m.balls.radius[s] + margin) brute.insert({m.balls.id[s], w.id, f});
+        const Vec3 p = closest_on_triangle(at[s], w.vertex(f, 0), w.vertex(f, 1), w.vertex(f, 2)).p;
+        if ((p - at[s]).norm() <= m.balls.radius[s] + margin) brute.insert({m.balls.id[s], w.id, f});
       }
   CHECK(found == brute);
   CHECK(brute.size() > 500);
+}
+
+TEST_CASE("balls spread over a million radii: the rounded reference still finds every contact") {
+  // The reference keeps positions as single-precision offsets from the balls' box centre:
+  // a ball 1 km away makes them coarse (some 3e-5 m) beside a skin of 1e-6 m, and the
+  // broad phase reaches that much further so that the touching pair is still a pair.
+  Model m;
+  m.add_ball(ball_at(Vec3(0.1, 0.2, 0.3), 1e-3));
+  m.add_ball(ball_at(Vec3(0.1 + 2e-3 - 1e-7, 0.2, 0.3), 1e-3));
+  m.add_ball(ball_at(Vec3(1000, 0, 0), 1e-3));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e5}, {"ks", 1e5}});
+  m.skin = 1e-6;
+  m.update_forces();
+  CHECK(m.rebuild_reference().rounding() > 10 * m.effective_skin());
+  REQUIRE(m.contact_count() == 1);
+  CHECK(m.balls.force[0].x() == doctest::Approx(-1e5 * 1e-7).epsilon(1e-6));
+  // (the reference is coarser than the skin: a rebuild each step, the pair kept while
+  // the two push apart)
+  const std::uint32_t rebuilds = m.rebuild_count();
+  m.cycle(3);
+  CHECK(m.rebuild_count() == rebuilds + 3);
+  const auto& bb = m.ball_pairs();
+  bool listed = false;
+  for (std::size_t p = 0; p < bb.size(); ++p) listed = listed || (m.balls.id[bb.a[p]] == 1 && m.balls.id[bb.b[p]] == 2);
+  CHECK(listed);
 }
 
 TEST_CASE("a positive creation gap creates contacts before the pieces touch") {
