@@ -217,7 +217,8 @@ void Model::map_contacts_to_pairs(bool sort) {
     // Contacts whose pieces are out of reach: persistent ones (bonds) get their pair
     // added back; the others are gone.
     bool added = false;
-    std::vector<std::array<std::uint32_t, 2>> kept;  // ball-ball pairs added back
+    std::vector<std::array<std::uint32_t, 2>> kept;         // ball-ball pairs added back
+    std::vector<std::array<std::uint32_t, 3>> kept_facets;  // ball-facet ones (ball, wall, facet)
     for (std::uint8_t g = 0; g < groups_.size(); ++g) {
       auto& G = *groups_[g];
       for (std::size_t i = G.size(); i-- > 0;) {
@@ -232,14 +233,9 @@ void Model::map_contacts_to_pairs(bool sort) {
           if (c.type == ContactType::BallBall) {
             kept.push_back({*sa, balls.slot(c.piece2)});
           } else {
-            // Keep bf pairs sorted by ball slot: insert at the right place.
-            const std::uint32_t w = std::uint32_t(wall_index(key_wall(c.piece2)));
-            std::size_t at = std::upper_bound(bf_.ball.begin(), bf_.ball.end(), *sa) - bf_.ball.begin();
-            auto ins = [&](auto& v, auto x) { v.insert(v.begin() + std::ptrdiff_t(at), x); };
-            ins(bf_.ball, *sa), ins(bf_.wall, w), ins(bf_.facet, key_facet(c.piece2));
-            ins(bf_.contact, kNoContact), ins(bf_.model, std::uint8_t(0)), ins(bf_.rule, std::uint16_t(0));
-            ins(bf_.persistent, std::uint8_t(0));
-            ins(bf_.closest, Vec3(Vec3::Zero()));
+            // (inserted after the scan: an insertion now would move the pairs the lists
+            // of this pass point at, and the contacts still to look up would miss theirs)
+            kept_facets.push_back({*sa, std::uint32_t(wall_index(key_wall(c.piece2))), key_facet(c.piece2)});
           }
           added = true;
         } else if (pass == 1 || !G.persistent(std::uint32_t(i)) || !pieces_exist) {
@@ -253,6 +249,7 @@ void Model::map_contacts_to_pairs(bool sort) {
     // it: 40 B per grain of the CF 3 core at the restore's peak).
     if (added) lists_ = BallPairLists();
     bb_.append(kept);
+    bf_.insert(std::move(kept_facets));
 #ifdef __GLIBC__
     if (added) malloc_trim(0);
 #endif

@@ -2,6 +2,7 @@
 // Candidate pairs found by the broad phase (pieces within reach, skin included) and the
 // contact each holds. Gathering forces per ball over these lists in a fixed order keeps
 // results bit-identical for any thread count.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -57,6 +58,26 @@ struct BallFacetPairs {
   std::vector<std::uint8_t> persistent;  // as for ball-ball pairs
   std::vector<Vec3> closest;    // closest point on the facet
   std::size_t size() const { return ball.size(); }
+  // Adds pairs (ball slot, wall, facet) with no contact yet, each after the pairs of its
+  // ball already there: the pairs stay sorted by ball slot.
+  void insert(std::vector<std::array<std::uint32_t, 3>> add) {
+    if (add.empty()) return;
+    std::sort(add.begin(), add.end());
+    BallFacetPairs out;
+    out.resize(size() + add.size());
+    std::size_t i = 0, j = 0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const bool old = j == add.size() || (i < size() && ball[i] <= add[j][0]);
+      if (old) {
+        out.ball[k] = ball[i], out.wall[k] = wall[i], out.facet[k] = facet[i], out.closest[k] = closest[i];
+        ++i;
+      } else {
+        out.ball[k] = add[j][0], out.wall[k] = add[j][1], out.facet[k] = add[j][2];
+        ++j;
+      }
+    }
+    *this = std::move(out);
+  }
   void resize(std::size_t n) {
     ball.resize(n);
     wall.resize(n);

@@ -248,3 +248,31 @@ test.case("energy: the strain energy a breaking bond releases is booked as bond_
   test.near(e.kinetic + e.strain + e.bond_break, ke0, 1e-3, "kinetic + strain + released = initial")
   test.equal(e.strain, 0, "nothing stored once apart")
 end)
+
+-- A rebuild adds a bond out of reach back to the pairs before it looks up the contacts
+-- still to map: a ball-facet bond's pair, added back in place, moved the pairs those
+-- lookups pointed at, and another ball's facet contact was deleted and made anew.
+test.case("a bond to a wall pulled out of reach comes back without costing another facet contact", function()
+  local m = talus.model{}
+  m:contact_model{ model = "linear", type = "ball-facet", kn = 1e5 }
+  m:contact_rule{ model = "linearpbond", type = "ball-facet", groups = {"held"}, kn = 1e5, pb_kn = 1e10, pb_ks = 1e10,
+                  pb_ten = 1e12, pb_coh = 1e12 }
+  -- (flat joints come after parallel bonds in the model order: their contacts are looked
+  -- up after the bond's pair is added back)
+  m:contact_rule{ model = "flatjoint", type = "ball-facet", groups = {"free"}, gap = 1e-6, fj_kn = 1e10, fj_ks = 1e10 }
+  m:wall_plane{ normal = {0, 0, 1}, size = 0.01, origin = {0, 0, 0}, name = "under_a" }
+  m:wall_plane{ normal = {0, 0, 1}, size = 0.01, origin = {0.05, 0, 0}, name = "under_b" }
+  local a = m:ball{ pos = {0, 0, 1e-3 - 1e-7}, radius = 1e-3, group = "held", fix = "all" }
+  -- (over one facet of its plane, within its creation gap: not bonded)
+  m:ball{ pos = {0.053, 0.001, 1e-3 + 5e-7}, radius = 1e-3, group = "free" }
+  m:update_forces()
+  test.equal(m.contact_count, 2, "both on their planes")
+  test.equal(m:bond{}, 1, "the one touching bonded")
+  local deleted = {}
+  m:on("contact_deleted", function(e) deleted[#deleted + 1] = e end)
+  a.pos = {0, 0, 0.02}  -- out of reach: only its bond keeps the contact
+  m:cycle(1)
+  test.equal(#deleted, 0, "no contact deleted")
+  test.equal(m.contact_count, 2, "the bond and the other contact")
+  test.is_true(m:contacts{ model = "linearpbond" }[1].gap > 0.018, "the bond is the one out of reach")
+end)
