@@ -21,8 +21,8 @@ class BroadPhase {
   // with id[a] < id[b], in an order that depends only on the input.
   // Along the cell's periodic axes distances are to the nearest image, and the grid wraps.
   void build(const Balls& balls, const RebuildReference& pos, double margin, const PeriodicCell& cell = {});
-  // Moves the pairs into out (a, b; the other columns reset), each thread's part freed as
-  // it is copied: never the pairs twice over beside the pair arrays.
+  // Moves the pairs into out (an empty set: its a and b), each thread's part freed as it
+  // is copied: never the pairs twice over beside the pair arrays.
   void take_pairs(BallBallPairs& out);
 
   // Ball-facet candidates (ball slot, wall index, facet) within R + margin, sorted.

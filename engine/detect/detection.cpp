@@ -124,13 +124,7 @@ void Model::rebuild(bool restoring, bool keep_order) {
     BroadPhase broad;
     broad.build(balls, ref_pos_, margin, domain.cell());
     broad.take_pairs(bb_);
-    const auto fraw = broad.facet_pairs(balls, ref_pos_, walls, margin);
-    bf_.resize(fraw.size());
-    for (std::size_t p = 0; p < fraw.size(); ++p) {
-      bf_.ball[p] = fraw[p][0];
-      bf_.wall[p] = fraw[p][1];
-      bf_.facet[p] = fraw[p][2];
-    }
+    bf_.insert(broad.facet_pairs(balls, ref_pos_, walls, margin));
   }
   map_contacts_to_pairs(!keep_order);
   match_rules();

@@ -24,14 +24,12 @@ struct BallBallPairs {
   // phase keeps it without reading the contact's state; 0: ask the contact's group.
   std::vector<std::uint8_t> persistent;
   std::size_t size() const { return a.size(); }
-  // n pairs, their slots to be filled in; the other columns come once the set is final
-  // (columns()), so that they do not grow beside it while bonds are added back.
+  // On an empty set: n pairs, their slots to be filled in; the other columns come once the
+  // set is final (columns()), so that they do not grow beside it while bonds are added back.
   void resize(std::size_t n) {
     a.reserve(n), b.reserve(n);  // (exactly n: resize alone may double the capacity)
     a.resize(n);
     b.resize(n);
-    contact = decltype(contact)(), model = decltype(model)(), rule = decltype(rule)();  // (freed: `= {}` keeps them)
-    persistent = decltype(persistent)();
   }
   // Appends pairs (slots a, b), each array growing to the exact size: the bonds a restore
   // adds back, out of the detection's reach, are a fifth of the CF 3 core's pairs.
@@ -40,7 +38,7 @@ struct BallBallPairs {
     a.reserve(n), b.reserve(n);
     for (const auto& [x, y] : ab) a.push_back(x), b.push_back(y);
   }
-  // The columns of a final set (after resize: exactly its size): no contact yet.
+  // The columns of a final set (from empty: exactly its size): no contact yet.
   void columns() {
     const std::size_t n = size();
     contact.assign(n, kNoContact), model.assign(n, 0), rule.assign(n, 0), persistent.assign(n, 0);
