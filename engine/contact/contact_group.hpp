@@ -6,6 +6,7 @@
 
 #include <bitset>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -456,14 +457,14 @@ class ContactGroup final : public ContactGroupBase {
   // The loop waits on the second ball's data (its slot is anywhere in the arrays; the
   // first ball's follow the contact order): start those loads kAhead contacts early.
   static constexpr std::size_t kAhead = 8;
-  static void prefetch_pieces(const ContactCommon& c, const ForceContext& x) {
+  static void prefetch_pieces(const ContactCommon& c, const ForceContext& x, bool masses) {
     if (c.type != ContactType::BallBall) return;
     const std::uint32_t b = x.bb.b[c.pair];
     __builtin_prefetch(&x.balls.pos[b]);
     __builtin_prefetch(&x.balls.vel[b]);
     __builtin_prefetch(&x.balls.spin[b]);
     __builtin_prefetch(&x.balls.radius[b]);
-    __builtin_prefetch(&x.balls.density[b]);  // (the mass follows from it and the radius)
+    if (masses) __builtin_prefetch(&x.balls.density[b]);  // (the mass follows from it and the radius)
   }
   template <class S>
   static S declared_defaults(const std::vector<Field<S>>& fs) {
@@ -517,6 +518,9 @@ template <bool kEnergy>
   de_slip.resize(kEnergy ? n : 0);
   de_dashpot.resize(kEnergy ? n : 0);
   const bool keep_dashpot = dashpots_used();
+  // Only the dashpots use the pieces' masses: without them the loop leaves the density
+  // column alone (the masses are NaN, so a law that read them would show at once).
+  const bool masses = keep_dashpot;
   if (keep_dashpot) dashpot.resize(n);
   else dashpot = std::vector<Vec3>();  // (frees it: `= {}` would keep the capacity)
   const Balls& B = x.balls;
@@ -531,10 +535,11 @@ template <bool kEnergy>
     auto& mine = sink[omp_get_thread_num()];
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      if (i + kAhead < n) prefetch_pieces(common[i + kAhead], x);
+      if (i + kAhead < n) prefetch_pieces(common[i + kAhead], x, masses);
       ContactCommon& cc = common[i];
       const std::uint32_t p = cc.pair;
       Kinematics k;
+      k.m1 = k.m2 = std::numeric_limits<double>::quiet_NaN();
       Vec3 v1c, v2c;
       if (cc.type == ContactType::BallBall) {
         const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
@@ -551,8 +556,7 @@ template <bool kEnergy>
         k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
         k.r1 = B.radius[a];
         k.r2 = B.radius[b];
-        k.m1 = B.mass(a);
-        k.m2 = B.mass(b);
+        if (masses) k.m1 = B.mass(a), k.m2 = B.mass(b);
       } else {
         const std::uint32_t s = x.bf.ball[p];
         const Wall& w = x.walls[x.bf.wall[p]];
@@ -567,8 +571,7 @@ template <bool kEnergy>
         k.wmean = 0.5 * (w.spin + B.spin[s]);
         k.r1 = B.radius[s];
         k.r2 = 0;
-        k.m1 = B.mass(s);
-        k.m2 = kInf;
+        if (masses) k.m1 = B.mass(s), k.m2 = kInf;
       }
       k.type = cc.type;
       k.vrel = v2c - v1c;

@@ -15,14 +15,17 @@ void clear_bond(LinearPBondState& s) {
   s.pb_mb.setZero();
 }
 
-// Bond geometry: radius, area, moment of inertia and polar moment of the disc.
+// Bond geometry: radius, area, moment of inertia and polar moment of the disc, and the
+// factors that turn its forces into edge stresses (one division for all three).
 struct Disc {
   double R, A, I, J;
+  double per_A, R_per_I, R_per_J;  // 1/A, R/I, R/J
 };
 Disc disc(const LinearPBondShared& p, double r1, double r2, ContactType t) {
   const double R = p.pb_rmul * (t == ContactType::BallFacet ? r1 : std::min(r1, r2));
-  const double R2 = R * R;
-  return {R, kPi * R2, kPi * R2 * R2 / 4, kPi * R2 * R2 / 2};
+  const double R2 = R * R, A = kPi * R2;
+  const double u = 1 / (A * R);  // 1/(pi R^3)
+  return {R, A, A * R2 / 4, A * R2 / 2, u * R, 4 * u, 2 * u};
 }
 
 double over(double x, double k) { return k > 0 ? x / k : 0; }
@@ -33,9 +36,15 @@ struct EdgeStress {
   double axial, sigma, tau;
 };
 EdgeStress edge_stress(const LinearPBondState& s, const LinearPBondShared& p, const Disc& d) {
-  const double axial = -s.pb_fn / d.A;
-  return {axial, axial + p.pb_mcf * s.pb_mb.norm() * d.R / d.I,
-          s.pb_fs.norm() / d.A + p.pb_mcf * std::abs(s.pb_mt) * d.R / d.J};
+  const double axial = -s.pb_fn * d.per_A;
+  return {axial, axial + p.pb_mcf * s.pb_mb.norm() * d.R_per_I,
+          s.pb_fs.norm() * d.per_A + p.pb_mcf * std::abs(s.pb_mt) * d.R_per_J};
+}
+
+// Whether a + |v| c >= limit (c >= 0): the edge-stress tests, without the square root.
+bool reaches(double a, const Vec3& v, double c, double limit) {
+  const double rest = limit - a;
+  return rest <= 0 || v.squaredNorm() * (c * c) >= rest * rest;
 }
 
 double bond_energy(const LinearPBondState& s, const Disc& d) {
@@ -136,14 +145,15 @@ void LinearPBondModel::force(State& s, const Shared& p, const Kinematics& k, For
   s.pb_fs = rotate_into_plane(s.pb_fs, k) - s.pb_ks * d.A * k.dt * vs;
   s.pb_mt -= s.pb_ks * d.J * wt * k.dt;
   s.pb_mb = rotate_into_plane(s.pb_mb, k) - s.pb_kn * d.I * k.dt * wb;
-  const EdgeStress e = edge_stress(s, p, d);
+  // sigma >= pb_ten, or tau >= c - axial tan(phi) (no tan per bond per step for the usual
+  // friction angle 0)
+  const double axial = -s.pb_fn * d.per_A;
   std::int64_t broke = Bonded;
-  if (e.sigma >= p.pb_ten) {
+  if (reaches(axial, s.pb_mb, p.pb_mcf * d.R_per_I, p.pb_ten)) {
     broke = BrokenTension;
   } else {
-    // (no tan per bond per step for the usual friction angle 0)
-    const double strength = p.pb_fa > 0 ? p.pb_coh - e.axial * std::tan(p.pb_fa * kPi / 180) : p.pb_coh;
-    if (e.tau >= strength) broke = BrokenShear;
+    const double strength = p.pb_fa > 0 ? p.pb_coh - axial * std::tan(p.pb_fa * kPi / 180) : p.pb_coh;
+    if (reaches(p.pb_mcf * std::abs(s.pb_mt) * d.R_per_J, s.pb_fs, d.per_A, strength)) broke = BrokenShear;
   }
   if (broke != Bonded) {
     if (out.breaks)

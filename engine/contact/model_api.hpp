@@ -22,7 +22,7 @@ struct Kinematics {
   Vec3 wmean;      // mean spin of the two pieces (turns the contact frame about n)
   double dt;
   double r1, r2;   // radii (r2 = 0 for a facet)
-  double m1, m2;   // masses (m2 unused for a facet: a wall counts as infinite mass)
+  double m1, m2;   // masses, set only while some contact has dashpots (NaN otherwise); a wall counts as infinite mass
   ContactType type;
   bool first;      // created this step
   // Effective mass m1 m2/(m1 + m2), computed only by the laws that need it.
