@@ -72,15 +72,35 @@ struct InitContext {
 };
 
 // Applies the contact-frame rotation (tilt of the normal, spin about it) to a vector that
-// lives in the contact plane, keeping its length (PFC's shear-force update).
+// lives in the contact plane, keeping its length (PFC's shear-force update). Both parts
+// are exact rotations, so the length is kept without a square root:
+// - the tilt is the least rotation taking n_old to n, about a = n_old x n with
+//   cos = c = n_old . n: v' = c v + a x v + (a . v) a / (1 + c) (Rodrigues' formula with
+//   |a|^2 = 1 - c^2);
+// - the spin about n by the angle wmean . n dt, as the rotation whose half-angle tangent
+//   is q = wmean . n dt / 2 (cos = (1 - q^2)/(1 + q^2), sin = 2q/(1 + q^2)): the same angle
+//   to third order, with no trigonometry.
+// Both divisions depend on the contact alone, so a law that turns two vectors pays them
+// once. The final projection drops the rounding's out-of-plane part.
 inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
-  const double len2 = v.squaredNorm();
-  if (k.first || len2 == 0) return v;
-  Vec3 w = v + (k.n_old.cross(k.n)).cross(v);
-  w += (k.wmean.dot(k.n) * k.dt) * k.n.cross(w);
-  w -= w.dot(k.n) * k.n;
-  const double wl2 = w.squaredNorm();
-  return wl2 > 0 ? Vec3(w * std::sqrt(len2 / wl2)) : Vec3::Zero();
+  if (k.first || v.squaredNorm() == 0) return v;
+  const double c = k.n_old.dot(k.n);
+  Vec3 w;
+  if (c > -0.5) {
+    const Vec3 a = k.n_old.cross(k.n);
+    w = c * v + a.cross(v) + (a.dot(v) / (1 + c)) * a;
+  } else {
+    // (a normal that turned by more than 120 degrees in one step: the tilt's first-order
+    // form, then back to the old length)
+    const double len2 = v.squaredNorm();
+    w = v + (k.n_old.cross(k.n)).cross(v);
+    w -= w.dot(k.n) * k.n;
+    const double wl2 = w.squaredNorm();
+    w = wl2 > 0 ? Vec3(w * std::sqrt(len2 / wl2)) : Vec3::Zero();
+  }
+  const double q = 0.5 * k.wmean.dot(k.n) * k.dt, h = 1 / (1 + q * q);
+  w = ((1 - q * q) * h) * w + (2 * q * h) * k.n.cross(w);
+  return w - w.dot(k.n) * k.n;
 }
 
 }  // namespace talus

@@ -327,7 +327,7 @@ end)
 -- tests/data/format9_flatjoint_t1.h5, saved by Talus ba69f4b (checkpoint format 9: fj_t1
 -- as a vector), from the script below up to the save: a joint sheared, bent and twisted
 -- for 300 steps, so that its t1 has turned away from the axes.
-test.case("a format-9 file's fj_t1 converts to the two components this build keeps, to rounding", function()
+test.case("a format-9 file's fj_t1 converts to the two components this build keeps", function()
   local dir = debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or "."
   local old = talus.restore(dir .. "/../data/format9_flatjoint_t1.h5")
   local new = talus.model{ timestep = 1e-6 }
@@ -340,20 +340,25 @@ test.case("a format-9 file's fj_t1 converts to the two components this build kee
   b.vel = {0, 0.3, -0.2}
   b.spin = {40, 25, -15}
   new:cycle(300)
-  local co, cn = old:contacts()[1], new:contacts()[1]
-  local function same(what, tol)
-    for _, k in ipairs{ "x", "y", "z" } do
-      test.near(co.fj_t1[k], cn.fj_t1[k], tol, what .. ": fj_t1 " .. k)
-      test.near(co.force[k], cn.force[k], tol, what .. ": force " .. k)
-      test.near(co.moment[k], cn.moment[k], tol, what .. ": moment " .. k)
+  local function same(what)
+    local co, cn = old:contacts()[1], new:contacts()[1]
+    local dt1 = (co.fj_t1 - cn.fj_t1):norm()
+    test.is_true(dt1 <= 1e-7, string.format("%s: fj_t1 %.3g apart", what, dt1))
+    for _, f in ipairs{ "force", "moment" } do
+      local d = (co[f] - cn[f]):norm()
+      test.is_true(d <= 1e-6 * cn[f]:norm(), string.format("%s: %s %.3g apart of %.3g", what, f, d, cn[f]:norm()))
     end
+    return co, cn
   end
+  -- (the file's 300 steps turned the frame to first order, as builds before the exact
+  -- frame rotation did, 1e-10 off the exact turn per step: 2e-8 of t1 apart from this
+  -- build's 300 steps; a joint decoded in the wrong frame is off by order one)
+  local co, cn = same("restored")
   test.is_true(math.abs(cn.fj_t1.y) > 5e-3, "t1 turned away from z (" .. cn.fj_t1.y .. ")")
   test.equal(co.fj_t1_local.z, 0, "kept in the plane")
-  same("restored", 1e-13)
   old:cycle(100)
   new:cycle(100)
-  same("100 steps on", 1e-12)
+  same("100 steps on")
 end)
 
 test.case("a partly broken 3x4 joint saves and restores bit-identically, elements included", function()
