@@ -83,24 +83,36 @@ struct InitContext {
 // Both divisions depend on the contact alone, so a law that turns two vectors pays them
 // once. The final projection drops the rounding's out-of-plane part.
 inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
-  if (k.first || v.squaredNorm() == 0) return v;
-  const double c = k.n_old.dot(k.n);
-  Vec3 w;
+  // (written out in components: Eigen's two-lane arithmetic on 3-vectors made GCC store
+  // the cross products' components one by one and load them back in pairs, a stall each)
+  const double vx = v.x(), vy = v.y(), vz = v.z();
+  if (k.first || vx * vx + vy * vy + vz * vz == 0) return v;
+  const double ox = k.n_old.x(), oy = k.n_old.y(), oz = k.n_old.z();
+  const double nx = k.n.x(), ny = k.n.y(), nz = k.n.z();
+  const double c = ox * nx + oy * ny + oz * nz;
+  double wx, wy, wz;
   if (c > -0.5) {
-    const Vec3 a = k.n_old.cross(k.n);
-    w = c * v + a.cross(v) + (a.dot(v) / (1 + c)) * a;
+    const double ax = oy * nz - oz * ny, ay = oz * nx - ox * nz, az = ox * ny - oy * nx;
+    const double f = (ax * vx + ay * vy + az * vz) * (1 / (1 + c));
+    wx = c * vx + (ay * vz - az * vy) + f * ax;
+    wy = c * vy + (az * vx - ax * vz) + f * ay;
+    wz = c * vz + (ax * vy - ay * vx) + f * az;
   } else {
     // (a normal that turned by more than 120 degrees in one step: the tilt's first-order
     // form, then back to the old length)
-    const double len2 = v.squaredNorm();
-    w = v + (k.n_old.cross(k.n)).cross(v);
+    Vec3 w = v + (k.n_old.cross(k.n)).cross(v);
     w -= w.dot(k.n) * k.n;
     const double wl2 = w.squaredNorm();
-    w = wl2 > 0 ? Vec3(w * std::sqrt(len2 / wl2)) : Vec3::Zero();
+    w = wl2 > 0 ? Vec3(w * std::sqrt(v.squaredNorm() / wl2)) : Vec3::Zero();
+    wx = w.x(), wy = w.y(), wz = w.z();
   }
-  const double q = 0.5 * k.wmean.dot(k.n) * k.dt, h = 1 / (1 + q * q);
-  w = ((1 - q * q) * h) * w + (2 * q * h) * k.n.cross(w);
-  return w - w.dot(k.n) * k.n;
+  const double q = 0.5 * (k.wmean.x() * nx + k.wmean.y() * ny + k.wmean.z() * nz) * k.dt;
+  const double h = 1 / (1 + q * q), cs = (1 - q * q) * h, sn = 2 * q * h;
+  const double rx = cs * wx + sn * (ny * wz - nz * wy);
+  const double ry = cs * wy + sn * (nz * wx - nx * wz);
+  const double rz = cs * wz + sn * (nx * wy - ny * wx);
+  const double d = rx * nx + ry * ny + rz * nz;
+  return Vec3(rx - d * nx, ry - d * ny, rz - d * nz);
 }
 
 }  // namespace talus
