@@ -89,20 +89,31 @@ struct FlatJointModel {
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.el.count(Bonded) > 0; }
-  // The in-plane axis a contact plane of normal n measures fj_t1 from (and the first t1 of
-  // a joint): n x X, or n x Y where n is within 26 degrees of X, normalised.
-  static Vec3 reference_axis(const Vec3& n) {
-    return n.cross(std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).normalized();
+  // The frame a contact plane of normal n measures fj_t1 in (e1 is also the first t1 of
+  // a joint): e1 = n x X, or n x Y where n is within 26 degrees of X, normalised, and
+  // e2 = n x e1, in closed form for a unit n (one square root and one division).
+  struct Frame {
+    Vec3 e1, e2;
+  };
+  static Frame reference_frame(const Vec3& n) {
+    const double x = n.x(), y = n.y(), z = n.z();
+    if (std::abs(x) < 0.9) {
+      const double s = std::sqrt(y * y + z * z), u = 1 / s;
+      return {Vec3(0, z * u, -y * u), Vec3(-s, x * y * u, x * z * u)};
+    }
+    const double s = std::sqrt(x * x + z * z), u = 1 / s;
+    return {Vec3(-z * u, 0, x * u), Vec3(x * y * u, -s, y * z * u)};
   }
+  static Vec3 reference_axis(const Vec3& n) { return reference_frame(n).e1; }
   // fj_t1 of a joint in the plane of normal n (zero before its first force computation),
   // and the components that keep it.
   static Vec3 t1_of(const State& s, const Vec3& n) {
-    const Vec3 e1 = reference_axis(n);
-    return s.fj_t1_local[0] * e1 + s.fj_t1_local[1] * n.cross(e1);
+    const Frame f = reference_frame(n);
+    return s.fj_t1_local[0] * f.e1 + s.fj_t1_local[1] * f.e2;
   }
   static InPlane local_t1(const Vec3& t1, const Vec3& n) {
-    const Vec3 e1 = reference_axis(n);
-    return {t1.dot(e1), t1.dot(n.cross(e1))};
+    const Frame f = reference_frame(n);
+    return {t1.dot(f.e1), t1.dot(f.e2)};
   }
   // Bonded type: every element bonded, gap and rotation zero, no stress. Unbonding makes
   // every element unbonded with the interface gap fj_gap0: slit when 0, gapped when > 0.
