@@ -34,6 +34,13 @@ target_include_directories(talus_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engin
 target_include_directories(talus_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(talus_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES})
 target_compile_definitions(talus_engine PUBLIC TALUS_VERSION="${PROJECT_VERSION}")
+# Eigen's 3-vectors in scalar arithmetic, not a two-lane packet plus one: GCC builds many
+# 3-vectors (cross products, constructors) one component at a time on the stack, and a
+# packet load of two such components cannot take them from the store buffer, a stall
+# each time (perf: 11 % of the bond loop at one spot). Without the packets the contact
+# laws run 4-12 % faster (cases 1-3, one thread, best of four). PUBLIC: every target must
+# see Eigen the same way.
+target_compile_definitions(talus_engine PUBLIC EIGEN_UNALIGNED_VECTORIZE=0)
 # Eigen and the standard headers every file includes, parsed once per target instead of
 # once per file: a clean build on 2 cores takes about a third less time (make test's
 # 10-minute budget includes the build).

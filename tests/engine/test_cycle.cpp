@@ -84,7 +84,14 @@ TEST_CASE("balls created and deleted during cycling keep ids and contacts consis
     }
   }
   CHECK(bb == overlapping);
-  CHECK(overlapping > 10);  // a real pile, not an empty test
+  // A real pile, not an empty test: most balls rest on others (86 pairs within 1 % of
+  // touching, of 141 balls). Fewer overlap at any one step (6 to over 10 as rounding moves
+  // the chattering pile), so those are not what this counts.
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < m.balls.size(); ++i)
+    for (std::size_t j = i + 1; j < m.balls.size(); ++j)
+      near += (m.balls.pos[i] - m.balls.pos[j]).norm() <= 1.01 * (m.balls.radius[i] + m.balls.radius[j]);
+  CHECK(near > 40);
 }
 
 TEST_CASE("solve stops at its step cap when not converged") {
