@@ -1,8 +1,8 @@
 #pragma once
 // What every contact has, whatever its model.
+#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 
 #include "contact/model_api.hpp"
 
@@ -58,7 +58,9 @@ struct ContactStiffness {
   // the least float >= x (x >= 0 and finite or infinite)
   static float float_up(double x) {
     const float f = float(x);
-    return double(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+    // (the next float up of a float >= 0 is the next bit pattern, FLT_MAX's being
+    // infinity: nextafter's answer without its call, 1.7 % of the flat-joint loop)
+    return double(f) < x ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1) : f;
   }
 };
 

@@ -83,8 +83,7 @@ struct InitContext {
 // Both divisions depend on the contact alone, so a law that turns two vectors pays them
 // once. The final projection drops the rounding's out-of-plane part.
 inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
-  // (written out in components: Eigen's two-lane arithmetic on 3-vectors made GCC store
-  // the cross products' components one by one and load them back in pairs, a stall each)
+  // (written out in components, so that a law turning two vectors shares the divisions)
   const double vx = v.x(), vy = v.y(), vz = v.z();
   if (k.first || vx * vx + vy * vy + vz * vz == 0) return v;
   const double ox = k.n_old.x(), oy = k.n_old.y(), oz = k.n_old.z();

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/wall_generators.hpp"
 #include "support.hpp"
@@ -29,6 +30,19 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   CHECK(m.dt() == doctest::Approx(step(ContactStiffness::float_up(k))).epsilon(1e-12).scale(0));
   CHECK(m.dt() <= step(k) * (1 + 1e-15));
   CHECK(m.dt() >= step(k) * (1 - 1.2e-7));
+}
+
+TEST_CASE("a contact's stiffness is kept as the least float at or above it") {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double fmax = std::numeric_limits<float>::max();
+  for (const double k : {0.0, 1e-300, 1e-45, 3.0, 1.0 / 3, 2.5e7, 1e12 + 1, fmax, fmax * (1 + 1e-9), 1e300, inf}) {
+    CAPTURE(k);
+    const float f = ContactStiffness::float_up(k);
+    CHECK(double(f) >= k);
+    // the float below it is below k (for k = 0 and k = inf, f is k itself)
+    if (k > 0 && k < inf) CHECK(double(std::nextafter(f, 0.0f)) < k);
+    else CHECK(double(f) == k);
+  }
 }
 
 TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed step skipped are redone") {
