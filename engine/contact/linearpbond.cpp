@@ -30,14 +30,14 @@ Disc disc(const LinearPBondShared& p, double r1, double r2, ContactType t) {
 
 double over(double x, double k) { return k > 0 ? x / k : 0; }
 
-// A bond's edge stresses, tension positive: the axial stress, sigma (axial plus bending)
-// and tau (shear plus twist), physics.md.
+// A bond's axial stress, tension positive, and its edge stresses: sigma (axial plus
+// bending) and tau (shear plus twist), physics.md.
+double axial_stress(const LinearPBondState& s, const Disc& d) { return -s.pb_fn * d.per_A; }
 struct EdgeStress {
-  double axial, sigma, tau;
+  double sigma, tau;
 };
 EdgeStress edge_stress(const LinearPBondState& s, const LinearPBondShared& p, const Disc& d) {
-  const double axial = -s.pb_fn * d.per_A;
-  return {axial, axial + p.pb_mcf * s.pb_mb.norm() * d.R_per_I,
+  return {axial_stress(s, d) + p.pb_mcf * s.pb_mb.norm() * d.R_per_I,
           s.pb_fs.norm() * d.per_A + p.pb_mcf * std::abs(s.pb_mt) * d.R_per_J};
 }
 
@@ -142,12 +142,13 @@ void LinearPBondModel::force(State& s, const Shared& p, const Kinematics& k, For
   const Vec3 wb = k.wrel - wt * k.n;
   // Incremental update in the rotating contact frame (physics.md).
   s.pb_fn -= s.pb_kn * d.A * vn * k.dt;
-  s.pb_fs = rotate_into_plane(s.pb_fs, k) - s.pb_ks * d.A * k.dt * vs;
+  const FrameTurn turn(k);
+  s.pb_fs = turn(s.pb_fs) - s.pb_ks * d.A * k.dt * vs;
   s.pb_mt -= s.pb_ks * d.J * wt * k.dt;
-  s.pb_mb = rotate_into_plane(s.pb_mb, k) - s.pb_kn * d.I * k.dt * wb;
+  s.pb_mb = turn(s.pb_mb) - s.pb_kn * d.I * k.dt * wb;
   // sigma >= pb_ten, or tau >= c - axial tan(phi) (no tan per bond per step for the usual
   // friction angle 0)
-  const double axial = -s.pb_fn * d.per_A;
+  const double axial = axial_stress(s, d);
   std::int64_t broke = Bonded;
   if (reaches(axial, s.pb_mb, p.pb_mcf * d.R_per_I, p.pb_ten)) {
     broke = BrokenTension;

@@ -71,47 +71,64 @@ struct InitContext {
   ContactType type;
 };
 
-// Applies the contact-frame rotation (tilt of the normal, spin about it) to a vector that
-// lives in the contact plane, keeping its length (PFC's shear-force update). Both parts
-// are exact rotations, so the length is kept without a square root:
+// The contact frame's turn over one step (tilt of the normal, spin about it), applied to
+// vectors that live in the contact plane, keeping their length (PFC's shear-force
+// update). Both parts are exact rotations, so the length is kept without a square root:
 // - the tilt is the least rotation taking n_old to n, about a = n_old x n with
 //   cos = c = n_old . n: v' = c v + a x v + (a . v) a / (1 + c) (Rodrigues' formula with
 //   |a|^2 = 1 - c^2);
 // - the spin about n by the angle wmean . n dt, as the rotation whose half-angle tangent
 //   is q = wmean . n dt / 2 (cos = (1 - q^2)/(1 + q^2), sin = 2q/(1 + q^2)): the same angle
 //   to third order, with no trigonometry.
-// Both divisions depend on the contact alone, so a law that turns two vectors pays them
-// once. The final projection drops the rounding's out-of-plane part.
-inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
-  // (written out in components, so that a law turning two vectors shares the divisions)
-  const double vx = v.x(), vy = v.y(), vz = v.z();
-  if (k.first || vx * vx + vy * vy + vz * vz == 0) return v;
-  const double ox = k.n_old.x(), oy = k.n_old.y(), oz = k.n_old.z();
-  const double nx = k.n.x(), ny = k.n.y(), nz = k.n.z();
-  const double c = ox * nx + oy * ny + oz * nz;
-  double wx, wy, wz;
-  if (c > -0.5) {
-    const double ax = oy * nz - oz * ny, ay = oz * nx - ox * nz, az = ox * ny - oy * nx;
-    const double f = (ax * vx + ay * vy + az * vz) * (1 / (1 + c));
-    wx = c * vx + (ay * vz - az * vy) + f * ax;
-    wy = c * vy + (az * vx - ax * vz) + f * ay;
-    wz = c * vz + (ax * vy - ay * vx) + f * az;
-  } else {
-    // (a normal that turned by more than 120 degrees in one step: the tilt's first-order
-    // form, then back to the old length)
-    Vec3 w = v + (k.n_old.cross(k.n)).cross(v);
-    w -= w.dot(k.n) * k.n;
-    const double wl2 = w.squaredNorm();
-    w = wl2 > 0 ? Vec3(w * std::sqrt(v.squaredNorm() / wl2)) : Vec3::Zero();
-    wx = w.x(), wy = w.y(), wz = w.z();
+// The turn's two divisions depend on the contact alone: a law that turns two vectors
+// builds one FrameTurn for both. The final projection drops the rounding's out-of-plane
+// part. (In components, as Eigen's 3-vectors would only add temporaries here.)
+class FrameTurn {
+ public:
+  explicit FrameTurn(const Kinematics& k)
+      : k_(k), ox_(k.n_old.x()), oy_(k.n_old.y()), oz_(k.n_old.z()), nx_(k.n.x()), ny_(k.n.y()), nz_(k.n.z()) {
+    c_ = ox_ * nx_ + oy_ * ny_ + oz_ * nz_;
+    ax_ = oy_ * nz_ - oz_ * ny_, ay_ = oz_ * nx_ - ox_ * nz_, az_ = ox_ * ny_ - oy_ * nx_;
+    per_1c_ = 1 / (1 + c_);
+    const double q = 0.5 * (k.wmean.x() * nx_ + k.wmean.y() * ny_ + k.wmean.z() * nz_) * k.dt;
+    const double h = 1 / (1 + q * q);
+    cs_ = (1 - q * q) * h, sn_ = 2 * q * h;
   }
-  const double q = 0.5 * (k.wmean.x() * nx + k.wmean.y() * ny + k.wmean.z() * nz) * k.dt;
-  const double h = 1 / (1 + q * q), cs = (1 - q * q) * h, sn = 2 * q * h;
-  const double rx = cs * wx + sn * (ny * wz - nz * wy);
-  const double ry = cs * wy + sn * (nz * wx - nx * wz);
-  const double rz = cs * wz + sn * (nx * wy - ny * wx);
-  const double d = rx * nx + ry * ny + rz * nz;
-  return Vec3(rx - d * nx, ry - d * ny, rz - d * nz);
+  Vec3 operator()(const Vec3& v) const {
+    const double vx = v.x(), vy = v.y(), vz = v.z(), len2 = vx * vx + vy * vy + vz * vz;
+    if (k_.first || len2 == 0) return v;
+    double wx, wy, wz;
+    if (c_ > -0.5) {
+      const double f = (ax_ * vx + ay_ * vy + az_ * vz) * per_1c_;
+      wx = c_ * vx + (ay_ * vz - az_ * vy) + f * ax_;
+      wy = c_ * vy + (az_ * vx - ax_ * vz) + f * ay_;
+      wz = c_ * vz + (ax_ * vy - ay_ * vx) + f * az_;
+    } else {
+      // (a normal that turned by more than 120 degrees in one step: the tilt's first-order
+      // form, then back to the old length)
+      Vec3 w = v + Vec3(ax_, ay_, az_).cross(v);
+      w -= w.dot(k_.n) * k_.n;
+      const double wl2 = w.squaredNorm();
+      w = wl2 > 0 ? Vec3(w * std::sqrt(len2 / wl2)) : Vec3::Zero();
+      wx = w.x(), wy = w.y(), wz = w.z();
+    }
+    const double rx = cs_ * wx + sn_ * (ny_ * wz - nz_ * wy);
+    const double ry = cs_ * wy + sn_ * (nz_ * wx - nx_ * wz);
+    const double rz = cs_ * wz + sn_ * (nx_ * wy - ny_ * wx);
+    const double d = rx * nx_ + ry * ny_ + rz * nz_;
+    return Vec3(rx - d * nx_, ry - d * ny_, rz - d * nz_);
+  }
+
+ private:
+  const Kinematics& k_;
+  double ox_, oy_, oz_, nx_, ny_, nz_;
+  double c_, ax_, ay_, az_, per_1c_, cs_, sn_;
+};
+
+// One vector turned with the contact frame (a law that turns two builds one FrameTurn).
+inline Vec3 rotate_into_plane(const Vec3& v, const Kinematics& k) {
+  if (k.first || v.squaredNorm() == 0) return v;
+  return FrameTurn(k)(v);
 }
 
 }  // namespace talus
