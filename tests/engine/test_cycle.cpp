@@ -70,10 +70,14 @@ TEST_CASE("balls created and deleted during cycling keep ids and contacts consis
   std::size_t alive = 0;
   for (BallId id : emitted) alive += m.balls.exists(id);
   CHECK(alive == m.balls.size());
-  std::size_t overlapping = 0;
+  // (and `near`: the pairs within 1 % of touching, below)
+  std::size_t overlapping = 0, near = 0;
   for (std::size_t i = 0; i < m.balls.size(); ++i)
-    for (std::size_t j = i + 1; j < m.balls.size(); ++j)
-      overlapping += (m.balls.pos[i] - m.balls.pos[j]).norm() <= m.balls.radius[i] + m.balls.radius[j];
+    for (std::size_t j = i + 1; j < m.balls.size(); ++j) {
+      const double dist = (m.balls.pos[i] - m.balls.pos[j]).norm(), touch = m.balls.radius[i] + m.balls.radius[j];
+      overlapping += dist <= touch;
+      near += dist <= 1.01 * touch;
+    }
   const auto& g = m.group(model_index("linear"));
   std::size_t bb = 0;
   for (const auto& c : g.common) {
@@ -87,10 +91,6 @@ TEST_CASE("balls created and deleted during cycling keep ids and contacts consis
   // A real pile, not an empty test: most balls rest on others (86 pairs within 1 % of
   // touching, of 141 balls). Fewer overlap at any one step (6 to over 10 as rounding moves
   // the chattering pile), so those are not what this counts.
-  std::size_t near = 0;
-  for (std::size_t i = 0; i < m.balls.size(); ++i)
-    for (std::size_t j = i + 1; j < m.balls.size(); ++j)
-      near += (m.balls.pos[i] - m.balls.pos[j]).norm() <= 1.01 * (m.balls.radius[i] + m.balls.radius[j]);
   CHECK(near > 40);
 }
 
