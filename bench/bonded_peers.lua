@@ -10,14 +10,16 @@
 -- run checks it (platen forces and kinetic energy must agree). Two frictionless platens
 -- (linear, the bond's normal stiffness per contact) close at 0.01 m/s each, no gravity,
 -- no damping, a fixed time step of 1e-7 s. docs/performance.md says what differs.
---   talus run bench/bonded_peers.lua [balls=50000] [steps=10000] [codes=talus,yade,esys]
+-- Each code runs `rounds` times at each thread count, interleaved (peers.rounds): the table
+-- gives the median rate, and each ratio is the median of the ratios within a round.
+--   talus run bench/bonded_peers.lua [balls=50000] [steps=10000] [codes=talus,yade,esys] [rounds=3]
 local talus = require "talus"
 local here = (debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
 local peers = dofile(here .. "/peers.lua")
 local pile = dofile(here .. "/pile.lua")
 local peak_rss_kb = dofile(here .. "/memory.lua")
 local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,yade,esys", only = "", threads = 1,
-                             data = "" }
+                             data = "", rounds = 3 }
 if math.type(p.steps) ~= "integer" or p.steps < 1 then error("bench: steps must be a whole number >= 1", 0) end
 
 local R, RHO, DT, V = 0.5e-3, 2650, 1e-7, 0.01
@@ -227,31 +229,34 @@ end
 local _, rad, nb = read_data(data)
 local n = #rad
 print(string.format("%d balls, %d bonds, %d steps", n, nb, p.steps))
-local rows = {}
-for code in p.codes:gmatch("[^,]+") do
-  for _, threads in ipairs{ 1, 2 } do
-    local rate, bytes, v
-    if code == "talus" then
-      rate, bytes, v = peers.run_talus(talus.executable, "bench/bonded_peers.lua",
-        string.format("data=%s steps=%d", data, p.steps), threads)
-    elseif code == "yade" then
-      if not peers.has("yade") then error("bench: yade not found (make bench installs it)") end
-      local deck = "bench/results/bonded_yade.py"
-      yade_deck(deck, data, p.steps)
-      rate, bytes, v = peers.run_deck("yade", string.format("yade -n -j %d -x %s", threads, deck), 1, n)
-    elseif code == "esys" then
-      if not peers.has("esysparticle") then error("bench: esysparticle not found (make bench installs esys-particle)") end
-      local deck = "bench/results/bonded_esys.py"
-      esys_deck(deck, data, p.steps, threads)
-      rate, bytes, v = peers.run_deck("esys", string.format(
-        "mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s", threads + 1,
-        deck), threads + 1, n)
-    else
-      error("bench: unknown code '" .. code .. "' (talus, yade, esys)")
-    end
-    rows[#rows + 1] = { code = code, threads = threads, rate = rate, bytes = bytes, top = v[1], bottom = v[2], ke = v[3] }
-    print(string.format("%-6s threads %d  %.3g particle-steps/s  %.0f B/particle  platens %.8g / %.8g N  KE %.6g J",
-      code, threads, rate, bytes, v[1], v[2], v[3]))
+local function run(code, threads)
+  if code == "talus" then
+    return peers.run_talus(talus.executable, "bench/bonded_peers.lua", string.format("data=%s steps=%d", data, p.steps),
+      threads)
+  elseif code == "yade" then
+    if not peers.has("yade") then error("bench: yade not found (make bench installs it)") end
+    local deck = "bench/results/bonded_yade.py"
+    yade_deck(deck, data, p.steps)
+    return peers.run_deck("yade", string.format("yade -n -j %d -x %s", threads, deck), 1, n)
+  elseif code == "esys" then
+    if not peers.has("esysparticle") then error("bench: esysparticle not found (make bench installs esys-particle)") end
+    local deck = "bench/results/bonded_esys.py"
+    esys_deck(deck, data, p.steps, threads)
+    return peers.run_deck("esys", string.format(
+      "mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s", threads + 1,
+      deck), threads + 1, n)
+  end
+  error("bench: unknown code '" .. code .. "' (talus, yade, esys)")
+end
+local rows = peers.rounds(p.rounds, p.codes, run, function(row, rate, bytes, v)
+  print(string.format("%-6s threads %d  %.3g particle-steps/s  %.0f B/particle  platens %.8g / %.8g N  KE %.6g J",
+    row.code, row.threads, rate, bytes, v[1], v[2], v[3]))
+end)
+for _, r in ipairs(rows) do r.top, r.bottom, r.ke = r.values[1], r.values[2], r.values[3] end
+if p.rounds > 1 then
+  for _, r in ipairs(rows) do
+    print(string.format("%-6s threads %d  median of %d rounds %.3g particle-steps/s (best %.3g)", r.code, r.threads,
+      p.rounds, r.rate, r.best))
   end
 end
 -- ratios and the physics check against Talus at the same thread count
@@ -265,17 +270,17 @@ for _, r in ipairs(rows) do
         local agree = df < 1e-4 and dke < 1e-2
         ok = ok and agree
         print(string.format("Talus/%s at %d: %.2f x; platen forces differ by %.2g (tolerance 1e-4), KE by %.2g (1e-2): %s",
-          r.code, r.threads, t.rate / r.rate, df, dke, agree and "same physics" or "PHYSICS DIFFERS"))
+          r.code, r.threads, peers.ratio(t, r), df, dke, agree and "same physics" or "PHYSICS DIFFERS"))
       end
     end
   end
 end
 local date, commit, machine = peers.stamp()
-local lines = { "date,commit,machine,code,case,threads,balls,bonds,steps,particle_steps_per_s,peak_bytes_per_particle,"
-                .. "platen_top_n,platen_bottom_n,ke" }
+local lines = { "date,commit,machine,code,case,threads,balls,bonds,steps,rounds,particle_steps_per_s,"
+                .. "best_particle_steps_per_s,peak_bytes_per_particle,platen_top_n,platen_bottom_n,ke" }
 for _, r in ipairs(rows) do
-  lines[#lines + 1] = string.format("%s,%s,%s,%s,bonded,%d,%d,%d,%d,%.6g,%.0f,%.10g,%.10g,%.10g", date, commit, machine,
-    r.code, r.threads, n, nb, p.steps, r.rate, r.bytes, r.top, r.bottom, r.ke)
+  lines[#lines + 1] = string.format("%s,%s,%s,%s,bonded,%d,%d,%d,%d,%d,%.6g,%.6g,%.0f,%.10g,%.10g,%.10g", date, commit,
+    machine, r.code, r.threads, n, nb, p.steps, p.rounds, r.rate, r.best, r.bytes, r.top, r.bottom, r.ke)
 end
 local path = peers.results_path("bonded-peers-" .. n)
 require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")

@@ -8,14 +8,16 @@
 -- second, peak memory per particle, the ratio Talus/peer, and the physics check: the
 -- centre-of-mass height and the kinetic energy after the run, which must agree within
 -- the stated tolerances so that a faster number is never a different problem.
---   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts,yade,esys]
+-- Each code runs `rounds` times at each thread count, interleaved (peers.rounds): the table
+-- gives the median rate, and each ratio is the median of the ratios within a round.
+--   talus run bench/granular_peers.lua [balls=50000] [steps=10000] [codes=talus,lammps,liggghts,yade,esys] [rounds=3]
 local talus = require "talus"
 local here = (debug.getinfo(1, "S").source:match("^@(.*)/[^/]*$") or ".")
 local pile = dofile(here .. "/pile.lua")
 local peers = dofile(here .. "/peers.lua")
 local deck_text = peers.deck_text
 local p = talus.param_table{ balls = 50000, steps = 10000, codes = "talus,lammps,liggghts,yade,esys", only = "", threads = 1, data = "",
-                             dt = 1e-6 }
+                             dt = 1e-6, rounds = 3 }
 
 local KN, KT, MU, RHO = 1e4, 1e4, 0.5, 2650
 
@@ -239,42 +241,47 @@ if not io.open(data) then
 end
 local n = #select(2, pile.read_data(data))
 local side = pile.side(n)
-local rows = {}
-for code in p.codes:gmatch("[^,]+") do
-  for _, threads in ipairs{ 1, 2 } do
-    local rate, bytes, z, ke
-    if code == "talus" then
-      local v
-      rate, bytes, v = peers.run_talus(talus.executable, "bench/granular_peers.lua",
-        string.format("data=%s steps=%d dt=%.17g", data, p.steps, p.dt), threads)
-      z, ke = v[1], v[2]
-    elseif code == "lammps" or code == "liggghts" then
-      local exe = code == "lammps" and "lmp" or "liggghts"
-      if not has(exe) then error("bench: " .. exe .. " not found (make bench installs it)") end
-      local deck = "bench/results/granular_" .. code .. ".in"
-      local write = code == "lammps" and lammps_deck or liggghts_deck
-      write(deck, data, side, p.steps, p.dt)
-      rate, bytes, z, ke = run_mpi(exe, deck, threads, n, p.steps)
-    elseif code == "yade" then
-      if not has("yade") then error("bench: yade not found (make bench installs it)") end
-      local deck = "bench/results/granular_yade.py"
-      yade_deck(deck, data, side, p.steps, p.dt)
-      -- YADE: OpenMP threads in one process
-      rate, bytes, z, ke = run_deck("yade", string.format("yade -n -j %d -x %s", threads, deck), 1, n)
-    elseif code == "esys" then
-      if not has("esysparticle") then error("bench: esysparticle not found (make bench installs esys-particle)") end
-      local deck = "bench/results/granular_esys.py"
-      esys_deck(deck, data, side, p.steps, p.dt, threads)
-      -- ESyS-Particle: a master and `threads` MPI workers
-      rate, bytes, z, ke = run_deck("esys", string.format(
-        "mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s", threads + 1, deck),
-        threads + 1, n)
-    else
-      error("bench: unknown code '" .. code .. "' (talus, lammps, liggghts, yade, esys)")
-    end
-    rows[#rows + 1] = { code = code, threads = threads, rate = rate, bytes = bytes, z = z, ke = ke }
-    print(string.format("%-7s threads %d  %.3g particle-steps/s  %.0f B/particle  COM z %.6g m  KE %.4g J", code,
-      threads, rate, bytes, z, ke))
+local function run(code, threads)
+  if code == "talus" then
+    local rate, bytes, v = peers.run_talus(talus.executable, "bench/granular_peers.lua",
+      string.format("data=%s steps=%d dt=%.17g", data, p.steps, p.dt), threads)
+    return rate, bytes, { v[1], v[2] }
+  elseif code == "lammps" or code == "liggghts" then
+    local exe = code == "lammps" and "lmp" or "liggghts"
+    if not has(exe) then error("bench: " .. exe .. " not found (make bench installs it)") end
+    local deck = "bench/results/granular_" .. code .. ".in"
+    local write = code == "lammps" and lammps_deck or liggghts_deck
+    write(deck, data, side, p.steps, p.dt)
+    local rate, bytes, z, ke = run_mpi(exe, deck, threads, n, p.steps)
+    return rate, bytes, { z, ke }
+  elseif code == "yade" then
+    if not has("yade") then error("bench: yade not found (make bench installs it)") end
+    local deck = "bench/results/granular_yade.py"
+    yade_deck(deck, data, side, p.steps, p.dt)
+    -- YADE: OpenMP threads in one process
+    local rate, bytes, z, ke = run_deck("yade", string.format("yade -n -j %d -x %s", threads, deck), 1, n)
+    return rate, bytes, { z, ke }
+  elseif code == "esys" then
+    if not has("esysparticle") then error("bench: esysparticle not found (make bench installs esys-particle)") end
+    local deck = "bench/results/granular_esys.py"
+    esys_deck(deck, data, side, p.steps, p.dt, threads)
+    -- ESyS-Particle: a master and `threads` MPI workers
+    local rate, bytes, z, ke = run_deck("esys", string.format(
+      "mpirun --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np %d esysparticle %s", threads + 1, deck),
+      threads + 1, n)
+    return rate, bytes, { z, ke }
+  end
+  error("bench: unknown code '" .. code .. "' (talus, lammps, liggghts, yade, esys)")
+end
+local rows = peers.rounds(p.rounds, p.codes, run, function(row, rate, bytes, v)
+  print(string.format("%-7s threads %d  %.3g particle-steps/s  %.0f B/particle  COM z %.6g m  KE %.4g J", row.code,
+    row.threads, rate, bytes, v[1], v[2]))
+end)
+for _, r in ipairs(rows) do r.z, r.ke = r.values[1], r.values[2] end
+if p.rounds > 1 then
+  for _, r in ipairs(rows) do
+    print(string.format("%-7s threads %d  median of %d rounds %.3g particle-steps/s (best %.3g)", r.code, r.threads,
+      p.rounds, r.rate, r.best))
   end
 end
 -- ratios and the physics check against Talus at the same thread count
@@ -290,16 +297,17 @@ for _, r in ipairs(rows) do
         local agree = dz < 1e-3 and dke < 0.2
         ok = ok and agree
         print(string.format("Talus/%s at %d: %.2f x; COM z differs by %.2g (tolerance 1e-3), KE by %.2g (0.2): %s",
-          r.code, r.threads, t.rate / r.rate, dz, dke, agree and "same physics" or "PHYSICS DIFFERS"))
+          r.code, r.threads, peers.ratio(t, r), dz, dke, agree and "same physics" or "PHYSICS DIFFERS"))
       end
     end
   end
 end
 local date, commit, machine = peers.stamp()
-local lines = { "date,commit,machine,code,case,threads,balls,steps,particle_steps_per_s,peak_bytes_per_particle,com_z,ke" }
+local lines = { "date,commit,machine,code,case,threads,balls,steps,rounds,particle_steps_per_s,"
+                .. "best_particle_steps_per_s,peak_bytes_per_particle,com_z,ke" }
 for _, r in ipairs(rows) do
-  lines[#lines + 1] = string.format("%s,%s,%s,%s,granular,%d,%d,%d,%.6g,%.0f,%.10g,%.10g", date, commit, machine, r.code,
-    r.threads, n, p.steps, r.rate, r.bytes, r.z, r.ke)
+  lines[#lines + 1] = string.format("%s,%s,%s,%s,granular,%d,%d,%d,%d,%.6g,%.6g,%.0f,%.10g,%.10g", date, commit, machine,
+    r.code, r.threads, n, p.steps, p.rounds, r.rate, r.best, r.bytes, r.z, r.ke)
 end
 local path = peers.results_path("granular-peers-" .. n)
 require("talus.files").write_atomic(path, table.concat(lines, "\n") .. "\n", "bench")

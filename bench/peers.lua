@@ -52,6 +52,56 @@ function peers.run_talus(executable, script, args, threads)
   return rate, bytes, values
 end
 
+-- Runs each code at 1 and 2 threads `rounds` times. A round runs every code at one
+-- thread, then every code at two, so that Talus and each peer run minutes apart at most:
+-- this machine's speed drifts by up to 1.5x over minutes, and one run of each, far apart,
+-- has put the same two codes at 1.08x and 0.75x of each other. run(code, threads) returns
+-- the rate, the bytes per particle and the physics values. Returns one row per code and
+-- thread count: its rates in round order, their median (`rate`) and best, the largest
+-- bytes, and the values of its first run (`log(row, rate, bytes, values)` prints a run).
+function peers.rounds(rounds, codes, run, log)
+  if math.type(rounds) ~= "integer" or rounds < 1 then error("bench: rounds must be a whole number >= 1", 0) end
+  local rows, order = {}, {}
+  for round = 1, rounds do
+    for _, threads in ipairs{ 1, 2 } do
+      for code in codes:gmatch("[^,]+") do
+        local key = code .. "/" .. threads
+        local rate, bytes, values = run(code, threads)
+        local row = rows[key]
+        if not row then
+          row = { code = code, threads = threads, rates = {}, bytes = 0, values = values }
+          rows[key], order[#order + 1] = row, key
+        end
+        row.rates[round] = rate
+        row.bytes = math.max(row.bytes, bytes)
+        log(row, rate, bytes, values)
+      end
+    end
+  end
+  local out = {}
+  for _, key in ipairs(order) do
+    local row = rows[key]
+    row.rate, row.best = peers.median(row.rates), math.max(table.unpack(row.rates))
+    out[#out + 1] = row
+  end
+  return out
+end
+
+function peers.median(xs)
+  local s = { table.unpack(xs) }
+  table.sort(s)
+  local n = #s
+  return n % 2 == 1 and s[(n + 1) // 2] or 0.5 * (s[n // 2] + s[n // 2 + 1])
+end
+
+-- Talus over a peer at the same thread count: the median over the rounds of the ratio of
+-- the two runs of one round (neighbours in time), not the ratio of the medians.
+function peers.ratio(talus_row, peer_row)
+  local r = {}
+  for k, rate in ipairs(peer_row.rates) do r[k] = talus_row.rates[k] / rate end
+  return peers.median(r)
+end
+
 -- Date, commit and machine for a results table; the path of a new table,
 -- bench/results/<date>T<hhmmss>-<name>.csv (UTC; to the second, so that a later run never
 -- replaces an earlier one's file: by the minute, two short runs shared one name).
