@@ -259,6 +259,8 @@ if p.rounds > 1 then
       p.rounds, r.rate, r.best))
   end
 end
+local scaling = peers.scaling(rows, "talus")
+if scaling then print(string.format("Talus at 2 threads: %.2f x its speed at 1 (median over the rounds)", scaling)) end
 -- ratios and the physics check against Talus at the same thread count
 local ok = true
 for _, r in ipairs(rows) do

@@ -284,6 +284,8 @@ if p.rounds > 1 then
       p.rounds, r.rate, r.best))
   end
 end
+local scaling = peers.scaling(rows, "talus")
+if scaling then print(string.format("Talus at 2 threads: %.2f x its speed at 1 (median over the rounds)", scaling)) end
 -- ratios and the physics check against Talus at the same thread count
 local z0, ke0 = summary(pile.read_data(data))
 print(string.format("start: COM z %.6g m, KE %.4g J", z0, ke0))

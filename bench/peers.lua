@@ -102,6 +102,21 @@ function peers.ratio(talus_row, peer_row)
   return peers.median(r)
 end
 
+-- A code's two threads over its one: the median over the rounds of the two runs' ratio
+-- within a round, from peers.rounds's rows; nil without both.
+function peers.scaling(rows, code)
+  local one, two
+  for _, r in ipairs(rows) do
+    if r.code == code then
+      if r.threads == 1 then one = r else two = r end
+    end
+  end
+  if not (one and two) then return nil end
+  local r = {}
+  for k, rate in ipairs(one.rates) do r[k] = two.rates[k] / rate end
+  return peers.median(r)
+end
+
 -- Date, commit and machine for a results table; the path of a new table,
 -- bench/results/<date>T<hhmmss>-<name>.csv (UTC; to the second, so that a later run never
 -- replaces an earlier one's file: by the minute, two short runs shared one name).
