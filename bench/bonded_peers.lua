@@ -253,14 +253,7 @@ local rows = peers.rounds(p.rounds, p.codes, run, function(row, rate, bytes, v)
     row.code, row.threads, rate, bytes, v[1], v[2], v[3]))
 end)
 for _, r in ipairs(rows) do r.top, r.bottom, r.ke = r.values[1], r.values[2], r.values[3] end
-if p.rounds > 1 then
-  for _, r in ipairs(rows) do
-    print(string.format("%-6s threads %d  median of %d rounds %.3g particle-steps/s (best %.3g)", r.code, r.threads,
-      p.rounds, r.rate, r.best))
-  end
-end
-local scaling = peers.scaling(rows, "talus")
-if scaling then print(string.format("Talus at 2 threads: %.2f x its speed at 1 (median over the rounds)", scaling)) end
+peers.print_rates(rows, p.rounds)
 -- ratios and the physics check against Talus at the same thread count
 local ok = true
 for _, r in ipairs(rows) do

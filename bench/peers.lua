@@ -94,27 +94,30 @@ function peers.median(xs)
   return n % 2 == 1 and s[(n + 1) // 2] or 0.5 * (s[n // 2] + s[n // 2 + 1])
 end
 
--- Talus over a peer at the same thread count: the median over the rounds of the ratio of
--- the two runs of one round (neighbours in time), not the ratio of the medians.
-function peers.ratio(talus_row, peer_row)
+-- Row a over row b (Talus over a peer at the same thread count, or a code's two threads
+-- over its one): the median over the rounds of the ratio of the two runs of one round
+-- (neighbours in time), not the ratio of the medians.
+function peers.ratio(a, b)
   local r = {}
-  for k, rate in ipairs(peer_row.rates) do r[k] = talus_row.rates[k] / rate end
+  for k, rate in ipairs(b.rates) do r[k] = a.rates[k] / rate end
   return peers.median(r)
 end
 
--- A code's two threads over its one: the median over the rounds of the two runs' ratio
--- within a round, from peers.rounds's rows; nil without both.
-function peers.scaling(rows, code)
-  local one, two
+-- Prints each row's median and best rate (with more than one round) and Talus's two
+-- threads over its one.
+function peers.print_rates(rows, rounds)
+  local talus = {}
   for _, r in ipairs(rows) do
-    if r.code == code then
-      if r.threads == 1 then one = r else two = r end
+    if rounds > 1 then
+      print(string.format("%-7s threads %d  median of %d rounds %.3g particle-steps/s (best %.3g)", r.code, r.threads,
+        rounds, r.rate, r.best))
     end
+    if r.code == "talus" then talus[r.threads] = r end
   end
-  if not (one and two) then return nil end
-  local r = {}
-  for k, rate in ipairs(one.rates) do r[k] = two.rates[k] / rate end
-  return peers.median(r)
+  if talus[1] and talus[2] then
+    print(string.format("Talus at 2 threads: %.2f x its speed at 1 (median over the rounds)",
+      peers.ratio(talus[2], talus[1])))
+  end
 end
 
 -- Date, commit and machine for a results table; the path of a new table,
