@@ -85,10 +85,10 @@ struct InitContext {
 // part. (In components, as Eigen's 3-vectors would only add temporaries here.)
 class FrameTurn {
  public:
-  explicit FrameTurn(const Kinematics& k)
-      : k_(k), ox_(k.n_old.x()), oy_(k.n_old.y()), oz_(k.n_old.z()), nx_(k.n.x()), ny_(k.n.y()), nz_(k.n.z()) {
-    c_ = ox_ * nx_ + oy_ * ny_ + oz_ * nz_;
-    ax_ = oy_ * nz_ - oz_ * ny_, ay_ = oz_ * nx_ - ox_ * nz_, az_ = ox_ * ny_ - oy_ * nx_;
+  explicit FrameTurn(const Kinematics& k) : k_(k), nx_(k.n.x()), ny_(k.n.y()), nz_(k.n.z()) {
+    const double ox = k.n_old.x(), oy = k.n_old.y(), oz = k.n_old.z();
+    c_ = ox * nx_ + oy * ny_ + oz * nz_;
+    ax_ = oy * nz_ - oz * ny_, ay_ = oz * nx_ - ox * nz_, az_ = ox * ny_ - oy * nx_;
     per_1c_ = 1 / (1 + c_);
     const double q = 0.5 * (k.wmean.x() * nx_ + k.wmean.y() * ny_ + k.wmean.z() * nz_) * k.dt;
     const double h = 1 / (1 + q * q);
@@ -121,7 +121,7 @@ class FrameTurn {
 
  private:
   const Kinematics& k_;
-  double ox_, oy_, oz_, nx_, ny_, nz_;
+  double nx_, ny_, nz_;
   double c_, ax_, ay_, az_, per_1c_, cs_, sn_;
 };
 
