@@ -2,7 +2,9 @@
 // What every contact has, whatever its model.
 #include <bit>
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include "contact/model_api.hpp"
 
@@ -48,13 +50,36 @@ inline Vec3 contact_arm(const ContactCommon& c, double r, bool second = false) {
 }
 
 // A contact's stiffnesses for the automatic time step, side by side because the gather
-// reads both for every contact of a ball. Single precision, rounded up: the time step
-// they give is at most 1.2e-7 shorter than from the doubles, never longer, and the
-// gather reads half the bytes (8 B a contact less, 43 B per grain on the CF 3 core).
+// reads them for every contact of a ball (docs/decisions.md):
+// - tran, translational: single precision, rounded up (the time step it gives is at most
+//   1.2e-7 shorter than from the double, never longer; half the bytes of a double: 43 B
+//   per grain on the CF 3 core);
+// - rot, of pure moment springs, rounded up to 14 significant bits;
+// - the shear share: k_shear / k_tran rounded up to 256ths, in rot's 9 low bits. The
+//   shear springs are what resist a ball's spin (k_shear arm^2), the normal spring exerts
+//   no torque about a sphere's centre. A field of its own would cost 4 B a contact,
+//   22 B per grain of the CF 3 core, over its 1.5 kB budget.
 struct ContactStiffness {
-  float tran = 0;  // translational
-  float rot = 0;   // rotational, of pure moment springs
-  static ContactStiffness of(double k_tran, double k_rot) { return {float_up(k_tran), float_up(k_rot)}; }
+  float tran = 0;
+  std::uint32_t rot_share = 0;
+  static constexpr std::uint32_t kShareBits = 9, kShareMask = (1u << kShareBits) - 1;
+  static constexpr double kShareUnit = 1.0 / 256;  // exact: share 1 is 256, 1/2 is 128
+
+  // k_shear <= k_tran (a model that does not say gets k_tran: the whole share)
+  static ContactStiffness of(double k_tran, double k_shear, double k_rot) {
+    const float t = float_up(k_tran);
+    std::uint32_t share = 256;
+    if (k_tran == 0) share = 0;
+    else if (k_tran < kInf) share = std::uint32_t(std::min(256.0, std::ceil(256 * (k_shear / k_tran))));
+    // rot rounded up to a multiple of 512 ulps (past FLT_MAX: infinity's bits)
+    const std::uint32_t r = std::min((std::bit_cast<std::uint32_t>(float_up(k_rot)) + kShareMask) & ~kShareMask,
+                                     std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity()));
+    return {t, r | share};
+  }
+  double rot() const { return std::bit_cast<float>(rot_share & ~kShareMask); }
+  // the shear springs' stiffness, at or above k_shear (to the rounding of a product)
+  double shear() const { return double(tran) * (double(rot_share & kShareMask) * kShareUnit); }
+
   // the least float >= x (x >= 0 and finite or infinite)
   static float float_up(double x) {
     const float f = float(x);

@@ -324,6 +324,7 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   out.moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
   out.slip_changed = slip_changed;
   out.k_tran = std::max(kn, ks) * kPi * f.R2;
+  out.k_shear = ks * kPi * f.R2;
   out.k_rot = std::max(kn * kPi * f.R2 * f.R2 / 4, ks * kPi * f.R2 * f.R2 / 2);
 }
 

@@ -48,6 +48,10 @@ void Model::gather(bool stiffness) {
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double kt = 0, kr = 0;
     const double r = balls.radius[s];
+    // A free ball turns against its contacts' shear springs alone. A pebble's clump turns
+    // about its own centre, off the normal, where the normal springs add torque: the
+    // pebble keeps all of k_tran (safe, as before the shear share).
+    const bool pebble = stiffness && balls.clump[s] >= 0;
     for_each_listed_contact(std::uint32_t(s), [&](std::uint8_t g, std::uint32_t c, bool second) {
       const ContactGroupBase& G = *groups_[g];
       const ContactCommon& cc = G.common[c];
@@ -63,7 +67,7 @@ void Model::gather(bool stiffness) {
       if (stiffness) {
         const ContactStiffness& k = G.stiffness[c];
         kt += k.tran;
-        kr += k.tran * arm.squaredNorm() + k.rot;
+        kr += (pebble ? double(k.tran) : k.shear()) * arm.squaredNorm() + k.rot();
       }
     });
     balls.force[s] = F;

@@ -52,8 +52,8 @@ void HertzModel::force(State& s, const Shared& p, const Kinematics& k, ForceResu
   const double kn_t = 2 * s.e_star * a;               // dFn/d delta
   const double ks_t = 8 * s.g_star * a;               // Mindlin
   s.fn = 4.0 / 3.0 * s.e_star * a * delta;
-  out.k_tran = std::max(dashpot_timestep_stiffness(kn_t, p.dp_nratio),
-                        dashpot_timestep_stiffness(ks_t, p.dp_sratio));
+  out.k_shear = dashpot_timestep_stiffness(ks_t, p.dp_sratio);
+  out.k_tran = std::max(dashpot_timestep_stiffness(kn_t, p.dp_nratio), out.k_shear);
 
   const std::int32_t was = s.slip;
   s.slip = shear_with_friction(s.fs, k, vs * k.dt, ks_t, p.fric * s.fn, out);

@@ -147,8 +147,8 @@ void disengage(S& s, ForceResult& out) {
   const double vn = k.vrel.dot(k.n);  // > 0 while separating
   const Vec3 vs = k.vrel - vn * k.n;
   const double gs = k.gap - p.rgap;
-  out.k_tran = std::max(dashpot_timestep_stiffness(s.kn, p.dp_nratio),
-                        dashpot_timestep_stiffness(s.ks, p.dp_sratio));
+  out.k_shear = dashpot_timestep_stiffness(s.ks, p.dp_sratio);
+  out.k_tran = std::max(dashpot_timestep_stiffness(s.kn, p.dp_nratio), out.k_shear);
   if (gs >= 0) return disengage(s, out);
   if (s.lin_mode == 0)
     s.fn = -s.kn * gs;

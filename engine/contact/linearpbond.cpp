@@ -166,6 +166,7 @@ void LinearPBondModel::force(State& s, const Shared& p, const Kinematics& k, For
   out.force += s.pb_fn * k.n + s.pb_fs;
   out.moment += s.pb_mt * k.n + s.pb_mb;
   out.k_tran += std::max(s.pb_kn, s.pb_ks) * d.A;
+  out.k_shear += s.pb_ks * d.A;
   out.k_rot += std::max(s.pb_kn * d.I, s.pb_ks * d.J);
 }
 

@@ -49,6 +49,9 @@ struct ForceResult {
   Vec3 moment = Vec3::Zero();
   Vec3 dashpot = Vec3::Zero();  // the dashpots' part of `force` (models with dashpots)
   double k_tran = 0;   // translational timestep stiffness
+  // k_tran's shear springs, which resist the pieces' spin about axes across the normal
+  // (rotational timestep stiffness k_shear arm^2): unset, all of k_tran, which is safe
+  double k_shear = kInf;
   double k_rot = 0;    // rotational timestep stiffness (pure moment springs)
   double de_slip = 0, de_dashpot = 0;  // dissipated this step
   bool slip_changed = false;

@@ -126,3 +126,33 @@ TEST_CASE("replacing balls by clumps keeps each ball's volume and centre and tur
   MESSAGE("orientation tensor " << aa);
   CHECK((aa - Eigen::Matrix3d::Identity() / 3).cwiseAbs().maxCoeff() < 0.03);
 }
+
+TEST_CASE("a pebble's time step keeps its contacts' whole stiffness, a free ball's spin only the shear") {
+  // A free ball and a one-pebble clump of the same size, each touching another ball, with
+  // kn = 2 ks: the free ball's spin limit is I / (ks arm^2) = 0.8 m / kn, the pebble's
+  // stays I / (kn arm^2) = 0.4 m / kn (its clump turns about a centre off the normal,
+  // where the normal spring adds torque).
+  const double kn = 1e6, R = 0.01, gap = -1e-5;
+  auto least = [&](bool clump) {
+    Model m;
+    m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+    m.timestep.safety = 0.01;  // (a step short enough that the pair stays in contact)
+    m.add_ball(ball_at(Vec3(0, 0, 0), R));
+    const Vec3 at(2 * R + gap, 0, 0);
+    if (clump) {
+      ClumpSpec s;
+      s.pos = {at};
+      s.radius = {R};
+      s.density = 2000;
+      s.grid = 64;
+      m.add_clump(s);
+    } else {
+      m.add_ball(ball_at(at, R));
+    }
+    m.cycle(1);
+    return m.least_m_over_k();
+  };
+  const double mass = 2000 * sphere_volume(R);  // (the arm is R less 2.5e-4 of it)
+  CHECK(least(false) == doctest::Approx(0.8 * mass / kn).epsilon(1e-3).scale(0));
+  CHECK(least(true) == doctest::Approx(0.4 * mass / kn).epsilon(1e-3).scale(0));
+}

@@ -20,16 +20,58 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   const double mass = m.balls.mass(0), I = m.balls.inertia(0);
   const double f = std::sqrt(1 + beta * beta) - beta;
   const double k = kn / (f * f);
-  // The contact point is (almost) R from each centre: rotational stiffness k R^2, with
-  // the arm R + gap/2 from the gap the contact keeps in single precision.
-  const double gap = (2 * R - 1e-5) - R - R;
-  const double arm = R + 0.5 * double(float(gap));
-  const auto step = [&](double kt) { return 0.8 * std::min(std::sqrt(mass / kt), std::sqrt(I / (kt * arm * arm))); };
+  const auto step = [&](double kt) { return 0.8 * std::sqrt(mass / kt); };
   // the contact keeps k in single precision, rounded up: the step is at most 1.2e-7
   // shorter than from k itself, never longer
   CHECK(m.dt() == doctest::Approx(step(ContactStiffness::float_up(k))).epsilon(1e-12).scale(0));
   CHECK(m.dt() <= step(k) * (1 + 1e-15));
   CHECK(m.dt() >= step(k) * (1 - 1.2e-7));
+  // The ball's spin meets the shear spring alone (ks R^2: its limit 0.8 sqrt(0.4 m / ks)
+  // is the longer one here); with all of k turning it, the step would be 0.63 times this.
+  CHECK(0.8 * std::sqrt(I / (k * R * R)) < 0.65 * m.dt());
+}
+
+TEST_CASE("automatic time step: a ball's spin is limited by its contacts' shear springs") {
+  // kn = 2 ks, no dashpots: the rotational limit sqrt(I / (ks arm^2)) = sqrt(0.8 m / kn)
+  // binds, where sqrt(I / (kn arm^2)) would have been sqrt(0.4 m / kn).
+  const double kn = 1e6, R = 0.01;
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, 0), R));
+  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+  m.cycle(1);
+  const double I = m.balls.inertia(0);
+  const double gap = (2 * R - 1e-5) - R - R;
+  const double arm = R + 0.5 * double(float(gap));  // from the gap kept in single precision
+  // ks / kn = 1/2 is exactly 128 256ths of the float k_tran
+  const double ks = 0.5 * double(ContactStiffness::float_up(kn));
+  CHECK(m.dt() == doctest::Approx(0.8 * std::sqrt(I / (ks * arm * arm))).epsilon(1e-12).scale(0));
+  CHECK(m.dt() <= 0.8 * std::sqrt(I / (0.5 * kn * arm * arm)) * (1 + 1e-15));
+}
+
+TEST_CASE("a contact's stiffness record keeps each part at or just above its value") {
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case { double tran, shear, rot; };
+  for (const Case c : {Case{0, 0, 0}, Case{1e6, 5e5, 0}, Case{1e6, 4e5, 37.5}, Case{2.5e7, 1e7 / 3, 1e-3},
+                       Case{3.0, 3.0, 1e30}, Case{1e-40, 1e-41, 1e-40}, Case{1e9, 0, 2.0}, Case{inf, 1e6, inf}}) {
+    CAPTURE(c.tran);
+    CAPTURE(c.shear);
+    CAPTURE(c.rot);
+    const ContactStiffness k = ContactStiffness::of(c.tran, c.shear, c.rot);
+    CHECK(double(k.tran) == double(ContactStiffness::float_up(c.tran)));  // as before: full precision
+    CHECK(k.shear() >= c.shear);
+    CHECK(k.shear() <= double(k.tran));
+    // the share in 256ths: at most a 256th of k_tran over
+    if (c.tran < inf) CHECK(k.shear() <= c.shear + double(k.tran) / 256 * (1 + 1e-15));
+    CHECK(k.rot() >= c.rot);
+    if (c.rot < inf) CHECK(k.rot() <= c.rot * (1 + 6.2e-5) + 512 * double(std::numeric_limits<float>::denorm_min()));
+    if (c.rot == 0) CHECK(k.rot() == 0);
+    if (c.tran == 0) CHECK(k.shear() == 0);
+  }
+  // kratios 1, 2 and 4 are exact
+  CHECK(ContactStiffness::of(2.0, 2.0, 0).shear() == 2.0);
+  CHECK(ContactStiffness::of(2.0, 1.0, 0).shear() == 1.0);
+  CHECK(ContactStiffness::of(2.0, 0.5, 0).shear() == 0.5);
 }
 
 TEST_CASE("a contact's stiffness is kept as the least float at or above it") {
@@ -58,12 +100,14 @@ TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed ste
   m.cycle(3);
   CHECK(m.least_m_over_k() == kInf);  // never summed yet
   m.timestep.kind = TimestepMode::Auto;
+  m.timestep.safety = 0.01;  // (a step short enough that the pair stays where it is)
   m.cycle(1);
   const double mass = m.balls.mass(0), I = m.balls.inertia(0);
   const double arm = (m.balls.pos[1] - m.balls.pos[0]).norm() / 2;
-  const double expected = 0.8 * std::min(std::sqrt(mass / kn), std::sqrt(I / (kn * arm * arm)));
-  CHECK(m.dt() == doctest::Approx(expected).epsilon(1e-6));
-  CHECK(m.least_m_over_k() == doctest::Approx(std::min(mass / kn, I / (kn * arm * arm))).epsilon(1e-6));
+  // (the spin against ks = kn / 2 binds)
+  const double least = std::min(mass / kn, I / (0.5 * kn * arm * arm));
+  CHECK(m.dt() == doctest::Approx(0.01 * std::sqrt(least)).epsilon(1e-6).scale(0));
+  CHECK(m.least_m_over_k() == doctest::Approx(least).epsilon(1e-6).scale(0));
 }
 
 TEST_CASE("automatic time step: kinematic limit for a fast free ball") {

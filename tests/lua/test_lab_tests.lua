@@ -14,9 +14,12 @@ test.case("UCS on a bonded cubic lattice: E = k/(2R) from sensors and sphere, nu
   local m = lattice()
   local kb = K * math.pi * R ^ 2
   local E = kb / (2 * R)
-  -- platen contacts: linear, kn = emod pi r^2 / r; emod chosen so kn = kb
+  -- platen contacts: linear, kn = emod pi r^2 / r; emod chosen so kn = kb. A record
+  -- every 2 steps: the lattice rings, and the sphere's strain, integrated from its strain
+  -- rate between records, aliases that ringing at the default 20 (3.6 % off at this time
+  -- step, 0.07 % at 2).
   local r = lab.ucs{ model = m, rate = 10, max_strain = 1e-3, platen = { emod = kb / (math.pi * R) },
-                     area = (2 * R * nx) ^ 2 }
+                     area = (2 * R * nx) ^ 2, every = 2 }
   test.equal(r.stopped, "done", "loaded to max_strain (an elastic lattice has no peak)")
   test.near(r.modulus.gauge.tangent, E, 1e-3, "E from the sensor balls")
   test.near(r.modulus.sphere.tangent, E, 1e-2, "E from the measurement sphere's integrated strain rate")
@@ -28,7 +31,7 @@ test.case("UCS on a bonded cubic lattice: E = k/(2R) from sensors and sphere, nu
   test.equal(m.wall_count, 0, "platens removed")
   -- an elastic sample has the same modulus over any part of its curve
   local low = lab.ucs{ model = lattice(), rate = 10, max_strain = 1e-3, platen = { emod = kb / (math.pi * R) },
-                       area = (2 * R * nx) ^ 2, window = { 0.1, 0.4 }, out = test.out_dir("lab") .. "/lattice" }
+                       area = (2 * R * nx) ^ 2, every = 2, window = { 0.1, 0.4 }, out = test.out_dir("lab") .. "/lattice" }
   test.near(low.modulus.gauge.tangent, E, 1e-3, "E over 10-40 % of the peak")
   test.near(low.modulus.gauge.tangent, r.modulus.gauge.tangent, 1e-3, "the same as around 50 %")
   test.equal(low.window[1], 0.1)

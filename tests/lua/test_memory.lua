@@ -84,12 +84,12 @@ test.case("a ball's mass and inertia follow its radius and density (computed, no
 end)
 
 test.case("a density change sets the automatic time step of the very next step", function()
-  -- two touching balls, linear springs: the step is 0.8 sqrt(min(m/k, I/(k arm^2))),
+  -- two touching balls, linear springs kn = ks = k: the step is 0.8 sqrt(min(m/k, I/(k arm^2))),
   -- so a hundredth of the density gives a tenth of the step at once (the model keeps
   -- only the least m/k of its last force computation, and a density change renews it)
   for _, how in ipairs{ "property", "m:set" } do
     local m = talus.model{}
-    m:contact_model{ model = "linear", type = "ball-ball", kn = 1e6, ks = 5e5 }
+    m:contact_model{ model = "linear", type = "ball-ball", kn = 1e6, ks = 1e6 }
     local a = m:ball{ pos = {0, 0, 0}, radius = 0.01 }
     local b = m:ball{ pos = {0.02 - 1e-7, 0, 0}, radius = 0.01 }
     m:cycle(1)
@@ -106,7 +106,7 @@ end)
 
 test.case("a model saved after fixed steps, restored and switched to the automatic step, sums its stiffnesses", function()
   -- fixed steps skip the sums; the file says so, and the first automatic step after the
-  -- restore sums them: 0.8 sqrt(min(m/k, I/(k arm^2))), not the step of no stiffness
+  -- restore sums them: 0.8 sqrt(min(m/k, I/(ks arm^2))), not the step of no stiffness
   local kn, R = 1e6, 0.01
   local m = talus.model{ timestep = 1e-7 }
   m:contact_model{ model = "linear", type = "ball-ball", kn = kn, ks = 0.5 * kn }
@@ -120,6 +120,6 @@ test.case("a model saved after fixed steps, restored and switched to the automat
   local a, b = r:find_ball(1), r:find_ball(2)
   local arm = math.abs(b.pos.x - a.pos.x) / 2  -- (the sums are those at the saved positions)
   r:cycle(1)
-  local expected = 0.8 * math.min(math.sqrt(a.mass / kn), math.sqrt(a.inertia / (kn * arm * arm)))
+  local expected = 0.8 * math.min(math.sqrt(a.mass / kn), math.sqrt(a.inertia / (0.5 * kn * arm * arm)))
   test.near(r.dt, expected, 1e-6, "the first automatic step after the restore")
 end)
