@@ -33,6 +33,7 @@ void Model::gather(bool stiffness) {
   for (const auto& g : groups_) bytes += g->size() * (sizeof(ContactCommon) + (stiffness ? sizeof(ContactStiffness) : 0));
   const bool prefetch = bytes > kPrefetchBytes;
   double least = kInf;  // (a minimum: the same for any order, so for any thread count)
+  const bool any_pebbles = stiffness && !clumps.empty();
 #pragma omp parallel for schedule(static) reduction(min : least)
   for (std::size_t s = 0; s < n; ++s) {
     if (prefetch && s + kGatherAhead < n) {
@@ -51,7 +52,7 @@ void Model::gather(bool stiffness) {
     // A free ball turns against its contacts' shear springs alone. A pebble's clump turns
     // about its own centre, off the normal, where the normal springs add torque: the
     // pebble keeps all of k_tran (safe, as before the shear share).
-    const bool pebble = stiffness && balls.clump[s] >= 0;
+    const bool pebble = any_pebbles && balls.clump[s] >= 0;
     for_each_listed_contact(std::uint32_t(s), [&](std::uint8_t g, std::uint32_t c, bool second) {
       const ContactGroupBase& G = *groups_[g];
       const ContactCommon& cc = G.common[c];
