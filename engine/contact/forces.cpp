@@ -21,11 +21,12 @@ void Model::compute_forces(double dt) {
 // The gather waits on the contacts its balls share with their partners (anywhere in the
 // arrays) once those no longer fit in the caches: it then starts the loads of the
 // contacts of the ball kGatherAhead balls ahead. Below kPrefetchBytes of contact data
-// (twice a 32 MiB last-level cache) that is only extra work: perf, one thread, the
-// gather's time against the force loop's: the CF 3 core (170 MB) 0.41 -> 0.26, case 1
-// (16 MB) 0.43 -> 0.48, case 2 (30 MB) 0.17 -> 0.19.
+// that is only extra work. Measured 2026-12-21 (interleaved, medians, one / two
+// threads), prefetching against not: the CF 6 core (17.8 MB) +11 / +9 %, its UCS test
+// +6 % (two threads), case 2 (28 MB) +6 / +6 %; case 1 (4.4 MB) stays below. (At 64 MiB
+// before: the CF 3 core, 170 MB, gather over force loop 0.41 -> 0.26.)
 constexpr std::size_t kGatherAhead = 4;
-constexpr std::size_t kPrefetchBytes = std::size_t(64) << 20;
+constexpr std::size_t kPrefetchBytes = std::size_t(8) << 20;
 
 void Model::gather(bool stiffness) {
   const std::size_t n = balls.size();
