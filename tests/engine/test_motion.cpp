@@ -31,14 +31,19 @@ TEST_CASE("automatic time step: stiffness limit with safety factor and dashpot f
   CHECK(0.8 * std::sqrt(I / (k * R * R)) < 0.65 * m.dt());
 }
 
+// Two balls of radius R overlapping by 1e-5, with linear springs kn and ks = kn / 2.
+static void add_touching_pair(Model& m, double kn, double R) {
+  m.add_ball(ball_at(Vec3(0, 0, 0), R));
+  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+}
+
 TEST_CASE("automatic time step: a ball's spin is limited by its contacts' shear springs") {
   // kn = 2 ks, no dashpots: the rotational limit sqrt(I / (ks arm^2)) = sqrt(0.8 m / kn)
   // binds, where sqrt(I / (kn arm^2)) would have been sqrt(0.4 m / kn).
   const double kn = 1e6, R = 0.01;
   Model m;
-  m.add_ball(ball_at(Vec3(0, 0, 0), R));
-  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
-  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+  add_touching_pair(m, kn, R);
   m.cycle(1);
   const double I = m.balls.inertia(0);
   const double gap = (2 * R - 1e-5) - R - R;
@@ -92,9 +97,7 @@ TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed ste
   // automatic one must not use stale (zero) sums, which would give the maximum step.
   const double kn = 1e6, R = 0.01;
   Model m;
-  m.add_ball(ball_at(Vec3(0, 0, 0), R));
-  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, 0), R));
-  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+  add_touching_pair(m, kn, R);
   m.timestep.kind = TimestepMode::Fixed;
   m.timestep.fixed = 1e-7;
   m.cycle(3);
