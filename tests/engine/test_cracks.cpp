@@ -154,7 +154,7 @@ TEST_CASE("a bond holds its pair beyond the creation gap, and unbonding ends the
   // and the bond, at a fifth of its strength, keeps the contact
   m.cycle(20);
   REQUIRE(m.contact_count() == 1);
-  CHECK(m.group(model_index("linearpbond")).common[0].gap == doctest::Approx(20 * kV * kDt).epsilon(1e-6));
+  CHECK(m.group(model_index("linearpbond")).common[0].gap == doctest::Approx(20 * kV * kDt).epsilon(1e-6).scale(0));
   // the narrow phase knew the contact as a bond; after unbonding it must not keep it
   BondSelection all;
   all.gap_hi = kInf;

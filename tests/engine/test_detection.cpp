@@ -92,7 +92,7 @@ TEST_CASE("balls spread over a million radii: the rounded reference still finds 
   m.update_forces();
   CHECK(m.rebuild_reference().rounding() > 10 * m.effective_skin());
   REQUIRE(m.contact_count() == 1);
-  CHECK(m.balls.force[0].x() == doctest::Approx(-1e5 * 1e-7).epsilon(1e-6));
+  CHECK(m.balls.force[0].x() == doctest::Approx(-1e5 * 1e-7).epsilon(1e-6).scale(0));
   // (the reference is coarser than the skin: a rebuild each step, the pair kept while
   // the two push apart)
   const std::uint32_t rebuilds = m.rebuild_count();
