@@ -1,8 +1,8 @@
 #pragma once
 // What every contact has, whatever its model.
+#include <algorithm>
 #include <bit>
 #include <cmath>
-#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -54,7 +54,8 @@ inline Vec3 contact_arm(const ContactCommon& c, double r, bool second = false) {
 // - tran, translational: single precision, rounded up (the time step it gives is at most
 //   1.2e-7 shorter than from the double, never longer; half the bytes of a double: 43 B
 //   per grain on the CF 3 core);
-// - rot, of pure moment springs, rounded up to 14 significant bits;
+// - rot, of pure moment springs: single precision, rounded up to a multiple of 512 ulps
+//   (at most 2^-14 = 6.1e-5 of itself over);
 // - the shear share: k_shear / k_tran rounded up to 256ths, in rot's 9 low bits. The
 //   shear springs are what resist a ball's spin (k_shear arm^2), the normal spring exerts
 //   no torque about a sphere's centre. A field of its own would cost 4 B a contact,
