@@ -66,7 +66,7 @@ struct ContactStiffness {
   static constexpr std::uint32_t kShareBits = 9, kShareMask = (1u << kShareBits) - 1;
   static constexpr double kShareUnit = 1.0 / 256;  // exact: share 1 is 256, 1/2 is 128
 
-  // k_shear <= k_tran (a model that does not say gets k_tran: the whole share)
+  // (a k_shear above k_tran, as a model that does not say gives, is the whole share)
   static ContactStiffness of(double k_tran, double k_shear, double k_rot) {
     const float t = float_up(k_tran);
     std::uint32_t share = 256;

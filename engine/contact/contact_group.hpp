@@ -592,7 +592,7 @@ template <bool kEnergy>
       cc.gap = float(k.gap);
       cc.force = out.force;
       cc.moment = out.moment;
-      stiffness[i] = ContactStiffness::of(out.k_tran, std::min(out.k_shear, out.k_tran), out.k_rot);
+      stiffness[i] = ContactStiffness::of(out.k_tran, out.k_shear, out.k_rot);
       if constexpr (kEnergy) {
         de_slip[i] = out.de_slip;
         de_dashpot[i] = out.de_dashpot;

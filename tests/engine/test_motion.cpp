@@ -77,6 +77,8 @@ TEST_CASE("a contact's stiffness record keeps each part at or just above its val
   CHECK(ContactStiffness::of(2.0, 2.0, 0).shear() == 2.0);
   CHECK(ContactStiffness::of(2.0, 1.0, 0).shear() == 1.0);
   CHECK(ContactStiffness::of(2.0, 0.5, 0).shear() == 0.5);
+  // a model that does not report k_shear (ForceResult's infinity) gets all of k_tran
+  CHECK(ContactStiffness::of(2.0, ForceResult{}.k_shear, 0).shear() == 2.0);
 }
 
 TEST_CASE("a contact's stiffness is kept as the least float at or above it") {
