@@ -34,6 +34,9 @@ struct ForceContext {
   BallFacetPairs& bf;
   double dt;
   bool energy;  // keep the dissipation increments (energy tracking)
+  // the ball-ball contacts' timestep stiffnesses are wanted (the automatic step); a
+  // facet's always are, for its wall's servo
+  bool stiffness;
   PeriodicCell cell;  // ball-ball branch vectors go to the nearest image
 };
 
@@ -592,7 +595,10 @@ template <bool kEnergy>
       cc.gap = float(k.gap);
       cc.force = out.force;
       cc.moment = out.moment;
-      stiffness[i] = ContactStiffness::of(out.k_tran, out.k_shear, out.k_rot);
+      // (with a fixed step the division and rounding of `of` would be a tenth of the
+      // linear loop, for numbers no one reads)
+      if (x.stiffness || cc.type != ContactType::BallBall)
+        stiffness[i] = ContactStiffness::of(out.k_tran, out.k_shear, out.k_rot);
       if constexpr (kEnergy) {
         de_slip[i] = out.de_slip;
         de_dashpot[i] = out.de_dashpot;

@@ -6,8 +6,8 @@
 
 namespace talus {
 
-void Model::compute_forces(double dt) {
-  ForceContext ctx{balls, walls, bb_, bf_, dt, energy_tracking, domain.cell()};
+void Model::compute_forces(double dt, bool stiffness) {
+  ForceContext ctx{balls, walls, bb_, bf_, dt, energy_tracking, stiffness, domain.cell()};
   for (auto& g : groups_) g->compute(ctx);
   collect_breaks();
   if (energy_tracking) {

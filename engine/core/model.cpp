@@ -246,8 +246,8 @@ void Model::refresh_forces(double dt) {
   else if (rules_dirty_)
     match_rules();
   narrow_phase();
-  compute_forces(dt);
   const bool stiffness = needs_stiffness();
+  compute_forces(dt, stiffness);
   gather(stiffness);
   stiffness_valid_ = stiffness;
   forces_valid_ = true;

@@ -320,7 +320,7 @@ class Model {
   // The per-ball timestep stiffnesses are summed only when the time step is computed
   // from them (a fixed time step skips that work).
   bool needs_stiffness() const;
-  void compute_forces(double dt);
+  void compute_forces(double dt, bool stiffness);
   void collect_breaks();
   void gather(bool stiffness);
   // Calls f(model, contact, second) for each contact of the ball in slot s, from its pair

@@ -95,8 +95,10 @@ TEST_CASE("a contact's stiffness is kept as the least float at or above it") {
 }
 
 TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed step skipped are redone") {
-  // With a fixed time step the gather skips the per-ball stiffness sums; switching to the
-  // automatic one must not use stale (zero) sums, which would give the maximum step.
+  // With a fixed time step the contact loop skips the ball-ball contacts' stiffness
+  // records and the gather their per-ball sums; switching to the automatic one must not
+  // use stale (zero) ones, which would give the maximum step. (The pair touches from the
+  // start, so its record was never made before the switch.)
   const double kn = 1e6, R = 0.01;
   Model m;
   add_touching_pair(m, kn, R);
@@ -113,6 +115,21 @@ TEST_CASE("automatic time step after fixed steps: the stiffness sums a fixed ste
   const double least = std::min(mass / kn, I / (0.5 * kn * arm * arm));
   CHECK(m.dt() == doctest::Approx(0.01 * std::sqrt(least)).epsilon(1e-6).scale(0));
   CHECK(m.least_m_over_k() == doctest::Approx(least).epsilon(1e-6).scale(0));
+}
+
+TEST_CASE("with a fixed time step a wall still sums its contacts' stiffness (the servo's gain)") {
+  const double kn = 1e6, R = 0.01;
+  Model m;
+  m.add_ball(ball_at(Vec3(0, 0, R - 1e-5), R));
+  m.add_ball(ball_at(Vec3(2 * R - 1e-5, 0, R - 1e-5), R));  // (and a ball-ball contact, skipped)
+  const WallId w = m.add_wall(make_plane("floor", Vec3::Zero(), Vec3::UnitZ(), 1));
+  m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 3 * kn}, {"ks", kn}});
+  m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", kn}, {"ks", 0.5 * kn}});
+  m.timestep.kind = TimestepMode::Fixed;
+  m.timestep.fixed = 1e-7;
+  m.cycle(2);
+  // two ball-facet contacts of stiffness kn each, as single-precision records
+  CHECK(m.wall(w).stiffness == 2 * double(ContactStiffness::float_up(kn)));
 }
 
 TEST_CASE("automatic time step: kinematic limit for a fast free ball") {
