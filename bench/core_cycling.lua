@@ -23,8 +23,7 @@ local steps, what = p.steps, "steps"
 local t0 = talus.clock()
 if p.ucs > 0 then
   -- as scenarios/ucs.lua loads it
-  local emod = tonumber(m:meta("genesis.bond.fj_emod") or m:meta("genesis.bond.pb_emod") or 15e9)
-  steps = talus.lab.ucs{ model = m, rate = 1.0, every = 50, platen = { emod = emod }, max_steps = p.ucs }.steps
+  steps = talus.lab.ucs{ model = m, rate = 1.0, every = 50, max_steps = p.ucs }.steps
   what = "steps of the UCS test"
 else
   m:cycle(p.steps)

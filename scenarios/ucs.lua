@@ -12,10 +12,10 @@ if not f then error("no sample at " .. p.sample .. ": build one first with scena
 f:close()
 local m = talus.restore(p.sample)
 local cf = tonumber(m:meta("sample.cf"))
-local emod = tonumber(m:meta("genesis.bond.fj_emod") or m:meta("genesis.bond.pb_emod") or 15e9)
 print(string.format("sample %s: %d grains, CF %s", p.sample, m:count("grains"), tostring(cf)))
 local t0 = talus.clock()
-local r = talus.lab.ucs{ model = m, rate = p.rate, every = p.every, platen = { emod = emod },
+-- (the platens take the modulus the sample's bonds were installed with: lab.ucs's default)
+local r = talus.lab.ucs{ model = m, rate = p.rate, every = p.every,
                          out = talus.out(string.format("ucs_cf%s", tostring(cf))),
                          label = string.format("UCS, Bentheimer core, CF %s, rate %g/s", tostring(cf), p.rate) }
 local wall = talus.clock() - t0

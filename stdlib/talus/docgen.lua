@@ -68,11 +68,13 @@ local stdlib = {
       .. "in s3; returns m_i, ucs, r2); Young's modulus as the tangent around 50 % of the peak and the secant to it "
       .. "(returns tangent, secant, peak, peak_strain); Poisson's ratio as minus the slope of lateral against axial "
       .. "strain over the same window." },
-  { name = "lab tests", signature = "talus.lab.ucs{model, platen = {emod}, ...} / talus.lab.triaxial{model, confining, platen, ...} / "
-      .. "talus.lab.envelope{model, confining = {...}, platen, ...} / "
-      .. "talus.lab.brazilian{model, platen, ...} / "
+  { name = "lab tests", signature = "talus.lab.ucs{model, [platen = {emod}], ...} / talus.lab.triaxial{model, confining, [platen], ...} / "
+      .. "talus.lab.envelope{model, confining = {...}, [platen], ...} / "
+      .. "talus.lab.brazilian{model, [platen], ...} / "
       .. "talus.lab.direct_tension{model, ...} / talus.lab.quasi_static{model, run, rate}",
-    doc = "Virtual lab tests on the balls of group (\"grains\"), compression positive except direct tension. ucs: "
+    doc = "Virtual lab tests on the balls of group (\"grains\"), compression positive except direct tension. The "
+      .. "platens' contacts are linear and frictionless, of modulus platen.emod (default: the sample's bond modulus "
+      .. "as genesis records it, m:meta genesis.bond.fj_emod or pb_emod; kratio, fric). ucs: "
       .. "platens tangent to the farthest grains along z, closing at rate (axial strain per second, 0.1) after a "
       .. "ramp, records every `every` (20) steps, stops after the peak below stop (0.7) times it or at max_strain "
       .. "(0.05); E and nu are slopes over window ({0.4, 0.6}: between these fractions of the peak); "

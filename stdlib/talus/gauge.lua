@@ -9,29 +9,13 @@ local core = require "talus.core"
 local gauge = {}
 gauge.__index = gauge
 
--- The id of the ball whose centre is nearest to p (ties: the lower id), by a pass over
--- the bulk arrays (no Lua call per ball).
-local function nearest(ids, pos, p)
-  local best, bd = nil, math.huge
-  for k = 1, #ids do
-    local dx, dy, dz = pos[3 * k - 2] - p[1], pos[3 * k - 1] - p[2], pos[3 * k] - p[3]
-    local d = dx * dx + dy * dy + dz * dz
-    if d < bd or (d == bd and ids[k] < best) then best, bd = ids[k], d end
-  end
-  return best
-end
-
--- Sensors at the balls nearest to the given points; `range` restricts the candidates.
+-- Sensors at the balls nearest to the given points (m:nearest: ties go to the lower id);
+-- `range` restricts the candidates.
 function gauge.sensors(m, points, range)
   assert(type(points) == "table" and #points > 0, "gauge.sensors(m, {point, ...}): needs at least one point")
-  local ids, pos = m:ids(range), m:get("pos", range)
-  if #ids == 0 then error("gauge.sensors: no balls to choose from", 2) end
-  local g = setmetatable({ model = m, ids = {}, x0 = {} }, gauge)
-  for i, p in ipairs(points) do
-    local id = nearest(ids, pos, p)
-    g.ids[i] = id
-    g.x0[i] = m:find_ball(id).pos
-  end
+  if m:count(range) == 0 then error("gauge.sensors: no balls to choose from", 2) end
+  local g = setmetatable({ model = m, ids = m:nearest(points, range), x0 = {} }, gauge)
+  for i, id in ipairs(g.ids) do g.x0[i] = m:find_ball(id).pos end
   return g
 end
 

@@ -155,10 +155,25 @@ test.case("direct tension: the grips pull, tensile cracks, and the quasi-static 
   test.is_true(q.passed, string.format("halving the rate changed the peak by %.2f %%", 100 * q.change))
 end)
 
+test.case("without platen = {emod}, the platens take the modulus the sample's bonds were installed with", function()
+  local kb = K * math.pi * R ^ 2
+  local function run(m, platen)
+    return lab.ucs{ model = m, rate = 10, max_strain = 2e-4, platen = platen, every = 50 }
+  end
+  local given = run(lattice(), { emod = kb / (math.pi * R) })
+  local m = lattice()
+  m:meta("genesis.bond.pb_emod", kb / (math.pi * R))  -- as talus.genesis.finalise records it
+  local recorded = run(m)
+  test.equal(recorded.steps, given.steps)
+  test.equal(recorded.curve.stress[#recorded.curve.stress], given.curve.stress[#given.curve.stress])
+  test.is_true(given.curve.stress[#given.curve.stress] > 0, "the sample was loaded")
+end)
+
 test.case("lab test options are checked", function()
   local m = lattice()
   test.raises(function() lab.ucs{ model = m, rtae = 1, platen = { emod = 1e9 } } end, "did you mean rate")
-  test.raises(function() lab.ucs{ model = m } end, "missing option 'platen'")
+  test.raises(function() lab.ucs{ model = m } end, "platen = {emod = E} is required")
+  test.raises(function() lab.ucs{ model = m, platen = { emood = 1e9 } } end, "did you mean emod")
   test.raises(function() lab.ucs{ model = m, platen = { emod = 1e9 }, stop = 1.5 } end, "0 < stop < 1")
   test.raises(function() lab.brazilian{ model = m, platen = { emod = 1e9 }, axis = "z" } end, "disc's plane")
   test.raises(function() lab.direct_tension{ model = m, grip = 1 } end, "less than half")

@@ -30,7 +30,7 @@ function brazilian.run(t)
   local ck = checkpoint.open(t, fn, m)
   local g = platens.geometry(m, group, a)
   local D, thick = t.diameter or g.length, t.thickness or 2 * g.half_width[d]
-  local p = platens.place(m, g, options.need(t, "platen", fn), fn)
+  local p = platens.place(m, g, platens.options(m, t, fn), fn)
   local cracks0 = m.crack_count
   local c = {}
   for _, k in ipairs(COLUMNS) do c[k] = {} end

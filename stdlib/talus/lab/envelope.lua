@@ -30,7 +30,7 @@ return function(t)
   end
   local restore = require("talus.core").restore
   local function out(name) return t.out and (t.out .. "_" .. name) or nil end
-  local common = { platen = options.need(t, "platen", fn), rate = t.rate, every = t.every, max_strain = t.max_strain,
+  local common = { platen = t.platen, rate = t.rate, every = t.every, max_strain = t.max_strain,
                    progress = t.progress }
   local function with(extra)
     local o = {}

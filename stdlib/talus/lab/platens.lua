@@ -3,6 +3,8 @@
 -- "the wall positions tangent to these balls"), moved together at a constant strain
 -- rate, half the speed each. Grain-platen contacts are linear and frictionless unless
 -- told otherwise, with their own contact rule (walls in group "lab.platen").
+local options = require "talus.options"
+
 local platens = {}
 
 local AXES = { x = 1, y = 2, z = 3 }
@@ -14,47 +16,44 @@ function platens.axis(a, fn)
   return k
 end
 
--- The extent of the balls in `group` along axis a: lo and hi (ball surfaces), length,
--- the centre (mid-way between lo and hi along a, the mean of the ball centres across),
--- the radius of the smallest a-parallel cylinder about that centre holding every ball,
--- the half-widths along the other two axes (half_width[k] for axis k), and the mean
--- ball radius.
+-- The extent of the balls in `group` along axis a (m:extent, a pass over the engine's
+-- arrays): lo and hi (ball surfaces), length, the centre (mid-way between lo and hi
+-- along a, the mean of the ball centres across), the radius of the smallest a-parallel
+-- cylinder about that centre holding every ball, the half-widths along the other two
+-- axes (half_width[k] for axis k), and the mean ball radius.
 function platens.geometry(m, group, a)
-  local pos, rad = m:get("pos", group), m:get("radius", group)
-  local n = #rad
-  if n == 0 then error("lab: no balls in group '" .. tostring(group) .. "'", 3) end
-  local lo, hi, c, mean = math.huge, -math.huge, { 0, 0, 0 }, 0
-  for i = 1, n do
-    local x = pos[3 * i - 3 + a]
-    lo, hi = math.min(lo, x - rad[i]), math.max(hi, x + rad[i])
-    for k = 1, 3 do c[k] = c[k] + pos[3 * i - 3 + k] / n end
-    mean = mean + rad[i] / n
+  if m:count(group) == 0 then error("lab: no balls in group '" .. tostring(group) .. "'", 3) end
+  local e = m:extent(a, group)
+  local c, half = e.center, e.half_width
+  return { axis = a, lo = e.lo[a], hi = e.hi[a], length = e.length, center = { c[1], c[2], c[3] }, radius = e.radius,
+           half_width = { half[1], half[2], half[3] }, mean_radius = e.mean_radius }
+end
+
+-- A test's platen options (t.platen: emod, kratio, fric), with emod, when not given, the
+-- modulus the sample's bonds were installed with (talus.genesis.finalise records it:
+-- m:meta "genesis.bond.fj_emod" or "genesis.bond.pb_emod"): a grain-platen stiffness near
+-- the grains' avoids chatter.
+local PLATEN_OPTIONS = { "emod", "kratio", "fric" }
+function platens.options(m, t, fn)
+  local o = t.platen or {}
+  options.check(o, fn .. ": platen", PLATEN_OPTIONS)
+  if o.emod ~= nil then return o end
+  local emod = tonumber(m:meta("genesis.bond.fj_emod") or m:meta("genesis.bond.pb_emod"))
+  if not emod then
+    error(fn .. ": platen = {emod = E} is required (grain-platen contact modulus, Pa; a stiffness near the grains' "
+          .. "avoids chatter): the sample records no bond modulus (m:meta genesis.bond.fj_emod or pb_emod)", 3)
   end
-  c[a] = 0.5 * (lo + hi)
-  local R, half = 0, { 0, 0, 0 }
-  for i = 1, n do
-    local d2 = 0
-    for k = 1, 3 do
-      if k ~= a then
-        local d = pos[3 * i - 3 + k] - c[k]
-        d2 = d2 + d * d
-        half[k] = math.max(half[k], math.abs(d) + rad[i])
-      end
-    end
-    R = math.max(R, math.sqrt(d2) + rad[i])
-  end
-  return { axis = a, lo = lo, hi = hi, length = hi - lo, center = c, radius = R, half_width = half, mean_radius = mean }
+  return { emod = emod, kratio = o.kratio, fric = o.fric }
 end
 
 -- Two platens tangent to the sample at both ends of geom.axis: returns top (at hi,
--- pushing towards lo) and bottom (at lo). opts: emod (grain-platen contact modulus,
--- required), kratio (1), fric (0), name ("platen").
+-- pushing towards lo) and bottom (at lo). opts (platens.options): emod (grain-platen
+-- contact modulus), kratio (1), fric (0); name ("platen").
 function platens.place(m, geom, opts, fn)
   local name = opts.name or "platen"
   local emod = opts.emod
   if type(emod) ~= "number" or not (emod > 0) then
-    error(fn .. ": platen = {emod = E} is required (grain-platen contact modulus, Pa; a stiffness near the grains' "
-          .. "avoids chatter)", 3)
+    error(fn .. ": platen.emod must be a number > 0 (grain-platen contact modulus, Pa), got " .. tostring(emod), 3)
   end
   m:contact_rule{ name = "lab.platen", type = "ball-facet", groups = "lab.platen", model = "linear", emod = emod,
                   kratio = opts.kratio or 1, fric = opts.fric or 0 }

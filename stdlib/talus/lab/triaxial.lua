@@ -40,7 +40,7 @@ function triaxial.run(t)
     error(fn .. ": confining must be a positive stress (Pa)", 2)
   end
   local group = t.group or "grains"
-  local platen = options.need(t, "platen", fn)
+  local platen = platens.options(m, t, fn)
   local g = platens.geometry(m, group, 3)
   local area = t.area or math.pi * g.radius ^ 2
   -- the confinement first: its rules must come before the platens' (the first match wins)
