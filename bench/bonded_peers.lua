@@ -104,8 +104,10 @@ if p.only == "talus" then
   local f_top, f_bottom = math.abs(top.force[3]), math.abs(bottom.force[3])
   m:cycle(1)
   local seconds = talus.clock() - t0
-  print(string.format("RESULT talus %d %d %.6g %.0f %.10g %.10g %.10g", p.threads, #rad, #rad * p.steps / seconds,
-    1024 * peak_rss_kb() / #rad, f_top, f_bottom, m.energy.kinetic))
+  -- (and the forces of the last step: how much one step changes them, the physics check's scale)
+  print(string.format("RESULT talus %d %d %.6g %.0f %.10g %.10g %.10g %.10g %.10g", p.threads, #rad,
+    #rad * p.steps / seconds, 1024 * peak_rss_kb() / #rad, f_top, f_bottom, m.energy.kinetic,
+    math.abs(top.force[3]), math.abs(bottom.force[3])))
   return
 end
 
@@ -253,6 +255,13 @@ local rows = peers.rounds(p.rounds, p.codes, run, function(row, rate, bytes, v)
     row.code, row.threads, rate, bytes, v[1], v[2], v[3]))
 end)
 for _, r in ipairs(rows) do r.top, r.bottom, r.ke = r.values[1], r.values[2], r.values[3] end
+-- The platen forces must agree within what one step of loading changes them (where in its
+-- step a code applies a wall's motion is a fraction of a step: ESyS's own two platens
+-- differ by 2e-4 after 400 steps, 1/400 of the force being one step's growth), and at
+-- least to 1e-4 (about one step's change after 10,000 steps).
+local function force_tolerance(t)
+  return math.max(1e-4, math.abs(t.values[4] - t.top) / t.top, math.abs(t.values[5] - t.bottom) / t.bottom)
+end
 peers.print_rates(rows, p.rounds)
 -- ratios and the physics check against Talus at the same thread count
 local ok = true
@@ -262,10 +271,12 @@ for _, r in ipairs(rows) do
       if t.code == "talus" and t.threads == r.threads then
         local df = math.max(math.abs(t.top - r.top) / t.top, math.abs(t.bottom - r.bottom) / t.bottom)
         local dke = math.abs(t.ke - r.ke) / math.max(t.ke, r.ke, 1e-300)
-        local agree = df < 1e-4 and dke < 1e-2
+        local tol = force_tolerance(t)
+        local agree = df < tol and dke < 1e-2
         ok = ok and agree
-        print(string.format("Talus/%s at %d: %.2f x; platen forces differ by %.2g (tolerance 1e-4), KE by %.2g (1e-2): %s",
-          r.code, r.threads, peers.ratio(t, r), df, dke, agree and "same physics" or "PHYSICS DIFFERS"))
+        print(string.format("Talus/%s at %d: %.2f x; platen forces differ by %.2g (tolerance %.2g, one step's change), "
+          .. "KE by %.2g (1e-2): %s", r.code, r.threads, peers.ratio(t, r), df, tol, dke,
+          agree and "same physics" or "PHYSICS DIFFERS"))
       end
     end
   end
