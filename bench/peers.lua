@@ -123,9 +123,15 @@ end
 -- Date, commit and machine for a results table; the path of a new table,
 -- bench/results/<date>T<hhmmss>-<name>.csv (UTC; to the second, so that a later run never
 -- replaces an earlier one's file: by the minute, two short runs shared one name).
+-- The date, the commit and the machine: its name and architecture, the processor's
+-- model and the CPUs there are (the development VM's host hardware changes between
+-- sessions, and with it every code's speed: the CSVs say which they ran on).
 function peers.stamp()
-  return os.date("!%Y-%m-%d"), (io.popen("git rev-parse --short HEAD 2>/dev/null"):read("l")) or "unknown",
-    (io.popen("uname -n -m 2>/dev/null"):read("l")) or "unknown"
+  local function first_line(cmd) return io.popen(cmd .. " 2>/dev/null"):read("l") end
+  local cpu = first_line("sed -n 's/^model name[[:space:]]*: *//p' /proc/cpuinfo | head -1")
+  local machine = table.concat({ first_line("uname -n -m") or "unknown", cpu or "", (first_line("nproc") or "?") .. " cpus" },
+    " "):gsub(",", ";")
+  return os.date("!%Y-%m-%d"), first_line("git rev-parse --short HEAD") or "unknown", machine
 end
 function peers.results_path(name)
   os.execute("mkdir -p bench/results")
