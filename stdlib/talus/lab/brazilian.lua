@@ -13,7 +13,8 @@ local brazilian = {}
 local COLUMNS = { "time", "closure", "load", "stress", "cracks" }
 
 -- Options: model, group ("grains"), axis (loading direction, "x"), disc_axis ("z"), rate
--- (platen closure per second as a fraction of the diameter, 0.1), platen = {emod, ...},
+-- (platen closure per second as a fraction of the diameter, 0.1), platen = {emod, ...}
+-- (platens.options),
 -- diameter and thickness (default: the sample's extent along axis and disc_axis), stop
 -- (0.7), every (20), ramp, max_steps, out (path prefix), label, checkpoint and
 -- checkpoint_every (a resumable test: talus.lab.checkpoint).

@@ -121,7 +121,8 @@ function ucs.axial(m, t, g, p, area, confining)
 end
 
 -- Runs the test along z. Options: model, group ("grains"), rate (axial strain rate, 1/s,
--- 0.1), platen = {emod, kratio, fric}, area (default pi R^2 of the sample's radius), stop
+-- 0.1), platen = {emod, kratio, fric} (platens.options: emod defaults to the sample's
+-- recorded bond modulus), area (default pi R^2 of the sample's radius), stop
 -- (0.7: after the peak, stop when the stress is below this fraction of it), max_strain
 -- (platen strain, 0.05), every (steps between records, 20), sphere_radius (0.8 of the
 -- smaller of the radius and half the length), window ({0.4, 0.6}: E and nu are the slopes
