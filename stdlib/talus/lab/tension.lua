@@ -43,15 +43,20 @@ function tension.run(t)
   m:fix("vel", "lab.grip.top"); m:fix("vel", "lab.grip.bottom")
   local sphere = { sphere = { center = c0, radius = t.sphere_radius or 0.8 * math.min(g.radius, 0.25 * g.length) } }
   local L0 = g.length - 2 * grip
-  local z0 = m:get("pos", "lab.grip.top")[3] - m:get("pos", "lab.grip.bottom")[3]
+  -- the grips move rigidly: one ball of each gives their separation (no copy of the grip
+  -- layers' positions per record)
+  local top_id, bottom_id = m:ids("lab.grip.top")[1], m:ids("lab.grip.bottom")[1]
+  if not (top_id and bottom_id) then error(fn .. ": a grip layer holds no grains (grip " .. grip .. " m)", 2) end
+  local top_ball, bottom_ball = m:find_ball(top_id), m:find_ball(bottom_id)
+  local function separation() return top_ball.pos[3] - bottom_ball.pos[3] end
+  local z0 = separation()
   local cracks0 = m.crack_count
   local c = {}
   for _, k in ipairs(COLUMNS) do c[k] = {} end
   local function record()
     local i = #c.time + 1
     local s = m:measure(sphere).stress[3][3]
-    local sep = m:get("pos", "lab.grip.top")[3] - m:get("pos", "lab.grip.bottom")[3]
-    c.time[i], c.strain[i], c.stress[i], c.cracks[i] = m.time, (sep - z0) / L0, s, m.crack_count - cracks0
+    c.time[i], c.strain[i], c.stress[i], c.cracks[i] = m.time, (separation() - z0) / L0, s, m.crack_count - cracks0
     return s
   end
   local function speed(f)
