@@ -72,7 +72,7 @@ int m_measure(lua_State* L) {
   return 1;
 }
 
-// An axis given as "x", "y", "z" or 1, 2, 3: its index 0-2.
+// An axis given as "x", "y", "z" or 1, 2, 3 (none: z): its index 0-2.
 int check_axis(lua_State* L, int idx, const char* fn) {
   if (lua_isnoneornil(L, idx)) return 2;
   if (lua_type(L, idx) == LUA_TSTRING) {

@@ -1,8 +1,9 @@
 #pragma once
 // The extent of a set of balls (the lab tests' sample geometry: platens, measurement
 // sphere, sensor positions) and the ball nearest a point (sensor balls), as passes over
-// the ball arrays. A script that copied the positions out to Lua instead (m:get("pos"))
-// would hold 64 B per grain while the table lives: 8 % of a flat-jointed core.
+// the ball arrays. Copied out to Lua instead (m:get("pos") and m:get("radius")), the
+// positions and radii hold 64 B per grain while the tables live: 4 % of a flat-jointed
+// core's 1.5 kB.
 #include <cstdint>
 #include <optional>
 #include <span>
