@@ -120,12 +120,11 @@ function peers.print_rates(rows, rounds)
   end
 end
 
--- Date, commit and machine for a results table; the path of a new table,
+-- Date, commit and machine for a results table (the machine: its name and architecture,
+-- the processor's model and how many CPUs: the development VM's host hardware changes
+-- between sessions, and with it every code's speed); the path of a new table,
 -- bench/results/<date>T<hhmmss>-<name>.csv (UTC; to the second, so that a later run never
 -- replaces an earlier one's file: by the minute, two short runs shared one name).
--- The date, the commit and the machine: its name and architecture, the processor's
--- model and the CPUs there are (the development VM's host hardware changes between
--- sessions, and with it every code's speed: the CSVs say which they ran on).
 function peers.stamp()
   local function first_line(cmd) return io.popen(cmd .. " 2>/dev/null"):read("l") end
   local cpu = first_line("sed -n 's/^model name[[:space:]]*: *//p' /proc/cpuinfo | head -1")

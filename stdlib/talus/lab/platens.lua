@@ -47,10 +47,9 @@ function platens.options(m, t, fn)
 end
 
 -- Two platens tangent to the sample at both ends of geom.axis: returns top (at hi,
--- pushing towards lo) and bottom (at lo). opts (platens.options): emod (grain-platen
--- contact modulus), kratio (1), fric (0); name ("platen").
+-- pushing towards lo) and bottom (at lo), walls "platen.top" and "platen.bottom". opts
+-- (platens.options): emod (grain-platen contact modulus), kratio (1), fric (0).
 function platens.place(m, geom, opts, fn)
-  local name = opts.name or "platen"
   local emod = opts.emod
   if type(emod) ~= "number" or not (emod > 0) then
     error(fn .. ": platen.emod must be a number > 0 (grain-platen contact modulus, Pa), got " .. tostring(emod), 3)
@@ -63,9 +62,9 @@ function platens.place(m, geom, opts, fn)
   n[a] = 1
   local o_top, o_bottom = { table.unpack(geom.center) }, { table.unpack(geom.center) }
   o_top[a], o_bottom[a] = geom.hi, geom.lo
-  local top = m:wall_plane{ name = name .. ".top", origin = o_top, normal = { -n[1], -n[2], -n[3] }, size = size,
+  local top = m:wall_plane{ name = "platen.top", origin = o_top, normal = { -n[1], -n[2], -n[3] }, size = size,
                             group = "lab.platen" }
-  local bottom = m:wall_plane{ name = name .. ".bottom", origin = o_bottom, normal = n, size = size, group = "lab.platen" }
+  local bottom = m:wall_plane{ name = "platen.bottom", origin = o_bottom, normal = n, size = size, group = "lab.platen" }
   return { top = top, bottom = bottom, axis = a, length = geom.length }
 end
 
