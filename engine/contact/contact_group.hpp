@@ -182,6 +182,12 @@ class ContactGroup final : public ContactGroupBase {
   // (M::as_read(set, geometry): the flat joint's stiffnesses from its modulus).
   static constexpr bool kCheck = requires(const Shared& p) { M::check(p); };
   static constexpr bool kAsRead = requires(const Shared& p, const ContactGeometry& g) { M::as_read(p, g); };
+  // Models with a lane form of their law (M::force_lanes: four contacts at once, the same
+  // bits as M::force; lanes.hpp): the loop hands it four ball-ball contacts at a time.
+  static constexpr bool kHasLanes =
+      requires(State* const (&s)[kLanes], const Shared* const (&p)[kLanes], const KinematicsLanes& k, LanesResult& r) {
+        M::force_lanes(s, p, k, r);
+      };
   // Checks a rule's values together (after each was checked alone: validate_values).
   static void check_values(std::span<const PropValue> values) {
     if constexpr (kCheck) {
@@ -437,6 +443,11 @@ class ContactGroup final : public ContactGroupBase {
   // inlined laws' energy arithmetic is dead code and drops out).
   template <bool kEnergy>
   void loop(ForceContext& x);
+  // Contact i by the model's law; four contacts from `first` by its lane form, false
+  // (nothing changed) where one of them needs the scalar law.
+  template <bool kEnergy>
+  void one(std::size_t i, ForceContext& x, std::vector<BondBreak>& mine, bool masses, bool keep_dashpot);
+  bool four(std::size_t first, ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
   // Contact i's gap of the last force computation and its pieces' radii, found by id
   // (after a deletion the pair lists wait for the next rebuild).
@@ -526,90 +537,157 @@ template <bool kEnergy>
   const bool masses = keep_dashpot;
   if (keep_dashpot) dashpot.resize(n);
   else dashpot = std::vector<Vec3>();  // (frees it: `= {}` would keep the capacity)
-  const Balls& B = x.balls;
   // Failures go to per-thread lists, concatenated in thread order afterwards: with the
   // static schedule each thread owns one ascending block, so the result is in contact
   // order whatever the thread count.
   sink_.resize(std::size_t(omp_get_max_threads()));
   for (auto& v : sink_) v.clear();
   auto& sink = sink_;
+  // Four at a time where the model has a lane form and the contacts its common case
+  // (the scalar law takes the rest, lane by lane the same bits: the thread count does not
+  // matter, nor which contacts share a batch).
+  const bool lanes = kHasLanes && !kEnergy && !keep_dashpot && !x.cell.any;
+  const std::size_t width = lanes ? kLanes : 1, batches = (n + width - 1) / width;
 #pragma omp parallel
   {
     auto& mine = sink[omp_get_thread_num()];
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i + kAhead < n) prefetch_pieces(common[i + kAhead], x, masses);
-      ContactCommon& cc = common[i];
-      const std::uint32_t p = cc.pair;
-      Kinematics k;
-      k.m1 = k.m2 = std::numeric_limits<double>::quiet_NaN();
-      Vec3 v1c, v2c;
-      if (cc.type == ContactType::BallBall) {
-        const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
-        Vec3 xb = B.pos[b];  // piece 2, or its image nearest to piece 1
-        if (x.cell.any) xb += x.cell.image_shift(xb - B.pos[a]);
-        const Vec3 d = xb - B.pos[a];
-        const double dist = d.norm();
-        k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
-        k.gap = dist - B.radius[a] - B.radius[b];
-        k.point = contact_point(B.pos[a], B.radius[a], k.n, k.gap);
-        v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
-        v2c = B.vel[b] + B.spin[b].cross(k.point - xb);
-        k.wrel = B.spin[b] - B.spin[a];
-        k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
-        k.r1 = B.radius[a];
-        k.r2 = B.radius[b];
-        if (masses) k.m1 = B.mass(a), k.m2 = B.mass(b);
-      } else {
-        const std::uint32_t s = x.bf.ball[p];
-        const Wall& w = x.walls[x.bf.wall[p]];
-        const Vec3 d = x.bf.closest[p] - B.pos[s];
-        const double dist = d.norm();
-        k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
-        k.gap = dist - B.radius[s];
-        k.point = contact_point(B.pos[s], B.radius[s], k.n, k.gap);
-        v1c = B.vel[s] + B.spin[s].cross(k.point - B.pos[s]);
-        v2c = w.velocity_at(k.point);
-        k.wrel = w.spin - B.spin[s];
-        k.wmean = 0.5 * (w.spin + B.spin[s]);
-        k.r1 = B.radius[s];
-        k.r2 = 0;
-        if (masses) k.m1 = B.mass(s), k.m2 = kInf;
-      }
-      k.type = cc.type;
-      k.vrel = v2c - v1c;
-      k.dt = x.dt;
-      k.first = cc.fresh;
-      k.n_old = cc.normal;
-      ForceResult out;
-      const std::size_t before = mine.size();
-      out.breaks = &mine;
-      if constexpr (kShared) M::force(state[i], shared_[state[i].shared], k, out);
-      else M::force(state[i], k, out);
-      for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
-      // (other models' pairs keep the 0 their contact was created with: no store per step)
-      if constexpr (kBondable)
-        (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
-      cc.fresh = false;
-      cc.normal = k.n;
-      cc.gap = float(k.gap);
-      cc.force = out.force;
-      cc.moment = out.moment;
-      // (with a fixed step the division and rounding of `of` would be a tenth of the
-      // linear loop, for numbers no one reads)
-      if (x.stiffness || cc.type != ContactType::BallBall)
-        stiffness[i] = ContactStiffness::of(out.k_tran, out.k_shear, out.k_rot);
-      if constexpr (kEnergy) {
-        de_slip[i] = out.de_slip;
-        de_dashpot[i] = out.de_dashpot;
-      }
-      cc.slip_changed = out.slip_changed;
-      if constexpr (kDashpot)
-        if (keep_dashpot) dashpot[i] = out.dashpot;
+    for (std::size_t g = 0; g < batches; ++g) {
+      const std::size_t first = g * width, end = std::min(n, first + width);
+      if constexpr (kHasLanes)
+        if (lanes && end - first == kLanes && four(first, x)) continue;
+      for (std::size_t i = first; i < end; ++i) one<kEnergy>(i, x, mine, masses, keep_dashpot);
     }
   }
   breaks.clear();
   for (const auto& part : sink) breaks.insert(breaks.end(), part.begin(), part.end());
+}
+
+template <class M>
+template <bool kEnergy>
+[[gnu::always_inline]] inline void ContactGroup<M>::one(std::size_t i, ForceContext& x,
+                                                        std::vector<BondBreak>& mine, bool masses,
+                                                        bool keep_dashpot) {
+  const std::size_t n = common.size();
+  const Balls& B = x.balls;
+  if (i + kAhead < n) prefetch_pieces(common[i + kAhead], x, masses);
+  ContactCommon& cc = common[i];
+  const std::uint32_t p = cc.pair;
+  Kinematics k;
+  k.m1 = k.m2 = std::numeric_limits<double>::quiet_NaN();
+  Vec3 v1c, v2c;
+  if (cc.type == ContactType::BallBall) {
+    const std::uint32_t a = x.bb.a[p], b = x.bb.b[p];
+    Vec3 xb = B.pos[b];  // piece 2, or its image nearest to piece 1
+    if (x.cell.any) xb += x.cell.image_shift(xb - B.pos[a]);
+    const Vec3 d = xb - B.pos[a];
+    const double dist = d.norm();
+    k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
+    k.gap = dist - B.radius[a] - B.radius[b];
+    k.point = contact_point(B.pos[a], B.radius[a], k.n, k.gap);
+    v1c = B.vel[a] + B.spin[a].cross(k.point - B.pos[a]);
+    v2c = B.vel[b] + B.spin[b].cross(k.point - xb);
+    k.wrel = B.spin[b] - B.spin[a];
+    k.wmean = 0.5 * (B.spin[a] + B.spin[b]);
+    k.r1 = B.radius[a];
+    k.r2 = B.radius[b];
+    if (masses) k.m1 = B.mass(a), k.m2 = B.mass(b);
+  } else {
+    const std::uint32_t s = x.bf.ball[p];
+    const Wall& w = x.walls[x.bf.wall[p]];
+    const Vec3 d = x.bf.closest[p] - B.pos[s];
+    const double dist = d.norm();
+    k.n = dist > 0 ? Vec3(d * (1 / dist)) : cc.normal;
+    k.gap = dist - B.radius[s];
+    k.point = contact_point(B.pos[s], B.radius[s], k.n, k.gap);
+    v1c = B.vel[s] + B.spin[s].cross(k.point - B.pos[s]);
+    v2c = w.velocity_at(k.point);
+    k.wrel = w.spin - B.spin[s];
+    k.wmean = 0.5 * (w.spin + B.spin[s]);
+    k.r1 = B.radius[s];
+    k.r2 = 0;
+    if (masses) k.m1 = B.mass(s), k.m2 = kInf;
+  }
+  k.type = cc.type;
+  k.vrel = v2c - v1c;
+  k.dt = x.dt;
+  k.first = cc.fresh;
+  k.n_old = cc.normal;
+  ForceResult out;
+  const std::size_t before = mine.size();
+  out.breaks = &mine;
+  if constexpr (kShared) M::force(state[i], shared_[state[i].shared], k, out);
+  else M::force(state[i], k, out);
+  for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact = std::uint32_t(i);
+  // (other models' pairs keep the 0 their contact was created with: no store per step)
+  if constexpr (kBondable)
+    (cc.type == ContactType::BallBall ? x.bb.persistent : x.bf.persistent)[p] = M::persistent(state[i]);
+  cc.fresh = false;
+  cc.normal = k.n;
+  cc.gap = float(k.gap);
+  cc.force = out.force;
+  cc.moment = out.moment;
+  // (with a fixed step the division and rounding of `of` would be a tenth of the
+  // linear loop, for numbers no one reads)
+  if (x.stiffness || cc.type != ContactType::BallBall)
+    stiffness[i] = ContactStiffness::of(out.k_tran, out.k_shear, out.k_rot);
+  if constexpr (kEnergy) {
+    de_slip[i] = out.de_slip;
+    de_dashpot[i] = out.de_dashpot;
+  }
+  cc.slip_changed = out.slip_changed;
+  if constexpr (kDashpot)
+    if (keep_dashpot) dashpot[i] = out.dashpot;
+}
+
+template <class M>
+[[gnu::always_inline]] inline bool ContactGroup<M>::four(std::size_t first, ForceContext& x) {
+  if constexpr (kHasLanes) {
+    static_assert(!kBondable, "a lane form keeps no persistence flags (nor failures)");
+    const std::size_t n = common.size();
+    const Balls& B = x.balls;
+    std::uint32_t a[kLanes], b[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const ContactCommon& cc = common[first + l];
+      if (cc.type != ContactType::BallBall || cc.fresh) return false;
+      a[l] = x.bb.a[cc.pair], b[l] = x.bb.b[cc.pair];
+      if (first + kAhead + l < n) prefetch_pieces(common[first + kAhead + l], x, false);
+    }
+    // the scalar loop's kinematics, lane by lane
+    const V4 xa = gather(B.pos, a), xb = gather(B.pos, b);
+    const D4 ra = gather(B.radius, a), rb = gather(B.radius, b);
+    const V4 d = xb - xa;
+    const D4 dist = sqrt4(dot(d, d));
+    if (any(~(dist > 0))) return false;
+    KinematicsLanes k;
+    k.n = d * (1 / dist);
+    k.gap = dist - ra - rb;
+    k.point = xa + (ra + 0.5 * k.gap) * k.n;
+    const V4 wa = gather(B.spin, a), wb = gather(B.spin, b);
+    const V4 v1c = gather(B.vel, a) + cross(wa, k.point - xa), v2c = gather(B.vel, b) + cross(wb, k.point - xb);
+    k.wmean = 0.5 * (wa + wb);
+    k.vrel = v2c - v1c;
+    k.dt = x.dt;
+    k.n_old = gather(common[first].normal, common[first + 1].normal, common[first + 2].normal,
+                     common[first + 3].normal);
+    State* s[kLanes];
+    const Shared* p[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) s[l] = &state[first + l], p[l] = &shared_of(std::uint32_t(first + l));
+    LanesResult out;
+    if (!M::force_lanes(s, p, k, out)) return false;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      ContactCommon& cc = common[first + l];
+      cc.normal = lane(k.n, l);
+      cc.gap = float(k.gap[l]);
+      cc.force = lane(out.force, l);
+      cc.moment.setZero();
+      if (x.stiffness) stiffness[first + l] = ContactStiffness::of(out.k_tran[l], out.k_shear[l], 0);
+      cc.slip_changed = out.slip_changed[l] != 0;
+    }
+    return true;
+  } else {
+    return false;
+  }
 }
 
 // The registry: every contact model, by name, with its declarations.

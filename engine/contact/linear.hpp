@@ -56,6 +56,8 @@ struct LinearModel {
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry&);
   static bool persistent(const State&) { return false; }
   static bool dashpot(const Shared& p) { return has_dashpot(p); }
+  static bool force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes], const KinematicsLanes& k,
+                          LanesResult& out);
 };
 
 // The linear part, shared by the models built on it (rolling resistance, bonds).
@@ -160,6 +162,59 @@ void disengage(S& s, ForceResult& out) {
   out.slip_changed = s.slip != was_slipping;
   out.dashpot = dashpot_force(s.fn, s.kn, s.ks, p.dp_nratio, p.dp_sratio, p.dp_mode, s.slip, k, out);
   out.force = s.fn * k.n + s.fs + out.dashpot;
+}
+
+// linear_force for four ball-ball contacts at once, lane by lane in the scalar law's
+// order, so each gets the same bits (tests/engine/test_lanes.cpp): for contacts not
+// created this step, of sets without dashpots, while no energy is tracked. Returns false,
+// changing nothing, when a lane needs what only the scalar law does (a normal that turned
+// by more than 120 degrees in one step).
+[[gnu::always_inline]] inline bool LinearModel::force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes],
+                                                          const KinematicsLanes& k, LanesResult& out) {
+  const FrameTurnLanes turn(k);
+  if (any(~turn.usable())) return false;
+  auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
+  const D4 kn = each([&](int l) { return s[l]->kn; }), ks = each([&](int l) { return s[l]->ks; });
+  const D4 fn_old = each([&](int l) { return s[l]->fn; });
+  const D4 fric = each([&](int l) { return p[l]->fric; }), rgap = each([&](int l) { return p[l]->rgap; });
+  const M4 slip_old = {s[0]->slip, s[1]->slip, s[2]->slip, s[3]->slip};
+  const M4 absolute = M4{s[0]->lin_mode, s[1]->lin_mode, s[2]->lin_mode, s[3]->lin_mode} == 0;
+  const V4 fs_old = gather(s[0]->fs, s[1]->fs, s[2]->fs, s[3]->fs);
+  const D4 zero = splat(0);
+
+  const D4 vn = dot(k.vrel, k.n);
+  const V4 vs = k.vrel - vn * k.n;
+  const D4 gs = k.gap - rgap;
+  out.k_shear = ks;
+  out.k_tran = max4(kn, ks);
+  const M4 engaged = ~(gs >= 0);
+  const D4 fn = select(absolute, -kn * gs, max4(zero, fn_old - kn * vn * k.dt));
+  // shear_with_friction
+  const V4 dus = vs * k.dt;
+  const D4 limit = fric * fn;
+  const M4 unloaded = (limit <= 0) & (dot(fs_old, fs_old) == 0);
+  const V4 fs_rot = select(dot(fs_old, fs_old) == 0, fs_old, turn(fs_old));
+  const V4 fs_spring = fs_rot - ks * dus;
+  const D4 mag2 = dot(fs_spring, fs_spring);
+  const M4 sticks = (limit >= 0) & (mag2 <= limit * limit);
+  const D4 mag = sqrt4(mag2);
+  const V4 fs_slid = select(mag > 0, fs_spring * (limit / mag), V4{zero, zero, zero});
+  const V4 fs = select(unloaded, fs_old, select(sticks, fs_spring, fs_slid));
+  const M4 slip = (unloaded ? (ks > 0) & (dot(dus, dus) > 0) : ~sticks) & 1;
+
+  const V4 none = {zero, zero, zero};
+  const V4 force = fn * k.n + fs + none;
+  out.force = select(engaged, force, none);
+  const M4 slip_new = engaged & slip;
+  out.slip_changed = slip_new != slip_old;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    LinearState& x = *s[l];
+    const bool on = engaged[l] != 0;
+    x.fn = on ? fn[l] : 0.0;
+    x.fs = on ? lane(fs, l) : Vec3::Zero();
+    x.slip = slip_new[l];
+  }
+  return true;
 }
 
 // Energy stored in the linear springs.

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "contact/lanes.hpp"
 #include "core/vec.hpp"
 
 namespace talus {
@@ -126,6 +127,49 @@ class FrameTurn {
   const Kinematics& k_;
   double nx_, ny_, nz_;
   double c_, ax_, ay_, az_, per_1c_, cs_, sn_;
+};
+
+// Four ball-ball contacts of one step, none created this step: Kinematics lane by lane
+// (what a law's lane form reads; contact_group.hpp builds it as the scalar loop does).
+struct KinematicsLanes {
+  V4 n, n_old, point, vrel, wmean;
+  D4 gap;
+  double dt;
+};
+
+// What a law's lane form returns: ForceResult's force (no moment), stiffnesses and
+// slip flag, lane by lane (a lane form has no dashpots, energy or failures).
+struct LanesResult {
+  V4 force;
+  D4 k_tran, k_shear;
+  M4 slip_changed;
+};
+
+// FrameTurn lane by lane, for a normal that turned by less than 120 degrees in every
+// lane (`usable`; otherwise the scalar law takes the contacts).
+struct FrameTurnLanes {
+  explicit FrameTurnLanes(const KinematicsLanes& k) : n(k.n) {
+    const V4& o = k.n_old;
+    c = o.x * n.x + o.y * n.y + o.z * n.z;
+    a = {o.y * n.z - o.z * n.y, o.z * n.x - o.x * n.z, o.x * n.y - o.y * n.x};
+    per_1c = 1 / (1 + c);
+    const D4 q = 0.5 * (k.wmean.x * n.x + k.wmean.y * n.y + k.wmean.z * n.z) * k.dt;
+    const D4 h = 1 / (1 + q * q);
+    cs = (1 - q * q) * h, sn = 2 * q * h;
+  }
+  M4 usable() const { return c > -0.5; }
+  // (v nonzero: FrameTurn returns a zero vector as it is)
+  V4 operator()(const V4& v) const {
+    const D4 f = (a.x * v.x + a.y * v.y + a.z * v.z) * per_1c;
+    const V4 w = {c * v.x + (a.y * v.z - a.z * v.y) + f * a.x, c * v.y + (a.z * v.x - a.x * v.z) + f * a.y,
+                  c * v.z + (a.x * v.y - a.y * v.x) + f * a.z};
+    const V4 r = {cs * w.x + sn * (n.y * w.z - n.z * w.y), cs * w.y + sn * (n.z * w.x - n.x * w.z),
+                  cs * w.z + sn * (n.x * w.y - n.y * w.x)};
+    const D4 d = r.x * n.x + r.y * n.y + r.z * n.z;
+    return {r.x - d * n.x, r.y - d * n.y, r.z - d * n.z};
+  }
+  V4 n, a;
+  D4 c, per_1c, cs, sn;
 };
 
 // One vector turned with the contact frame (a law that turns two builds one FrameTurn).

@@ -1,0 +1,162 @@
+// The linear law's lane form (four contacts at once) gives each contact the same bits as
+// the scalar law: lane by lane on random contacts of every branch, and over a whole run.
+#include <doctest/doctest.h>
+
+#include <cstring>
+#include <random>
+
+#include "contact/linear.hpp"
+#include "core/wall_generators.hpp"
+#include "support.hpp"
+
+using namespace talus;
+using namespace talus::test;
+
+namespace {
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+Vec3 unit(std::mt19937_64& g) {
+  std::normal_distribution<double> z;
+  const Vec3 v(z(g), z(g), z(g));
+  return v.normalized();
+}
+
+}  // namespace
+
+TEST_CASE("the linear law's lane form: the scalar law's bits in every branch") {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> z;
+  int engaged = 0, slid = 0, stuck = 0, unloaded = 0, incremental = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    LinearState s[kLanes], t[kLanes];
+    LinearShared p[kLanes];
+    Kinematics k[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const double pick = u(g);
+      p[l].fric = pick < 0.1 ? 0.0 : u(g);
+      p[l].rgap = pick > 0.9 ? 1e-5 * z(g) : 0.0;
+      s[l].kn = std::pow(10, 3 + 3 * u(g));
+      s[l].ks = u(g) < 0.1 ? 0.0 : s[l].kn * u(g);
+      s[l].lin_mode = u(g) < 0.2 ? 1 : 0;
+      s[l].slip = u(g) < 0.3 ? 1 : 0;
+      s[l].fn = u(g) < 0.2 ? 0.0 : 0.1 * u(g);
+      // shear forces near the friction limit (both sides), or none
+      s[l].fs = u(g) < 0.2 ? Vec3::Zero() : Vec3(0.05 * z(g) * unit(g));
+      k[l].type = ContactType::BallBall;
+      k[l].first = false;
+      k[l].dt = 1e-6;
+      k[l].n = unit(g);
+      k[l].n_old = (k[l].n + 1e-3 * unit(g)).normalized();
+      s[l].fs -= s[l].fs.dot(k[l].n_old) * k[l].n_old;  // in the old contact plane
+      k[l].gap = u(g) < 0.05 ? 0.0 : 1e-5 * z(g);
+      k[l].vrel = 0.1 * z(g) * unit(g);
+      k[l].wmean = 100 * z(g) * unit(g);
+      k[l].wrel = Vec3::Zero();
+      k[l].point = Vec3::Zero();
+      k[l].r1 = k[l].r2 = 1e-3;
+      t[l] = s[l];
+    }
+    KinematicsLanes kl;
+    auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
+    kl.n = lanes([&](int l) { return k[l].n; });
+    kl.n_old = lanes([&](int l) { return k[l].n_old; });
+    kl.vrel = lanes([&](int l) { return k[l].vrel; });
+    kl.wmean = lanes([&](int l) { return k[l].wmean; });
+    kl.point = lanes([&](int l) { return k[l].point; });
+    kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
+    kl.dt = 1e-6;
+    LinearState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
+    const LinearShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
+    LanesResult r;
+    REQUIRE(LinearModel::force_lanes(sp, pp, kl, r));
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      CAPTURE(trial);
+      CAPTURE(l);
+      const bool was_loaded = s[l].fs.squaredNorm() > 0;
+      ForceResult out;
+      LinearModel::force(s[l], p[l], k[l], out);
+      CHECK(same_bits(s[l].fn, t[l].fn));
+      CHECK(same_bits(s[l].fs, t[l].fs));
+      CHECK(s[l].slip == t[l].slip);
+      CHECK(same_bits(out.force, lane(r.force, l)));
+      CHECK(same_bits(out.k_tran, r.k_tran[l]));
+      CHECK(same_bits(out.k_shear, r.k_shear[l]));
+      CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+      if (k[l].gap - p[l].rgap < 0) {
+        ++engaged;
+        if (s[l].lin_mode) ++incremental;
+        if (p[l].fric * s[l].fn <= 0 && !was_loaded) ++unloaded;
+        else if (s[l].slip) ++slid;
+        else ++stuck;
+      }
+    }
+  }
+  // every branch was taken, many times
+  CHECK(engaged > 6000);
+  CHECK(slid > 500);
+  CHECK(stuck > 500);
+  CHECK(unloaded > 100);
+  CHECK(incremental > 500);
+}
+
+TEST_CASE("the linear law's lane form: a frame turned past 120 degrees goes to the scalar law") {
+  LinearState s[kLanes];
+  LinearShared p[kLanes];
+  KinematicsLanes k;
+  k.n = gather(Vec3::UnitX(), Vec3::UnitX(), Vec3::UnitX(), Vec3::UnitX());
+  k.n_old = gather(Vec3::UnitX(), Vec3::UnitX(), Vec3(-1, 0.1, 0).normalized(), Vec3::UnitX());
+  k.vrel = k.wmean = k.point = gather(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
+  k.gap = splat(-1e-6);
+  k.dt = 1e-6;
+  for (auto& x : s) x.kn = x.ks = 1e4, x.fn = 0.01, x.fs = Vec3(0, 1e-3, 0);
+  LinearState* sp[kLanes] = {&s[0], &s[1], &s[2], &s[3]};
+  const LinearShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
+  LanesResult r;
+  CHECK_FALSE(LinearModel::force_lanes(sp, pp, k, r));
+  for (const auto& x : s) CHECK(x.fs == Vec3(0, 1e-3, 0));  // nothing changed
+}
+
+TEST_CASE("a frictional pile with the lane form: the same bits as the scalar law, any thread count") {
+  // Energy tracking runs the scalar law (the lane form keeps no energy), so a run with it
+  // and one without compare the two paths over thousands of contact-steps.
+  struct State {
+    std::vector<Vec3> pos, vel, spin, force;
+    std::size_t contacts;
+  };
+  auto run = [](int threads, bool energy) {
+    Model m(5);
+    m.set_threads(threads);
+    m.energy_tracking = energy;
+    m.gravity = Vec3(0, 0, -500);  // (a pile within a few thousand steps)
+    fixed_dt(m, 2e-6);
+    const double L = 0.01;
+    for (auto& w : make_box("box", Vec3(0, 0, 0), Vec3(L, L, 3 * L))) m.add_wall(std::move(w));
+    m.assignment.set_default(ContactType::BallBall, "linear", {{"kn", 1e4}, {"ks", 5e3}, {"fric", 0.4}});
+    m.assignment.set_default(ContactType::BallFacet, "linear", {{"kn", 2e4}, {"ks", 2e4}, {"fric", 0.2}});
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        for (int k = 0; k < 12; ++k) {
+          BallSpec b = ball_at(Vec3((i + 0.5) * L / 6, (j + 0.5) * L / 6, (k + 0.5) * L / 6),
+                               0.35e-3 + 0.4e-3 * u(m.rng));
+          b.vel = Vec3(u(m.rng) - 0.5, u(m.rng) - 0.5, u(m.rng) - 0.5) * 0.2;
+          b.spin = Vec3(u(m.rng) - 0.5, u(m.rng) - 0.5, u(m.rng) - 0.5) * 100;
+          m.add_ball(b);
+        }
+    m.cycle(10000);
+    return State{m.balls.pos, m.balls.vel, m.balls.spin, m.balls.force, m.contact_count()};
+  };
+  const State a = run(1, false), b = run(2, false), c = run(2, true);
+  CHECK(a.contacts > 800);  // a pile: most batches of four are full
+  CHECK(a.pos == b.pos);
+  CHECK(a.spin == b.spin);
+  CHECK(a.pos == c.pos);
+  CHECK(a.vel == c.vel);
+  CHECK(a.spin == c.spin);
+  CHECK(a.force == c.force);
+}
