@@ -447,7 +447,7 @@ class ContactGroup final : public ContactGroupBase {
   // (nothing changed) where one of them needs the scalar law.
   template <bool kEnergy>
   void one(std::size_t i, ForceContext& x, std::vector<BondBreak>& mine, bool masses, bool keep_dashpot);
-  bool four(std::size_t first, ForceContext& x);
+  bool four(std::size_t first, ForceContext& x, std::vector<BondBreak>& mine);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
   // Contact i's gap of the last force computation and its pieces' radii, found by id
   // (after a deletion the pair lists wait for the next rebuild).
@@ -555,7 +555,7 @@ template <bool kEnergy>
     for (std::size_t g = 0; g < batches; ++g) {
       const std::size_t first = g * width, end = std::min(n, first + width);
       if constexpr (kHasLanes)
-        if (lanes && end - first == kLanes && four(first, x)) continue;
+        if (lanes && end - first == kLanes && four(first, x, mine)) continue;
       for (std::size_t i = first; i < end; ++i) one<kEnergy>(i, x, mine, masses, keep_dashpot);
     }
   }
@@ -641,9 +641,9 @@ template <bool kEnergy>
 }
 
 template <class M>
-[[gnu::always_inline]] inline bool ContactGroup<M>::four(std::size_t first, ForceContext& x) {
+[[gnu::always_inline]] inline bool ContactGroup<M>::four(std::size_t first, ForceContext& x,
+                                                         std::vector<BondBreak>& mine) {
   if constexpr (kHasLanes) {
-    static_assert(!kBondable, "a lane form keeps no persistence flags (nor failures)");
     const std::size_t n = common.size();
     const Balls& B = x.balls;
     std::uint32_t a[kLanes], b[kLanes];
@@ -665,8 +665,10 @@ template <class M>
     k.point = xa + (ra + 0.5 * k.gap) * k.n;
     const V4 wa = gather(B.spin, a), wb = gather(B.spin, b);
     const V4 v1c = gather(B.vel, a) + cross(wa, k.point - xa), v2c = gather(B.vel, b) + cross(wb, k.point - xb);
+    k.wrel = wb - wa;
     k.wmean = 0.5 * (wa + wb);
     k.vrel = v2c - v1c;
+    k.r1 = ra, k.r2 = rb;
     k.dt = x.dt;
     k.n_old = gather(common[first].normal, common[first + 1].normal, common[first + 2].normal,
                      common[first + 3].normal);
@@ -674,14 +676,18 @@ template <class M>
     const Shared* p[kLanes];
     for (std::size_t l = 0; l < kLanes; ++l) s[l] = &state[first + l], p[l] = &shared_of(std::uint32_t(first + l));
     LanesResult out;
+    out.breaks = &mine;
+    const std::size_t before = mine.size();
     if (!M::force_lanes(s, p, k, out)) return false;
+    for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact += std::uint32_t(first);
     for (std::size_t l = 0; l < kLanes; ++l) {
       ContactCommon& cc = common[first + l];
+      if constexpr (kBondable) x.bb.persistent[cc.pair] = M::persistent(state[first + l]);
       cc.normal = lane(k.n, l);
       cc.gap = float(k.gap[l]);
       cc.force = lane(out.force, l);
-      cc.moment.setZero();
-      if (x.stiffness) stiffness[first + l] = ContactStiffness::of(out.k_tran[l], out.k_shear[l], 0);
+      cc.moment = lane(out.moment, l);
+      if (x.stiffness) stiffness[first + l] = ContactStiffness::of(out.k_tran[l], out.k_shear[l], out.k_rot[l]);
       cc.slip_changed = out.slip_changed[l] != 0;
     }
     return true;

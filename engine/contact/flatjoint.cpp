@@ -51,7 +51,7 @@ struct Interface {
 
 // An element's normal force (tension positive) and first moments: of its whole area when
 // bonded, otherwise of its compressed part only.
-SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonded) {
+[[gnu::always_inline]] inline SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonded) {
   const double r2 = f.R * G.r2, Ae = G.m.m0 * f.R2;
   if (!bonded && f.beta < 0) f.beta = std::sqrt(f.b1 * f.b1 + f.b2 * f.b2);
   if (!bonded && f.g0 - f.beta * r2 >= 0) return {0, 0, 0};  // open everywhere
@@ -89,7 +89,7 @@ const ElementGeometry* stored_geometry(const FlatJointState& s, const FlatJointS
 // An element's shear spring in interface coordinates (components along t1, t2): the
 // increment, then the Coulomb limit (kInf: none). Returns whether it slides; books
 // the slip energy as the vector law does (linear.hpp, shear_with_friction).
-bool element_shear(double& f1, double& f2, double du1, double du2, double stiffness, double limit,
+[[gnu::always_inline]] inline bool element_shear(double& f1, double& f2, double du1, double du2, double stiffness, double limit,
                    ForceResult& out) {
   if (limit <= 0 && f1 == 0 && f2 == 0) return stiffness > 0 && (du1 != 0 || du2 != 0);
   const double o1 = f1, o2 = f2;
@@ -227,6 +227,97 @@ void FlatJointModel::unbond(State& s, const Shared& p) {
   s.fj_thetab = {0, 0};
 }
 
+namespace {
+
+// The elements' sums: normal force (tension positive), shear force, twisting moment about
+// n, first moment of the normal stress; and whether an element started or stopped sliding.
+struct ElementSums {
+  double fn = 0, fs1 = 0, fs2 = 0, mt = 0, p1 = 0, p2 = 0;
+  bool slip_changed = false;
+};
+
+// One step of a joint's elements, in the interface frame (t1, t2) and the interface f
+// (its gap and rotation already advanced): each element's normal force from the gap
+// field, its shear spring from the sliding (vs1, vs2) and the twist wt at its centroid,
+// its failure. Both forms of the law run it, lane by lane for the four-joint one.
+[[gnu::always_inline]] inline ElementSums step_elements(FlatJointState& s, const FlatJointShared& p, Interface& f, double ks, double vs1,
+                          double vs2, double wt, double dt, const Vec3& point, const Vec3& t1, const Vec3& t2,
+                          ForceResult& out) {
+  using enum FlatJointModel::ElementState;
+  const std::size_t ne = element_count(p);
+  const double R = f.R;
+  const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
+  ElementSums sum;
+  const auto& geom = layout(p.fj_nr, p.fj_nal);
+  for (std::size_t ie = 0; ie < ne; ++ie) {
+    const ElementGeometry& G = geom[ie];
+    std::int32_t state = s.el.state(ie);
+    const double Ae = G.m.m0 * f.R2;
+    const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
+    const bool was_bonded = state == Bonded;
+    SectorIntegral I = element_normal(G, f, was_bonded);
+    double fn = I.force;
+    // shear displacement at the centroid: sliding plus the twist's n x xe
+    const double du1 = (vs1 - wt * xc2) * dt, du2 = (vs2 + wt * xc1) * dt;
+    InPlane& fs = s.el.fs(ie);
+    double& f1 = fs[0];
+    double& f2 = fs[1];
+    const bool slip0 = s.el.slip(ie);
+    bool slip = false;
+    if (was_bonded) {
+      element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
+      // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
+      const double shear_strength = p.fj_coh * Ae - fn * tanfa;
+      std::int32_t mode = Bonded;
+      if (fn >= p.fj_ten * Ae) mode = BrokenTension;
+      else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
+      if (mode != Bonded) {
+        if (out.breaks)
+          out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), point + xc1 * t1 + xc2 * t2,
+                                 std::sqrt(Ae / kPi), element_energy(fn, fs, f.kn, ks, Ae)});
+        state = mode;
+        I = element_normal(G, f, false);  // it keeps only its compressed part
+        fn = I.force;
+        // and its shear force is limited by friction from now on
+        const double limit = p.fj_fric * std::max(0.0, -fn) + p.fj_cohres * Ae;
+        const double mag = std::sqrt(f1 * f1 + f2 * f2);
+        if (mag > limit) {
+          f1 *= limit / mag;
+          f2 *= limit / mag;
+          slip = true;
+        }
+      }
+    } else {
+      const double cohres = (state == BrokenTension || state == BrokenShear) ? p.fj_cohres * Ae : 0;
+      slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
+    }
+    s.el.set(ie, state, slip);
+    sum.slip_changed = sum.slip_changed || slip != slip0;
+    sum.fn += fn;
+    sum.fs1 += f1;
+    sum.fs2 += f2;
+    sum.mt += xc1 * f2 - xc2 * f1;
+    sum.p1 += I.p1;
+    sum.p2 += I.p2;
+  }
+  return sum;
+}
+
+// The joint's force, moment and timestep stiffnesses from its elements' sums.
+void joint_result(const ElementSums& e, const Vec3& n, const Vec3& t1, const Vec3& t2, double kn, double ks,
+                  double R2, ForceResult& out) {
+  // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
+  // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
+  out.force = -e.fn * n + e.fs1 * t1 + e.fs2 * t2;
+  out.moment = e.mt * n + e.p1 * t2 - e.p2 * t1;
+  out.slip_changed = e.slip_changed;
+  out.k_tran = std::max(kn, ks) * kPi * R2;
+  out.k_shear = ks * kPi * R2;
+  out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
+}
+
+}  // namespace
+
 // The elements work in the interface's own frame (t1, t2 = n x t1), which turns with the
 // contact: their shear forces and the bend rotation are stored as components along t1
 // and t2, so one rotation of t1 per contact turns them all, and the per-element sums are
@@ -261,71 +352,72 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   }
   const auto [kn, ks] = stiffness(p, k.type, k.r1, k.r2);
   Interface f(R, kn, s);
-  const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
-  // sums over the elements: normal force (tension positive), shear force, twisting moment
-  // about n, first moment of the normal stress
-  double sum_fn = 0, sum_fs1 = 0, sum_fs2 = 0, sum_mt = 0, sum_p1 = 0, sum_p2 = 0;
-  bool slip_changed = false;
-  const auto& geom = layout(p.fj_nr, p.fj_nal);
-  for (std::size_t ie = 0; ie < ne; ++ie) {
-    const ElementGeometry& G = geom[ie];
-    std::int32_t state = s.el.state(ie);
-    const double Ae = G.m.m0 * f.R2;
-    const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
-    const bool was_bonded = state == Bonded;
-    SectorIntegral I = element_normal(G, f, was_bonded);
-    double fn = I.force;
-    // shear displacement at the centroid: sliding plus the twist's n x xe
-    const double du1 = (vs1 - wt * xc2) * k.dt, du2 = (vs2 + wt * xc1) * k.dt;
-    InPlane& fs = s.el.fs(ie);
-    double& f1 = fs[0];
-    double& f2 = fs[1];
-    const bool slip0 = s.el.slip(ie);
-    bool slip = false;
-    if (was_bonded) {
-      element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
-      // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
-      const double shear_strength = p.fj_coh * Ae - fn * tanfa;
-      std::int32_t mode = Bonded;
-      if (fn >= p.fj_ten * Ae) mode = BrokenTension;
-      else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
-      if (mode != Bonded) {
-        if (out.breaks)
-          out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xc1 * t1 + xc2 * t2,
-                                 std::sqrt(Ae / kPi), element_energy(fn, fs, kn, ks, Ae)});
-        state = mode;
-        I = element_normal(G, f, false);  // it keeps only its compressed part
-        fn = I.force;
-        // and its shear force is limited by friction from now on
-        const double limit = p.fj_fric * std::max(0.0, -fn) + p.fj_cohres * Ae;
-        const double mag = std::sqrt(f1 * f1 + f2 * f2);
-        if (mag > limit) {
-          f1 *= limit / mag;
-          f2 *= limit / mag;
-          slip = true;
-        }
-      }
-    } else {
-      const double cohres = (state == BrokenTension || state == BrokenShear) ? p.fj_cohres * Ae : 0;
-      slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
-    }
-    s.el.set(ie, state, slip);
-    slip_changed = slip_changed || slip != slip0;
-    sum_fn += fn;
-    sum_fs1 += f1;
-    sum_fs2 += f2;
-    sum_mt += xc1 * f2 - xc2 * f1;
-    sum_p1 += I.p1;
-    sum_p2 += I.p2;
+  joint_result(step_elements(s, p, f, ks, vs1, vs2, wt, k.dt, k.point, t1, t2, out), n, t1, t2, kn, ks, f.R2, out);
+}
+
+namespace {
+
+// reference_frame lane by lane (both branches, then the one each lane takes).
+struct FrameLanes {
+  V4 e1, e2;
+};
+FrameLanes reference_frame_lanes(const V4& n) {
+  const D4 x = n.x, y = n.y, z = n.z, zero = splat(0);
+  const D4 sa = sqrt4(y * y + z * z), ua = 1 / sa;
+  const D4 sb = sqrt4(x * x + z * z), ub = 1 / sb;
+  const M4 a = select(x < 0, -x, x) < 0.9;
+  return {select(a, V4{zero, z * ua, -y * ua}, V4{-z * ub, zero, x * ub}),
+          select(a, V4{-sa, x * y * ua, x * z * ua}, V4{x * y * ub, -sb, y * z * ub})};
+}
+
+}  // namespace
+
+// force() for four joints of an earlier step, the same bits: the frame, its turn and the
+// kinematics in lanes, the elements joint by joint. Declines joints whose layout changed
+// or whose t1 is not yet set, and normals that turned by more than 120 degrees.
+bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes],
+                                 const KinematicsLanes& k, LanesResult& out) {
+  for (std::size_t l = 0; l < kLanes; ++l)
+    if (s[l]->el.size() != element_count(*p[l])) return false;
+  const FrameTurnLanes turn(k);
+  if (any(~turn.usable())) return false;
+  auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
+  const FrameLanes old_frame = reference_frame_lanes(k.n_old);
+  const V4 t1_kept = each([&](int l) { return s[l]->fj_t1_local[0]; }) * old_frame.e1 +
+                     each([&](int l) { return s[l]->fj_t1_local[1]; }) * old_frame.e2;
+  if (any(dot(t1_kept, t1_kept) == 0)) return false;
+  const V4 t1 = turn(t1_kept);
+  const FrameLanes frame = reference_frame_lanes(k.n);
+  const D4 local1 = dot(t1, frame.e1), local2 = dot(t1, frame.e2);
+  const V4 t2 = cross(k.n, t1);
+  const D4 vn = dot(k.vrel, k.n), vs1 = dot(k.vrel, t1), vs2 = dot(k.vrel, t2), wt = dot(k.wrel, k.n);
+  const D4 bend1 = dot(k.wrel, t1) * k.dt, bend2 = dot(k.wrel, t2) * k.dt;
+  D4 sum_fn, sum_fs1, sum_fs2, sum_mt, sum_p1, sum_p2, kn, ks, R2;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    State& x = *s[l];
+    x.fj_t1_local = {local1[l], local2[l]};
+    x.fj_gap += vn[l] * k.dt;
+    x.fj_thetab[0] += bend1[l];
+    x.fj_thetab[1] += bend2[l];
+    const auto stiff = stiffness(*p[l], ContactType::BallBall, k.r1[l], k.r2[l]);
+    Interface f(interface_radius(*p[l], ContactType::BallBall, k.r1[l], k.r2[l]), stiff.kn, x);
+    const std::size_t before = out.breaks->size();
+    ForceResult r;
+    r.breaks = out.breaks;
+    const ElementSums e = step_elements(x, *p[l], f, stiff.ks, vs1[l], vs2[l], wt[l], k.dt, lane(k.point, l),
+                                        lane(t1, l), lane(t2, l), r);
+    for (std::size_t b = before; b < out.breaks->size(); ++b) (*out.breaks)[b].contact = std::uint32_t(l);
+    sum_fn[l] = e.fn, sum_fs1[l] = e.fs1, sum_fs2[l] = e.fs2, sum_mt[l] = e.mt, sum_p1[l] = e.p1, sum_p2[l] = e.p2;
+    out.slip_changed[l] = e.slip_changed;
+    kn[l] = stiff.kn, ks[l] = stiff.ks, R2[l] = f.R2;
   }
-  // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
-  // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
-  out.force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
-  out.moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
-  out.slip_changed = slip_changed;
-  out.k_tran = std::max(kn, ks) * kPi * f.R2;
-  out.k_shear = ks * kPi * f.R2;
-  out.k_rot = std::max(kn * kPi * f.R2 * f.R2 / 4, ks * kPi * f.R2 * f.R2 / 2);
+  // joint_result, lane by lane
+  out.force = -sum_fn * k.n + sum_fs1 * t1 + sum_fs2 * t2;
+  out.moment = sum_mt * k.n + sum_p1 * t2 - sum_p2 * t1;
+  out.k_tran = max4(kn, ks) * kPi * R2;
+  out.k_shear = ks * kPi * R2;
+  out.k_rot = max4(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
+  return true;
 }
 
 double FlatJointModel::strain_energy(const State& s, const Shared& p, const ContactGeometry& g) {

@@ -87,6 +87,8 @@ struct FlatJointModel {
   }
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
+  static bool force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes], const KinematicsLanes& k,
+                          LanesResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.el.count(Bonded) > 0; }
   // The frame a contact plane of normal n measures fj_t1 in (e1 is also the first t1 of

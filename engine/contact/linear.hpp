@@ -205,6 +205,8 @@ void disengage(S& s, ForceResult& out) {
   const V4 none = {zero, zero, zero};
   const V4 force = fn * k.n + fs + none;
   out.force = select(engaged, force, none);
+  out.moment = none;
+  out.k_rot = zero;
   const M4 slip_new = engaged & slip;
   out.slip_changed = slip_new != slip_old;
   for (std::size_t l = 0; l < kLanes; ++l) {

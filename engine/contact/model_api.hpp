@@ -132,17 +132,19 @@ class FrameTurn {
 // Four ball-ball contacts of one step, none created this step: Kinematics lane by lane
 // (what a law's lane form reads; contact_group.hpp builds it as the scalar loop does).
 struct KinematicsLanes {
-  V4 n, n_old, point, vrel, wmean;
-  D4 gap;
+  V4 n, n_old, point, vrel, wrel, wmean;
+  D4 gap, r1, r2;
   double dt;
 };
 
-// What a law's lane form returns: ForceResult's force (no moment), stiffnesses and
-// slip flag, lane by lane (a lane form has no dashpots, energy or failures).
+// What a law's lane form returns: ForceResult's force, moment, stiffnesses and slip flag,
+// lane by lane (a lane form keeps no dashpot force or energy). Failures go to `breaks`
+// with the lane as their contact.
 struct LanesResult {
-  V4 force;
-  D4 k_tran, k_shear;
+  V4 force, moment;
+  D4 k_tran, k_shear, k_rot;
   M4 slip_changed;
+  std::vector<BondBreak>* breaks = nullptr;
 };
 
 // FrameTurn lane by lane, for a normal that turned by less than 120 degrees in every

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <random>
 
+#include "contact/flatjoint.hpp"
 #include "contact/linear.hpp"
 #include "core/wall_generators.hpp"
 #include "support.hpp"
@@ -159,4 +160,146 @@ TEST_CASE("a frictional pile with the lane form: the same bits as the scalar law
   CHECK(a.vel == c.vel);
   CHECK(a.spin == c.spin);
   CHECK(a.force == c.force);
+}
+
+TEST_CASE("the flat joint's lane form: the scalar law's bits, failures included") {
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> z;
+  int broke = 0, partial = 0, unbonded = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    FlatJointState s[kLanes], t[kLanes];
+    FlatJointShared p[kLanes];
+    Kinematics k[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      p[l].fj_nal = u(g) < 0.2 ? 4 : 3;
+      p[l].fj_nr = u(g) < 0.1 ? 2 : 1;
+      p[l].fj_emod = 15e9;
+      p[l].fj_kratio = 2.5;
+      p[l].fj_ten = 2e6;
+      p[l].fj_coh = 2e7 * u(g);
+      p[l].fj_fric = u(g);
+      p[l].fj_fa = u(g) < 0.3 ? 30 * u(g) : 0;
+      p[l].fj_cohres = u(g) < 0.3 ? 1e5 : 0;
+      FlatJointModel::bond(s[l], p[l]);
+      for (std::size_t e = 0; e < s[l].el.size(); ++e) {
+        const std::int32_t state = u(g) < 0.6 ? FlatJointModel::Bonded : std::int32_t(3 * u(g));
+        s[l].el.set(e, state, state != FlatJointModel::Bonded && u(g) < 0.5);
+        s[l].el.fs(e) = {0.2 * z(g), 0.2 * z(g)};
+      }
+      const double phi = 2 * kPi * u(g);
+      s[l].fj_t1_local = {std::cos(phi), std::sin(phi)};
+      s[l].fj_gap = 2e-7 * z(g);
+      s[l].fj_thetab = {2e-4 * z(g), 2e-4 * z(g)};
+      k[l].type = ContactType::BallBall;
+      k[l].first = false;
+      k[l].dt = 1e-7;
+      k[l].r1 = 1e-3 * (0.5 + u(g));
+      k[l].r2 = 1e-3 * (0.5 + u(g));
+      k[l].n = unit(g);
+      k[l].n_old = (k[l].n + 1e-3 * unit(g)).normalized();
+      k[l].gap = 1e-7 * z(g);
+      k[l].vrel = 1e-2 * z(g) * unit(g);
+      k[l].wrel = 10 * z(g) * unit(g);
+      k[l].wmean = 10 * z(g) * unit(g);
+      k[l].point = 1e-2 * unit(g);
+      t[l] = s[l];
+    }
+    KinematicsLanes kl;
+    auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
+    kl.n = lanes([&](int l) { return k[l].n; });
+    kl.n_old = lanes([&](int l) { return k[l].n_old; });
+    kl.vrel = lanes([&](int l) { return k[l].vrel; });
+    kl.wrel = lanes([&](int l) { return k[l].wrel; });
+    kl.wmean = lanes([&](int l) { return k[l].wmean; });
+    kl.point = lanes([&](int l) { return k[l].point; });
+    kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
+    kl.r1 = D4{k[0].r1, k[1].r1, k[2].r1, k[3].r1};
+    kl.r2 = D4{k[0].r2, k[1].r2, k[2].r2, k[3].r2};
+    kl.dt = 1e-7;
+    FlatJointState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
+    const FlatJointShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
+    std::vector<BondBreak> lane_breaks;
+    LanesResult r;
+    r.breaks = &lane_breaks;
+    REQUIRE(FlatJointModel::force_lanes(sp, pp, kl, r));
+    std::size_t next = 0;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      CAPTURE(trial);
+      CAPTURE(l);
+      std::vector<BondBreak> breaks;
+      ForceResult out;
+      out.breaks = &breaks;
+      for (std::size_t e = 0; e < s[l].el.size(); ++e) unbonded += s[l].el.state(e) != FlatJointModel::Bonded;
+      FlatJointModel::force(s[l], p[l], k[l], out);
+      CHECK(same_bits(s[l].fj_gap, t[l].fj_gap));
+      CHECK(same_bits(s[l].fj_thetab, t[l].fj_thetab));
+      CHECK(same_bits(s[l].fj_t1_local, t[l].fj_t1_local));
+      for (std::size_t e = 0; e < s[l].el.size(); ++e) {
+        CHECK(s[l].el.state(e) == t[l].el.state(e));
+        CHECK(s[l].el.slip(e) == t[l].el.slip(e));
+        CHECK(same_bits(s[l].el.fs(e), t[l].el.fs(e)));
+      }
+      CHECK(same_bits(out.force, lane(r.force, l)));
+      CHECK(same_bits(out.moment, lane(r.moment, l)));
+      CHECK(same_bits(out.k_tran, r.k_tran[l]));
+      CHECK(same_bits(out.k_shear, r.k_shear[l]));
+      CHECK(same_bits(out.k_rot, r.k_rot[l]));
+      CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+      for (const BondBreak& b : breaks) {
+        REQUIRE(next < lane_breaks.size());
+        const BondBreak& c = lane_breaks[next++];
+        CHECK(c.contact == l);
+        CHECK(c.element == b.element);
+        CHECK(c.mode == b.mode);
+        CHECK(same_bits(c.point, b.point));
+        CHECK(same_bits(c.energy, b.energy));
+        ++broke;
+      }
+      // (an unbonded element partly open: the sector integral's branch)
+      const double R = std::min(k[l].r1, k[l].r2), beta = std::hypot(s[l].fj_thetab[0], s[l].fj_thetab[1]);
+      partial += std::abs(s[l].fj_gap) < beta * R;
+    }
+    CHECK(next == lane_breaks.size());
+  }
+  CHECK(broke > 500);
+  CHECK(partial > 500);
+  CHECK(unbonded > 5000);
+}
+
+TEST_CASE("a flat-jointed bar pulled apart with the lane form: the same bits and cracks as the scalar law") {
+  struct State {
+    std::vector<Vec3> pos, spin;
+    std::size_t cracks;
+  };
+  auto run = [](int threads, bool energy) {
+    Model m(9);
+    m.set_threads(threads);
+    m.energy_tracking = energy;
+    fixed_dt(m, 2e-8);
+    m.assignment.set_default(ContactType::BallBall, "flatjoint",
+                             {{"fj_emod", 1e9}, {"fj_kratio", 2.5}, {"fj_nal", 3}, {"fj_ten", 2e5}, {"fj_coh", 1e6},
+                              {"fj_fric", 0.5}});
+    const double R = 0.5e-3, a = 1.998 * R;  // (touching with a slight overlap: the contacts exist)
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 10; ++k) {
+          BallSpec b = ball_at(Vec3(i * a, j * a, k * a), R * (1 + 0.001 * u(m.rng)));
+          // the ends pulled apart, a little shear and spin to turn the joints
+          b.vel = Vec3(0.02 * u(m.rng), 0.02 * u(m.rng), (k - 4.5) * 0.2);
+          b.spin = Vec3(u(m.rng), u(m.rng), u(m.rng)) * 50;
+          m.add_ball(b);
+        }
+    m.update_forces();
+    REQUIRE(m.bond(BondSelection{}) > 300);
+    m.cycle(3000);
+    return State{m.balls.pos, m.balls.spin, m.cracks.size()};
+  };
+  const State a = run(1, false), b = run(2, false), c = run(1, true);
+  CHECK(a.cracks > 50);  // the bar broke
+  CHECK(a.cracks == c.cracks);
+  CHECK(a.pos == b.pos);
+  CHECK(a.pos == c.pos);
+  CHECK(a.spin == c.spin);
 }
