@@ -372,13 +372,18 @@ FrameLanes reference_frame_lanes(const V4& n) {
 
 }  // namespace
 
-// force() for four joints of an earlier step, the same bits: the frame, its turn and the
-// kinematics in lanes, the elements joint by joint. Declines joints whose layout changed
-// or whose t1 is not yet set, and normals that turned by more than 120 degrees.
+// force() for four joints of an earlier step, all of one layout of at most kLanesElements
+// elements, lane by lane in force()'s order: the same bits. Declines (changing nothing)
+// joints whose layout changed or whose t1 is not yet set, normals that turned by more
+// than 120 degrees, and the rare step where an element fails or an unbonded one is partly
+// open (the sector integral): force() takes those.
 bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes],
                                  const KinematicsLanes& k, LanesResult& out) {
+  constexpr std::size_t kLanesElements = 8;
+  const std::size_t ne = element_count(*p[0]);
+  if (ne > kLanesElements) return false;
   for (std::size_t l = 0; l < kLanes; ++l)
-    if (s[l]->el.size() != element_count(*p[l])) return false;
+    if (p[l]->fj_nr != p[0]->fj_nr || p[l]->fj_nal != p[0]->fj_nal || s[l]->el.size() != ne) return false;
   const FrameTurnLanes turn(k);
   if (any(~turn.usable())) return false;
   auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
@@ -388,29 +393,85 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
   if (any(dot(t1_kept, t1_kept) == 0)) return false;
   const V4 t1 = turn(t1_kept);
   const FrameLanes frame = reference_frame_lanes(k.n);
-  const D4 local1 = dot(t1, frame.e1), local2 = dot(t1, frame.e2);
   const V4 t2 = cross(k.n, t1);
   const D4 vn = dot(k.vrel, k.n), vs1 = dot(k.vrel, t1), vs2 = dot(k.vrel, t2), wt = dot(k.wrel, k.n);
-  const D4 bend1 = dot(k.wrel, t1) * k.dt, bend2 = dot(k.wrel, t2) * k.dt;
-  D4 sum_fn, sum_fs1, sum_fs2, sum_mt, sum_p1, sum_p2, kn, ks, R2;
+  const D4 dt = splat(k.dt), zero = splat(0), inf = splat(kInf);
+  const D4 gap = each([&](int l) { return s[l]->fj_gap; }) + vn * k.dt;
+  const D4 theta1 = each([&](int l) { return s[l]->fj_thetab[0]; }) + dot(k.wrel, t1) * k.dt;
+  const D4 theta2 = each([&](int l) { return s[l]->fj_thetab[1]; }) + dot(k.wrel, t2) * k.dt;
+  // the stiffnesses and the interface (Interface), per lane
+  D4 kn, ks, R, tanfa, ten, coh, fric, cohres;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    const Shared& q = *p[l];
+    const auto stiff = stiffness(q, ContactType::BallBall, k.r1[l], k.r2[l]);
+    kn[l] = stiff.kn, ks[l] = stiff.ks;
+    R[l] = interface_radius(q, ContactType::BallBall, k.r1[l], k.r2[l]);
+    tanfa[l] = q.fj_fa != 0 ? std::tan(q.fj_fa * kPi / 180) : 0.0;
+    ten[l] = q.fj_ten, coh[l] = q.fj_coh, fric[l] = q.fj_fric, cohres[l] = q.fj_cohres;
+  }
+  const D4 R2 = R * R, R3 = R2 * R, R4 = R2 * R2, b1 = -theta2, b2 = theta1;
+  const D4 beta = sqrt4(b1 * b1 + b2 * b2);
+  // the elements (step_elements), kept here until every lane is known to be done
+  D4 f1[kLanesElements], f2[kLanesElements];
+  M4 slid[kLanesElements];
+  D4 sum_fn = zero, sum_fs1 = zero, sum_fs2 = zero, sum_mt = zero, sum_p1 = zero, sum_p2 = zero;
+  M4 slip_changed = M4{} == 1;
+  const auto& geom = layout(p[0]->fj_nr, p[0]->fj_nal);
+  for (std::size_t ie = 0; ie < ne; ++ie) {
+    const ElementGeometry& G = geom[ie];
+    const M4 state = {s[0]->el.state(ie), s[1]->el.state(ie), s[2]->el.state(ie), s[3]->el.state(ie)};
+    const M4 slip0 = M4{s[0]->el.slip(ie), s[1]->el.slip(ie), s[2]->el.slip(ie), s[3]->el.slip(ie)} != 0;
+    const M4 bonded = state == std::int64_t(Bonded);
+    const D4 Ae = G.m.m0 * R2;
+    const D4 xc1 = G.xc1 * R, xc2 = G.xc2 * R;
+    // element_normal: open, closed (or bonded) from the moments, or partly open (declined)
+    const D4 r2 = R * G.r2;
+    const M4 open = ~bonded & (gap - beta * r2 >= 0);
+    const M4 closed = bonded | (gap + beta * r2 <= 0);
+    if (any(~open & ~closed)) return false;
+    const D4 fn = select(open, zero, kn * (gap * Ae + (b1 * G.m.mx + b2 * G.m.my) * R3));
+    const D4 p1 = select(open, zero, kn * (gap * G.m.mx * R3 + (G.m.mxx * b1 + G.m.mxy * b2) * R4));
+    const D4 p2 = select(open, zero, kn * (gap * G.m.my * R3 + (G.m.mxy * b1 + G.m.myy * b2) * R4));
+    const D4 du1 = (vs1 - wt * xc2) * dt, du2 = (vs2 + wt * xc1) * dt;
+    const D4 o1 = each([&](int l) { return s[l]->el.fs(ie)[0]; }), o2 = each([&](int l) { return s[l]->el.fs(ie)[1]; });
+    // element_shear: the spring, then the limit (none while bonded)
+    const D4 stiff = ks * Ae;
+    const D4 limit = select(bonded, inf,
+                            fric * max4(zero, -fn) + select((state == std::int64_t(BrokenTension)) | (state == std::int64_t(BrokenShear)),
+                                                            cohres * Ae, zero));
+    const M4 idle = (limit <= 0) & (o1 == 0) & (o2 == 0);
+    const D4 s1 = o1 - stiff * du1, s2 = o2 - stiff * du2;
+    const D4 mag2 = s1 * s1 + s2 * s2;
+    const M4 holds = mag2 <= limit * limit;
+    if (any(bonded & ~holds)) return false;  // (a non-finite spring: force() says what happens)
+    const D4 mag = sqrt4(mag2), scale = select(mag > 0, limit / mag, zero);
+    f1[ie] = select(idle, o1, select(holds, s1, s1 * scale));
+    f2[ie] = select(idle, o2, select(holds, s2, s2 * scale));
+    slid[ie] = ~bonded & (idle ? M4((stiff > 0) & ((du1 != 0) | (du2 != 0))) : M4(~holds));
+    // a bonded element that fails: declined (force() records the crack)
+    const D4 strength = coh * Ae - fn * tanfa;
+    const M4 fails = (fn >= ten * Ae) | (strength <= 0) | (f1[ie] * f1[ie] + f2[ie] * f2[ie] >= strength * strength);
+    if (any(bonded & fails)) return false;
+    slip_changed = slip_changed | (slid[ie] != slip0);
+    sum_fn += fn;
+    sum_fs1 += f1[ie];
+    sum_fs2 += f2[ie];
+    sum_mt += xc1 * f2[ie] - xc2 * f1[ie];
+    sum_p1 += p1;
+    sum_p2 += p2;
+  }
+  const D4 local1 = dot(t1, frame.e1), local2 = dot(t1, frame.e2);
   for (std::size_t l = 0; l < kLanes; ++l) {
     State& x = *s[l];
     x.fj_t1_local = {local1[l], local2[l]};
-    x.fj_gap += vn[l] * k.dt;
-    x.fj_thetab[0] += bend1[l];
-    x.fj_thetab[1] += bend2[l];
-    const auto stiff = stiffness(*p[l], ContactType::BallBall, k.r1[l], k.r2[l]);
-    Interface f(interface_radius(*p[l], ContactType::BallBall, k.r1[l], k.r2[l]), stiff.kn, x);
-    const std::size_t before = out.breaks->size();
-    ForceResult r;
-    r.breaks = out.breaks;
-    const ElementSums e = step_elements(x, *p[l], f, stiff.ks, vs1[l], vs2[l], wt[l], k.dt, lane(k.point, l),
-                                        lane(t1, l), lane(t2, l), r);
-    for (std::size_t b = before; b < out.breaks->size(); ++b) (*out.breaks)[b].contact = std::uint32_t(l);
-    sum_fn[l] = e.fn, sum_fs1[l] = e.fs1, sum_fs2[l] = e.fs2, sum_mt[l] = e.mt, sum_p1[l] = e.p1, sum_p2[l] = e.p2;
-    out.slip_changed[l] = e.slip_changed;
-    kn[l] = stiff.kn, ks[l] = stiff.ks, R2[l] = f.R2;
+    x.fj_gap = gap[l];
+    x.fj_thetab = {theta1[l], theta2[l]};
+    for (std::size_t ie = 0; ie < ne; ++ie) {
+      x.el.fs(ie) = {f1[ie][l], f2[ie][l]};
+      x.el.set(ie, x.el.state(ie), slid[ie][l] != 0);
+    }
   }
+  out.slip_changed = slip_changed;
   // joint_result, lane by lane
   out.force = -sum_fn * k.n + sum_fs1 * t1 + sum_fs2 * t2;
   out.moment = sum_mt * k.n + sum_p1 * t2 - sum_p2 * t1;

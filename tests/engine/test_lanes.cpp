@@ -162,22 +162,27 @@ TEST_CASE("a frictional pile with the lane form: the same bits as the scalar law
   CHECK(a.force == c.force);
 }
 
-TEST_CASE("the flat joint's lane form: the scalar law's bits, failures included") {
+TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with nothing changed") {
+  // Half the batches are the common case (one layout, no element failing or partly
+  // open), which the lane form must take; the others may be anything, and what it takes
+  // of those must match too.
   std::mt19937_64 g(11);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> z;
-  int broke = 0, partial = 0, unbonded = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
+  int taken = 0, declined = 0, unbonded = 0, slid = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const bool common = trial % 2 == 0;
     FlatJointState s[kLanes], t[kLanes];
     FlatJointShared p[kLanes];
     Kinematics k[kLanes];
+    const std::int32_t nal = u(g) < 0.2 ? 4 : 3, nr = u(g) < 0.1 ? 2 : 1;
     for (std::size_t l = 0; l < kLanes; ++l) {
-      p[l].fj_nal = u(g) < 0.2 ? 4 : 3;
-      p[l].fj_nr = u(g) < 0.1 ? 2 : 1;
+      p[l].fj_nal = common || u(g) < 0.8 ? nal : 5;
+      p[l].fj_nr = nr;
       p[l].fj_emod = 15e9;
       p[l].fj_kratio = 2.5;
-      p[l].fj_ten = 2e6;
-      p[l].fj_coh = 2e7 * u(g);
+      p[l].fj_ten = common ? 1e9 : 2e6;
+      p[l].fj_coh = common ? 1e9 : 2e7 * u(g);
       p[l].fj_fric = u(g);
       p[l].fj_fa = u(g) < 0.3 ? 30 * u(g) : 0;
       p[l].fj_cohres = u(g) < 0.3 ? 1e5 : 0;
@@ -190,7 +195,8 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, failures included"
       const double phi = 2 * kPi * u(g);
       s[l].fj_t1_local = {std::cos(phi), std::sin(phi)};
       s[l].fj_gap = 2e-7 * z(g);
-      s[l].fj_thetab = {2e-4 * z(g), 2e-4 * z(g)};
+      const double bend = common ? 2e-7 : 2e-4;  // (common: the gap field is nearly flat, no element partly open)
+      s[l].fj_thetab = {bend * z(g), bend * z(g)};
       k[l].type = ContactType::BallBall;
       k[l].first = false;
       k[l].dt = 1e-7;
@@ -222,10 +228,25 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, failures included"
     std::vector<BondBreak> lane_breaks;
     LanesResult r;
     r.breaks = &lane_breaks;
-    REQUIRE(FlatJointModel::force_lanes(sp, pp, kl, r));
-    std::size_t next = 0;
+    const bool ok = FlatJointModel::force_lanes(sp, pp, kl, r);
+    CAPTURE(trial);
+    if (!ok) {
+      ++declined;
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        CHECK(same_bits(s[l].fj_gap, t[l].fj_gap));
+        CHECK(same_bits(s[l].fj_thetab, t[l].fj_thetab));
+        CHECK(same_bits(s[l].fj_t1_local, t[l].fj_t1_local));
+        for (std::size_t e = 0; e < s[l].el.size(); ++e) {
+          CHECK(s[l].el.state(e) == t[l].el.state(e));
+          CHECK(s[l].el.slip(e) == t[l].el.slip(e));
+          CHECK(same_bits(s[l].el.fs(e), t[l].el.fs(e)));
+        }
+      }
+      CHECK(lane_breaks.empty());
+      continue;
+    }
+    ++taken;
     for (std::size_t l = 0; l < kLanes; ++l) {
-      CAPTURE(trial);
       CAPTURE(l);
       std::vector<BondBreak> breaks;
       ForceResult out;
@@ -239,31 +260,21 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, failures included"
         CHECK(s[l].el.state(e) == t[l].el.state(e));
         CHECK(s[l].el.slip(e) == t[l].el.slip(e));
         CHECK(same_bits(s[l].el.fs(e), t[l].el.fs(e)));
+        slid += s[l].el.slip(e);
       }
+      CHECK(breaks.empty());  // (failures are declined)
       CHECK(same_bits(out.force, lane(r.force, l)));
       CHECK(same_bits(out.moment, lane(r.moment, l)));
       CHECK(same_bits(out.k_tran, r.k_tran[l]));
       CHECK(same_bits(out.k_shear, r.k_shear[l]));
       CHECK(same_bits(out.k_rot, r.k_rot[l]));
       CHECK(out.slip_changed == (r.slip_changed[l] != 0));
-      for (const BondBreak& b : breaks) {
-        REQUIRE(next < lane_breaks.size());
-        const BondBreak& c = lane_breaks[next++];
-        CHECK(c.contact == l);
-        CHECK(c.element == b.element);
-        CHECK(c.mode == b.mode);
-        CHECK(same_bits(c.point, b.point));
-        CHECK(same_bits(c.energy, b.energy));
-        ++broke;
-      }
-      // (an unbonded element partly open: the sector integral's branch)
-      const double R = std::min(k[l].r1, k[l].r2), beta = std::hypot(s[l].fj_thetab[0], s[l].fj_thetab[1]);
-      partial += std::abs(s[l].fj_gap) < beta * R;
     }
-    CHECK(next == lane_breaks.size());
+    CHECK(lane_breaks.empty());
   }
-  CHECK(broke > 500);
-  CHECK(partial > 500);
+  CHECK(taken > 1800);  // nearly every common batch
+  CHECK(declined > 1000);
+  CHECK(slid > 500);
   CHECK(unbonded > 5000);
 }
 
