@@ -239,7 +239,7 @@ struct ElementSums {
 // One step of a joint's elements, in the interface frame (t1, t2) and the interface f
 // (its gap and rotation already advanced): each element's normal force from the gap
 // field, its shear spring from the sliding (vs1, vs2) and the twist wt at its centroid,
-// its failure. Both forms of the law run it, lane by lane for the four-joint one.
+// its failure. (force_lanes does the same four joints at a time.)
 [[gnu::always_inline]] inline ElementSums step_elements(FlatJointState& s, const FlatJointShared& p, Interface& f, double ks, double vs1,
                           double vs2, double wt, double dt, const Vec3& point, const Vec3& t1, const Vec3& t2,
                           ForceResult& out) {

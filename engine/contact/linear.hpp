@@ -169,10 +169,12 @@ void disengage(S& s, ForceResult& out) {
 // created this step, of sets without dashpots, while no energy is tracked. Returns false,
 // changing nothing, when a lane needs what only the scalar law does (a normal that turned
 // by more than 120 degrees in one step).
-[[gnu::always_inline]] inline bool LinearModel::force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes],
-                                                          const KinematicsLanes& k, LanesResult& out) {
-  const FrameTurnLanes turn(k);
-  if (any(~turn.usable())) return false;
+// (linear_force_lanes: for the models built on the linear one, with their frame turn,
+// usable in every lane)
+[[gnu::always_inline]] inline void linear_force_lanes(LinearState* const (&s)[kLanes],
+                                                      const LinearShared* const (&p)[kLanes],
+                                                      const KinematicsLanes& k, const FrameTurnLanes& turn,
+                                                      LanesResult& out) {
   auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
   const D4 kn = each([&](int l) { return s[l]->kn; }), ks = each([&](int l) { return s[l]->ks; });
   const D4 fn_old = each([&](int l) { return s[l]->fn; });
@@ -216,6 +218,12 @@ void disengage(S& s, ForceResult& out) {
     x.fs = on ? lane(fs, l) : Vec3::Zero();
     x.slip = slip_new[l];
   }
+}
+[[gnu::always_inline]] inline bool LinearModel::force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes],
+                                                          const KinematicsLanes& k, LanesResult& out) {
+  const FrameTurnLanes turn(k);
+  if (any(~turn.usable())) return false;
+  linear_force_lanes(s, p, k, turn, out);
   return true;
 }
 

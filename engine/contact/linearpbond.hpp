@@ -40,6 +40,8 @@ struct LinearPBondModel {
   static const std::vector<DerivedField<State, Shared>>& derived_fields();
   static void init(State& s, const Shared& p, const InitContext& c);
   static void force(State& s, const Shared& p, const Kinematics& k, ForceResult& out);
+  static bool force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes], const KinematicsLanes& k,
+                          LanesResult& out);
   static double strain_energy(const State& s, const Shared& p, const ContactGeometry& g);
   static bool persistent(const State& s) { return s.pb_state == Bonded; }
   static bool dashpot(const Shared& p) { return has_dashpot(p); }

@@ -7,6 +7,7 @@
 
 #include "contact/flatjoint.hpp"
 #include "contact/linear.hpp"
+#include "contact/linearpbond.hpp"
 #include "core/wall_generators.hpp"
 #include "support.hpp"
 
@@ -313,4 +314,93 @@ TEST_CASE("a flat-jointed bar pulled apart with the lane form: the same bits and
   CHECK(a.pos == b.pos);
   CHECK(a.pos == c.pos);
   CHECK(a.spin == c.spin);
+}
+
+TEST_CASE("the parallel bond's lane form: the scalar law's bits, or declined with nothing changed") {
+  std::mt19937_64 g(13);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> z;
+  int taken = 0, declined = 0, bonds = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const bool strong = trial % 2 == 0;  // (half the batches with bonds too strong to fail)
+    LinearPBondState s[kLanes], t[kLanes];
+    LinearPBondShared p[kLanes];
+    Kinematics k[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      p[l].fric = u(g) < 0.5 ? 0.0 : u(g);
+      p[l].pb_rmul = 0.5 + u(g);
+      p[l].pb_mcf = u(g);
+      p[l].pb_ten = strong ? 1e30 : 1e6 * u(g);
+      p[l].pb_coh = strong ? 1e30 : 1e6 * u(g);
+      p[l].pb_fa = u(g) < 0.3 ? 30 * u(g) : 0;
+      s[l].kn = u(g) < 0.5 ? 0.0 : 1e5 * u(g);
+      s[l].ks = s[l].kn * u(g);
+      s[l].lin_mode = 1;
+      s[l].fn = u(g) < 0.3 ? 0.0 : 0.1 * u(g);
+      s[l].pb_kn = 1e12 * u(g);
+      s[l].pb_ks = 4e11 * u(g);
+      s[l].pb_state = u(g) < 0.8 ? LinearPBondModel::Bonded : std::int64_t(3 * u(g));
+      s[l].pb_fn = 0.5 * z(g);
+      s[l].pb_mt = 1e-4 * z(g);
+      k[l].type = ContactType::BallBall;
+      k[l].first = false;
+      k[l].dt = 1e-7;
+      k[l].r1 = 1e-3 * (0.5 + u(g));
+      k[l].r2 = 1e-3 * (0.5 + u(g));
+      k[l].n = unit(g);
+      k[l].n_old = (k[l].n + 1e-3 * unit(g)).normalized();
+      const Vec3 a = unit(g), b = unit(g);
+      s[l].pb_fs = u(g) < 0.2 ? Vec3::Zero() : Vec3(0.3 * (a - a.dot(k[l].n_old) * k[l].n_old));
+      s[l].pb_mb = u(g) < 0.2 ? Vec3::Zero() : Vec3(1e-4 * (b - b.dot(k[l].n_old) * k[l].n_old));
+      s[l].fs = Vec3(0.01 * z(g) * (b - b.dot(k[l].n_old) * k[l].n_old));
+      k[l].gap = 1e-7 * z(g);
+      k[l].vrel = 1e-2 * z(g) * unit(g);
+      k[l].wrel = 10 * z(g) * unit(g);
+      k[l].wmean = 10 * z(g) * unit(g);
+      k[l].point = Vec3::Zero();
+      t[l] = s[l];
+    }
+    KinematicsLanes kl;
+    auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
+    kl.n = lanes([&](int l) { return k[l].n; });
+    kl.n_old = lanes([&](int l) { return k[l].n_old; });
+    kl.vrel = lanes([&](int l) { return k[l].vrel; });
+    kl.wrel = lanes([&](int l) { return k[l].wrel; });
+    kl.wmean = lanes([&](int l) { return k[l].wmean; });
+    kl.point = lanes([&](int l) { return k[l].point; });
+    kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
+    kl.r1 = D4{k[0].r1, k[1].r1, k[2].r1, k[3].r1};
+    kl.r2 = D4{k[0].r2, k[1].r2, k[2].r2, k[3].r2};
+    kl.dt = 1e-7;
+    LinearPBondState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
+    const LinearPBondShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
+    LanesResult r;
+    const bool ok = LinearPBondModel::force_lanes(sp, pp, kl, r);
+    CAPTURE(trial);
+    if (!ok) {
+      ++declined;
+      for (std::size_t l = 0; l < kLanes; ++l) CHECK(same_bits(s[l], t[l]));
+      continue;
+    }
+    ++taken;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      CAPTURE(l);
+      bonds += s[l].pb_state == LinearPBondModel::Bonded;
+      std::vector<BondBreak> breaks;
+      ForceResult out;
+      out.breaks = &breaks;
+      LinearPBondModel::force(s[l], p[l], k[l], out);
+      CHECK(breaks.empty());
+      CHECK(same_bits(s[l], t[l]));
+      CHECK(same_bits(out.force, lane(r.force, l)));
+      CHECK(same_bits(out.moment, lane(r.moment, l)));
+      CHECK(same_bits(out.k_tran, r.k_tran[l]));
+      CHECK(same_bits(out.k_shear, r.k_shear[l]));
+      CHECK(same_bits(out.k_rot, r.k_rot[l]));
+      CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+    }
+  }
+  CHECK(taken > 1900);  // every strong batch
+  CHECK(declined > 1000);
+  CHECK(bonds > 6000);
 }
