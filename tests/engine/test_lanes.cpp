@@ -27,6 +27,33 @@ Vec3 unit(std::mt19937_64& g) {
   return v.normalized();
 }
 
+// The four contacts' kinematics as the lane forms read them.
+KinematicsLanes lanes_of(const Kinematics (&k)[kLanes]) {
+  KinematicsLanes kl;
+  auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
+  kl.n = lanes([&](int l) { return k[l].n; });
+  kl.n_old = lanes([&](int l) { return k[l].n_old; });
+  kl.vrel = lanes([&](int l) { return k[l].vrel; });
+  kl.wrel = lanes([&](int l) { return k[l].wrel; });
+  kl.wmean = lanes([&](int l) { return k[l].wmean; });
+  kl.point = lanes([&](int l) { return k[l].point; });
+  kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
+  kl.r1 = D4{k[0].r1, k[1].r1, k[2].r1, k[3].r1};
+  kl.r2 = D4{k[0].r2, k[1].r2, k[2].r2, k[3].r2};
+  kl.dt = k[0].dt;
+  return kl;
+}
+
+// Lane l of a lane form's result against the scalar law's.
+void check_same_result(const ForceResult& out, const LanesResult& r, std::size_t l) {
+  CHECK(same_bits(out.force, lane(r.force, l)));
+  CHECK(same_bits(out.moment, lane(r.moment, l)));
+  CHECK(same_bits(out.k_tran, r.k_tran[l]));
+  CHECK(same_bits(out.k_shear, r.k_shear[l]));
+  CHECK(same_bits(out.k_rot, r.k_rot[l]));
+  CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+}
+
 }  // namespace
 
 TEST_CASE("the linear law's lane form: the scalar law's bits in every branch") {
@@ -63,15 +90,7 @@ TEST_CASE("the linear law's lane form: the scalar law's bits in every branch") {
       k[l].r1 = k[l].r2 = 1e-3;
       t[l] = s[l];
     }
-    KinematicsLanes kl;
-    auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
-    kl.n = lanes([&](int l) { return k[l].n; });
-    kl.n_old = lanes([&](int l) { return k[l].n_old; });
-    kl.vrel = lanes([&](int l) { return k[l].vrel; });
-    kl.wmean = lanes([&](int l) { return k[l].wmean; });
-    kl.point = lanes([&](int l) { return k[l].point; });
-    kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
-    kl.dt = 1e-6;
+    const KinematicsLanes kl = lanes_of(k);
     LinearState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
     const LinearShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
     LanesResult r;
@@ -85,10 +104,7 @@ TEST_CASE("the linear law's lane form: the scalar law's bits in every branch") {
       CHECK(same_bits(s[l].fn, t[l].fn));
       CHECK(same_bits(s[l].fs, t[l].fs));
       CHECK(s[l].slip == t[l].slip);
-      CHECK(same_bits(out.force, lane(r.force, l)));
-      CHECK(same_bits(out.k_tran, r.k_tran[l]));
-      CHECK(same_bits(out.k_shear, r.k_shear[l]));
-      CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+      check_same_result(out, r, l);
       if (k[l].gap - p[l].rgap < 0) {
         ++engaged;
         if (s[l].lin_mode) ++incremental;
@@ -212,18 +228,7 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
       k[l].point = 1e-2 * unit(g);
       t[l] = s[l];
     }
-    KinematicsLanes kl;
-    auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
-    kl.n = lanes([&](int l) { return k[l].n; });
-    kl.n_old = lanes([&](int l) { return k[l].n_old; });
-    kl.vrel = lanes([&](int l) { return k[l].vrel; });
-    kl.wrel = lanes([&](int l) { return k[l].wrel; });
-    kl.wmean = lanes([&](int l) { return k[l].wmean; });
-    kl.point = lanes([&](int l) { return k[l].point; });
-    kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
-    kl.r1 = D4{k[0].r1, k[1].r1, k[2].r1, k[3].r1};
-    kl.r2 = D4{k[0].r2, k[1].r2, k[2].r2, k[3].r2};
-    kl.dt = 1e-7;
+    const KinematicsLanes kl = lanes_of(k);
     FlatJointState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
     const FlatJointShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
     std::vector<BondBreak> lane_breaks;
@@ -264,12 +269,7 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
         slid += s[l].el.slip(e);
       }
       CHECK(breaks.empty());  // (failures are declined)
-      CHECK(same_bits(out.force, lane(r.force, l)));
-      CHECK(same_bits(out.moment, lane(r.moment, l)));
-      CHECK(same_bits(out.k_tran, r.k_tran[l]));
-      CHECK(same_bits(out.k_shear, r.k_shear[l]));
-      CHECK(same_bits(out.k_rot, r.k_rot[l]));
-      CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+      check_same_result(out, r, l);
     }
     CHECK(lane_breaks.empty());
   }
@@ -360,18 +360,7 @@ TEST_CASE("the parallel bond's lane form: the scalar law's bits, or declined wit
       k[l].point = Vec3::Zero();
       t[l] = s[l];
     }
-    KinematicsLanes kl;
-    auto lanes = [&](auto f) { return gather(f(0), f(1), f(2), f(3)); };
-    kl.n = lanes([&](int l) { return k[l].n; });
-    kl.n_old = lanes([&](int l) { return k[l].n_old; });
-    kl.vrel = lanes([&](int l) { return k[l].vrel; });
-    kl.wrel = lanes([&](int l) { return k[l].wrel; });
-    kl.wmean = lanes([&](int l) { return k[l].wmean; });
-    kl.point = lanes([&](int l) { return k[l].point; });
-    kl.gap = D4{k[0].gap, k[1].gap, k[2].gap, k[3].gap};
-    kl.r1 = D4{k[0].r1, k[1].r1, k[2].r1, k[3].r1};
-    kl.r2 = D4{k[0].r2, k[1].r2, k[2].r2, k[3].r2};
-    kl.dt = 1e-7;
+    const KinematicsLanes kl = lanes_of(k);
     LinearPBondState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
     const LinearPBondShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
     LanesResult r;
@@ -392,12 +381,7 @@ TEST_CASE("the parallel bond's lane form: the scalar law's bits, or declined wit
       LinearPBondModel::force(s[l], p[l], k[l], out);
       CHECK(breaks.empty());
       CHECK(same_bits(s[l], t[l]));
-      CHECK(same_bits(out.force, lane(r.force, l)));
-      CHECK(same_bits(out.moment, lane(r.moment, l)));
-      CHECK(same_bits(out.k_tran, r.k_tran[l]));
-      CHECK(same_bits(out.k_shear, r.k_shear[l]));
-      CHECK(same_bits(out.k_rot, r.k_rot[l]));
-      CHECK(out.slip_changed == (r.slip_changed[l] != 0));
+      check_same_result(out, r, l);
     }
   }
   CHECK(taken > 1900);  // every strong batch
