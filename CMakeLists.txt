@@ -20,6 +20,9 @@ option(TALUS_NATIVE "Compile for the building machine's processor (-march=native
 if(TALUS_NATIVE)
   add_compile_options(-march=native -mno-avx512f)
 endif()
+# Without AVX, GCC notes that the force laws' four-lane vectors (contact/lanes.hpp), passed
+# by value, change the ABI: they never cross a library boundary (inline, one set of flags).
+add_compile_options(-Wno-psabi)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

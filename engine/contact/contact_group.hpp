@@ -447,7 +447,7 @@ class ContactGroup final : public ContactGroupBase {
   // (nothing changed) where one of them needs the scalar law.
   template <bool kEnergy>
   void one(std::size_t i, ForceContext& x, std::vector<BondBreak>& mine, bool masses, bool keep_dashpot);
-  bool four(std::size_t first, ForceContext& x, std::vector<BondBreak>& mine);
+  bool four(std::size_t first, ForceContext& x);
   std::vector<std::vector<BondBreak>> sink_;  // per-thread failures of one compute
   // Contact i's gap of the last force computation and its pieces' radii, found by id
   // (after a deletion the pair lists wait for the next rebuild).
@@ -555,7 +555,7 @@ template <bool kEnergy>
     for (std::size_t g = 0; g < batches; ++g) {
       const std::size_t first = g * width, end = std::min(n, first + width);
       if constexpr (kHasLanes)
-        if (lanes && end - first == kLanes && four(first, x, mine)) continue;
+        if (lanes && end - first == kLanes && four(first, x)) continue;
       for (std::size_t i = first; i < end; ++i) one<kEnergy>(i, x, mine, masses, keep_dashpot);
     }
   }
@@ -641,8 +641,7 @@ template <bool kEnergy>
 }
 
 template <class M>
-[[gnu::always_inline]] inline bool ContactGroup<M>::four(std::size_t first, ForceContext& x,
-                                                         std::vector<BondBreak>& mine) {
+[[gnu::always_inline]] inline bool ContactGroup<M>::four(std::size_t first, ForceContext& x) {
   if constexpr (kHasLanes) {
     const std::size_t n = common.size();
     const Balls& B = x.balls;
@@ -676,10 +675,7 @@ template <class M>
     const Shared* p[kLanes];
     for (std::size_t l = 0; l < kLanes; ++l) s[l] = &state[first + l], p[l] = &shared_of(std::uint32_t(first + l));
     LanesResult out;
-    out.breaks = &mine;
-    const std::size_t before = mine.size();
     if (!M::force_lanes(s, p, k, out)) return false;
-    for (std::size_t b = before; b < mine.size(); ++b) mine[b].contact += std::uint32_t(first);
     for (std::size_t l = 0; l < kLanes; ++l) {
       ContactCommon& cc = common[first + l];
       if constexpr (kBondable) x.bb.persistent[cc.pair] = M::persistent(state[first + l]);

@@ -138,13 +138,12 @@ struct KinematicsLanes {
 };
 
 // What a law's lane form returns: ForceResult's force, moment, stiffnesses and slip flag,
-// lane by lane (a lane form keeps no dashpot force or energy). Failures go to `breaks`
-// with the lane as their contact.
+// lane by lane (a lane form keeps no dashpot force or energy, and declines a batch where
+// something fails: the scalar law records failures).
 struct LanesResult {
   V4 force, moment;
   D4 k_tran, k_shear, k_rot;
   M4 slip_changed;
-  std::vector<BondBreak>* breaks = nullptr;
 };
 
 // FrameTurn lane by lane, for a normal that turned by less than 120 degrees in every

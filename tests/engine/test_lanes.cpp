@@ -231,9 +231,7 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
     const KinematicsLanes kl = lanes_of(k);
     FlatJointState* sp[kLanes] = {&t[0], &t[1], &t[2], &t[3]};
     const FlatJointShared* pp[kLanes] = {&p[0], &p[1], &p[2], &p[3]};
-    std::vector<BondBreak> lane_breaks;
     LanesResult r;
-    r.breaks = &lane_breaks;
     const bool ok = FlatJointModel::force_lanes(sp, pp, kl, r);
     CAPTURE(trial);
     if (!ok) {
@@ -248,7 +246,6 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
           CHECK(same_bits(s[l].el.fs(e), t[l].el.fs(e)));
         }
       }
-      CHECK(lane_breaks.empty());
       continue;
     }
     ++taken;
@@ -271,7 +268,6 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
       CHECK(breaks.empty());  // (failures are declined)
       check_same_result(out, r, l);
     }
-    CHECK(lane_breaks.empty());
   }
   CHECK(taken > 1800);  // nearly every common batch
   CHECK(declined > 1000);
