@@ -51,7 +51,7 @@ struct Interface {
 
 // An element's normal force (tension positive) and first moments: of its whole area when
 // bonded, otherwise of its compressed part only.
-[[gnu::always_inline]] inline SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonded) {
+SectorIntegral element_normal(const ElementGeometry& G, Interface& f, bool bonded) {
   const double r2 = f.R * G.r2, Ae = G.m.m0 * f.R2;
   if (!bonded && f.beta < 0) f.beta = std::sqrt(f.b1 * f.b1 + f.b2 * f.b2);
   if (!bonded && f.g0 - f.beta * r2 >= 0) return {0, 0, 0};  // open everywhere
@@ -89,7 +89,7 @@ const ElementGeometry* stored_geometry(const FlatJointState& s, const FlatJointS
 // An element's shear spring in interface coordinates (components along t1, t2): the
 // increment, then the Coulomb limit (kInf: none). Returns whether it slides; books
 // the slip energy as the vector law does (linear.hpp, shear_with_friction).
-[[gnu::always_inline]] inline bool element_shear(double& f1, double& f2, double du1, double du2, double stiffness, double limit,
+bool element_shear(double& f1, double& f2, double du1, double du2, double stiffness, double limit,
                    ForceResult& out) {
   if (limit <= 0 && f1 == 0 && f2 == 0) return stiffness > 0 && (du1 != 0 || du2 != 0);
   const double o1 = f1, o2 = f2;
@@ -227,97 +227,6 @@ void FlatJointModel::unbond(State& s, const Shared& p) {
   s.fj_thetab = {0, 0};
 }
 
-namespace {
-
-// The elements' sums: normal force (tension positive), shear force, twisting moment about
-// n, first moment of the normal stress; and whether an element started or stopped sliding.
-struct ElementSums {
-  double fn = 0, fs1 = 0, fs2 = 0, mt = 0, p1 = 0, p2 = 0;
-  bool slip_changed = false;
-};
-
-// One step of a joint's elements, in the interface frame (t1, t2) and the interface f
-// (its gap and rotation already advanced): each element's normal force from the gap
-// field, its shear spring from the sliding (vs1, vs2) and the twist wt at its centroid,
-// its failure. (force_lanes does the same four joints at a time.)
-[[gnu::always_inline]] inline ElementSums step_elements(FlatJointState& s, const FlatJointShared& p, Interface& f, double ks, double vs1,
-                          double vs2, double wt, double dt, const Vec3& point, const Vec3& t1, const Vec3& t2,
-                          ForceResult& out) {
-  using enum FlatJointModel::ElementState;
-  const std::size_t ne = element_count(p);
-  const double R = f.R;
-  const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
-  ElementSums sum;
-  const auto& geom = layout(p.fj_nr, p.fj_nal);
-  for (std::size_t ie = 0; ie < ne; ++ie) {
-    const ElementGeometry& G = geom[ie];
-    std::int32_t state = s.el.state(ie);
-    const double Ae = G.m.m0 * f.R2;
-    const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
-    const bool was_bonded = state == Bonded;
-    SectorIntegral I = element_normal(G, f, was_bonded);
-    double fn = I.force;
-    // shear displacement at the centroid: sliding plus the twist's n x xe
-    const double du1 = (vs1 - wt * xc2) * dt, du2 = (vs2 + wt * xc1) * dt;
-    InPlane& fs = s.el.fs(ie);
-    double& f1 = fs[0];
-    double& f2 = fs[1];
-    const bool slip0 = s.el.slip(ie);
-    bool slip = false;
-    if (was_bonded) {
-      element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
-      // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
-      const double shear_strength = p.fj_coh * Ae - fn * tanfa;
-      std::int32_t mode = Bonded;
-      if (fn >= p.fj_ten * Ae) mode = BrokenTension;
-      else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
-      if (mode != Bonded) {
-        if (out.breaks)
-          out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), point + xc1 * t1 + xc2 * t2,
-                                 std::sqrt(Ae / kPi), element_energy(fn, fs, f.kn, ks, Ae)});
-        state = mode;
-        I = element_normal(G, f, false);  // it keeps only its compressed part
-        fn = I.force;
-        // and its shear force is limited by friction from now on
-        const double limit = p.fj_fric * std::max(0.0, -fn) + p.fj_cohres * Ae;
-        const double mag = std::sqrt(f1 * f1 + f2 * f2);
-        if (mag > limit) {
-          f1 *= limit / mag;
-          f2 *= limit / mag;
-          slip = true;
-        }
-      }
-    } else {
-      const double cohres = (state == BrokenTension || state == BrokenShear) ? p.fj_cohres * Ae : 0;
-      slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
-    }
-    s.el.set(ie, state, slip);
-    sum.slip_changed = sum.slip_changed || slip != slip0;
-    sum.fn += fn;
-    sum.fs1 += f1;
-    sum.fs2 += f2;
-    sum.mt += xc1 * f2 - xc2 * f1;
-    sum.p1 += I.p1;
-    sum.p2 += I.p2;
-  }
-  return sum;
-}
-
-// The joint's force, moment and timestep stiffnesses from its elements' sums.
-void joint_result(const ElementSums& e, const Vec3& n, const Vec3& t1, const Vec3& t2, double kn, double ks,
-                  double R2, ForceResult& out) {
-  // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
-  // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
-  out.force = -e.fn * n + e.fs1 * t1 + e.fs2 * t2;
-  out.moment = e.mt * n + e.p1 * t2 - e.p2 * t1;
-  out.slip_changed = e.slip_changed;
-  out.k_tran = std::max(kn, ks) * kPi * R2;
-  out.k_shear = ks * kPi * R2;
-  out.k_rot = std::max(kn * kPi * R2 * R2 / 4, ks * kPi * R2 * R2 / 2);
-}
-
-}  // namespace
-
 // The elements work in the interface's own frame (t1, t2 = n x t1), which turns with the
 // contact: their shear forces and the bend rotation are stored as components along t1
 // and t2, so one rotation of t1 per contact turns them all, and the per-element sums are
@@ -352,7 +261,71 @@ void FlatJointModel::force(State& s, const Shared& p, const Kinematics& k, Force
   }
   const auto [kn, ks] = stiffness(p, k.type, k.r1, k.r2);
   Interface f(R, kn, s);
-  joint_result(step_elements(s, p, f, ks, vs1, vs2, wt, k.dt, k.point, t1, t2, out), n, t1, t2, kn, ks, f.R2, out);
+  const double tanfa = p.fj_fa != 0 ? std::tan(p.fj_fa * kPi / 180) : 0.0;  // no tan per step for the usual 0
+  // sums over the elements: normal force (tension positive), shear force, twisting moment
+  // about n, first moment of the normal stress
+  double sum_fn = 0, sum_fs1 = 0, sum_fs2 = 0, sum_mt = 0, sum_p1 = 0, sum_p2 = 0;
+  bool slip_changed = false;
+  const auto& geom = layout(p.fj_nr, p.fj_nal);
+  for (std::size_t ie = 0; ie < ne; ++ie) {
+    const ElementGeometry& G = geom[ie];
+    std::int32_t state = s.el.state(ie);
+    const double Ae = G.m.m0 * f.R2;
+    const double xc1 = G.xc1 * R, xc2 = G.xc2 * R;
+    const bool was_bonded = state == Bonded;
+    SectorIntegral I = element_normal(G, f, was_bonded);
+    double fn = I.force;
+    // shear displacement at the centroid: sliding plus the twist's n x xe
+    const double du1 = (vs1 - wt * xc2) * k.dt, du2 = (vs2 + wt * xc1) * k.dt;
+    InPlane& fs = s.el.fs(ie);
+    double& f1 = fs[0];
+    double& f2 = fs[1];
+    const bool slip0 = s.el.slip(ie);
+    bool slip = false;
+    if (was_bonded) {
+      element_shear(f1, f2, du1, du2, ks * Ae, kInf, out);
+      // sigma >= sigma_c, or tau >= c - sigma tan(phi), with both sides times Ae
+      const double shear_strength = p.fj_coh * Ae - fn * tanfa;
+      std::int32_t mode = Bonded;
+      if (fn >= p.fj_ten * Ae) mode = BrokenTension;
+      else if (shear_strength <= 0 || f1 * f1 + f2 * f2 >= shear_strength * shear_strength) mode = BrokenShear;
+      if (mode != Bonded) {
+        if (out.breaks)
+          out.breaks->push_back({0, std::int32_t(ie), std::uint8_t(mode), k.point + xc1 * t1 + xc2 * t2,
+                                 std::sqrt(Ae / kPi), element_energy(fn, fs, kn, ks, Ae)});
+        state = mode;
+        I = element_normal(G, f, false);  // it keeps only its compressed part
+        fn = I.force;
+        // and its shear force is limited by friction from now on
+        const double limit = p.fj_fric * std::max(0.0, -fn) + p.fj_cohres * Ae;
+        const double mag = std::sqrt(f1 * f1 + f2 * f2);
+        if (mag > limit) {
+          f1 *= limit / mag;
+          f2 *= limit / mag;
+          slip = true;
+        }
+      }
+    } else {
+      const double cohres = (state == BrokenTension || state == BrokenShear) ? p.fj_cohres * Ae : 0;
+      slip = element_shear(f1, f2, du1, du2, ks * Ae, p.fj_fric * std::max(0.0, -fn) + cohres, out);
+    }
+    s.el.set(ie, state, slip);
+    slip_changed = slip_changed || slip != slip0;
+    sum_fn += fn;
+    sum_fs1 += f1;
+    sum_fs2 += f2;
+    sum_mt += xc1 * f2 - xc2 * f1;
+    sum_p1 += I.p1;
+    sum_p2 += I.p2;
+  }
+  // Element force -fn n + fs at its centroid xe, less its stresses' moment about the
+  // centroid (P - fn xe) x n: in total F = -sum fn n + sum fs, M = sum xe x fs - P x n.
+  out.force = -sum_fn * n + sum_fs1 * t1 + sum_fs2 * t2;
+  out.moment = sum_mt * n + sum_p1 * t2 - sum_p2 * t1;
+  out.slip_changed = slip_changed;
+  out.k_tran = std::max(kn, ks) * kPi * f.R2;
+  out.k_shear = ks * kPi * f.R2;
+  out.k_rot = std::max(kn * kPi * f.R2 * f.R2 / 4, ks * kPi * f.R2 * f.R2 / 2);
 }
 
 namespace {
@@ -365,7 +338,7 @@ FrameLanes reference_frame_lanes(const V4& n) {
   const D4 x = n.x, y = n.y, z = n.z, zero = splat(0);
   const D4 sa = sqrt4(y * y + z * z), ua = 1 / sa;
   const D4 sb = sqrt4(x * x + z * z), ub = 1 / sb;
-  const M4 a = select(x < 0, -x, x) < 0.9;
+  const M4 a = abs4(x) < 0.9;
   return {select(a, V4{zero, z * ua, -y * ua}, V4{-z * ub, zero, x * ub}),
           select(a, V4{-sa, x * y * ua, x * z * ua}, V4{x * y * ub, -sb, y * z * ub})};
 }
@@ -386,19 +359,18 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
     if (p[l]->fj_nr != p[0]->fj_nr || p[l]->fj_nal != p[0]->fj_nal || s[l]->el.size() != ne) return false;
   const FrameTurnLanes turn(k);
   if (any(~turn.usable())) return false;
-  auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
   const FrameLanes old_frame = reference_frame_lanes(k.n_old);
-  const V4 t1_kept = each([&](int l) { return s[l]->fj_t1_local[0]; }) * old_frame.e1 +
-                     each([&](int l) { return s[l]->fj_t1_local[1]; }) * old_frame.e2;
+  const V4 t1_kept = per_lane([&](int l) { return s[l]->fj_t1_local[0]; }) * old_frame.e1 +
+                     per_lane([&](int l) { return s[l]->fj_t1_local[1]; }) * old_frame.e2;
   if (any(dot(t1_kept, t1_kept) == 0)) return false;
   const V4 t1 = turn(t1_kept);
   const FrameLanes frame = reference_frame_lanes(k.n);
   const V4 t2 = cross(k.n, t1);
   const D4 vn = dot(k.vrel, k.n), vs1 = dot(k.vrel, t1), vs2 = dot(k.vrel, t2), wt = dot(k.wrel, k.n);
   const D4 dt = splat(k.dt), zero = splat(0), inf = splat(kInf);
-  const D4 gap = each([&](int l) { return s[l]->fj_gap; }) + vn * k.dt;
-  const D4 theta1 = each([&](int l) { return s[l]->fj_thetab[0]; }) + dot(k.wrel, t1) * k.dt;
-  const D4 theta2 = each([&](int l) { return s[l]->fj_thetab[1]; }) + dot(k.wrel, t2) * k.dt;
+  const D4 gap = per_lane([&](int l) { return s[l]->fj_gap; }) + vn * k.dt;
+  const D4 theta1 = per_lane([&](int l) { return s[l]->fj_thetab[0]; }) + dot(k.wrel, t1) * k.dt;
+  const D4 theta2 = per_lane([&](int l) { return s[l]->fj_thetab[1]; }) + dot(k.wrel, t2) * k.dt;
   // the stiffnesses and the interface (Interface), per lane
   D4 kn, ks, R, tanfa, ten, coh, fric, cohres;
   for (std::size_t l = 0; l < kLanes; ++l) {
@@ -411,7 +383,7 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
   }
   const D4 R2 = R * R, R3 = R2 * R, R4 = R2 * R2, b1 = -theta2, b2 = theta1;
   const D4 beta = sqrt4(b1 * b1 + b2 * b2);
-  // the elements (step_elements), kept here until every lane is known to be done
+  // the elements (force()'s loop), kept here until every lane is known to be done
   D4 f1[kLanesElements], f2[kLanesElements];
   M4 slid[kLanesElements];
   D4 sum_fn = zero, sum_fs1 = zero, sum_fs2 = zero, sum_mt = zero, sum_p1 = zero, sum_p2 = zero;
@@ -433,12 +405,12 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
     const D4 p1 = select(open, zero, kn * (gap * G.m.mx * R3 + (G.m.mxx * b1 + G.m.mxy * b2) * R4));
     const D4 p2 = select(open, zero, kn * (gap * G.m.my * R3 + (G.m.mxy * b1 + G.m.myy * b2) * R4));
     const D4 du1 = (vs1 - wt * xc2) * dt, du2 = (vs2 + wt * xc1) * dt;
-    const D4 o1 = each([&](int l) { return s[l]->el.fs(ie)[0]; }), o2 = each([&](int l) { return s[l]->el.fs(ie)[1]; });
+    const D4 o1 = per_lane([&](int l) { return s[l]->el.fs(ie)[0]; });
+    const D4 o2 = per_lane([&](int l) { return s[l]->el.fs(ie)[1]; });
     // element_shear: the spring, then the limit (none while bonded)
     const D4 stiff = ks * Ae;
-    const D4 limit = select(bonded, inf,
-                            fric * max4(zero, -fn) + select((state == std::int64_t(BrokenTension)) | (state == std::int64_t(BrokenShear)),
-                                                            cohres * Ae, zero));
+    const M4 broken = (state == std::int64_t(BrokenTension)) | (state == std::int64_t(BrokenShear));
+    const D4 limit = select(bonded, inf, fric * max4(zero, -fn) + select(broken, cohres * Ae, zero));
     const M4 idle = (limit <= 0) & (o1 == 0) & (o2 == 0);
     const D4 s1 = o1 - stiff * du1, s2 = o2 - stiff * du2;
     const D4 mag2 = s1 * s1 + s2 * s2;
@@ -450,7 +422,8 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
     slid[ie] = ~bonded & (idle ? M4((stiff > 0) & ((du1 != 0) | (du2 != 0))) : M4(~holds));
     // a bonded element that fails: declined (force() records the crack)
     const D4 strength = coh * Ae - fn * tanfa;
-    const M4 fails = (fn >= ten * Ae) | (strength <= 0) | (f1[ie] * f1[ie] + f2[ie] * f2[ie] >= strength * strength);
+    const M4 fails =
+        (fn >= ten * Ae) | (strength <= 0) | (f1[ie] * f1[ie] + f2[ie] * f2[ie] >= strength * strength);
     if (any(bonded & fails)) return false;
     slip_changed = slip_changed | (slid[ie] != slip0);
     sum_fn += fn;
@@ -472,7 +445,7 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
     }
   }
   out.slip_changed = slip_changed;
-  // joint_result, lane by lane
+  // force()'s sums to the joint's force, moment and stiffnesses, lane by lane
   out.force = -sum_fn * k.n + sum_fs1 * t1 + sum_fs2 * t2;
   out.moment = sum_mt * k.n + sum_p1 * t2 - sum_p2 * t1;
   out.k_tran = max4(kn, ks) * kPi * R2;

@@ -33,6 +33,13 @@ inline D4 sqrt4(D4 v) {
 inline D4 select(M4 m, D4 a, D4 b) { return m ? a : b; }
 // std::max(a, b) lane by lane: a < b ? b : a
 inline D4 max4(D4 a, D4 b) { return a < b ? b : a; }
+// |a| lane by lane (-0 stays -0: only compared or multiplied where the laws take std::abs)
+inline D4 abs4(D4 a) { return a < 0 ? -a : a; }
+// f(0), f(1), f(2), f(3) as one vector: a number read from each lane's contact
+template <class F>
+inline D4 per_lane(F&& f) {
+  return D4{f(0), f(1), f(2), f(3)};
+}
 inline bool any(M4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 
 // Four 3-vectors, one per lane.

@@ -175,10 +175,9 @@ void disengage(S& s, ForceResult& out) {
                                                       const LinearShared* const (&p)[kLanes],
                                                       const KinematicsLanes& k, const FrameTurnLanes& turn,
                                                       LanesResult& out) {
-  auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
-  const D4 kn = each([&](int l) { return s[l]->kn; }), ks = each([&](int l) { return s[l]->ks; });
-  const D4 fn_old = each([&](int l) { return s[l]->fn; });
-  const D4 fric = each([&](int l) { return p[l]->fric; }), rgap = each([&](int l) { return p[l]->rgap; });
+  const D4 kn = per_lane([&](int l) { return s[l]->kn; }), ks = per_lane([&](int l) { return s[l]->ks; });
+  const D4 fn_old = per_lane([&](int l) { return s[l]->fn; });
+  const D4 fric = per_lane([&](int l) { return p[l]->fric; }), rgap = per_lane([&](int l) { return p[l]->rgap; });
   const M4 slip_old = {s[0]->slip, s[1]->slip, s[2]->slip, s[3]->slip};
   const M4 absolute = M4{s[0]->lin_mode, s[1]->lin_mode, s[2]->lin_mode, s[3]->lin_mode} == 0;
   const V4 fs_old = gather(s[0]->fs, s[1]->fs, s[2]->fs, s[3]->fs);

@@ -177,35 +177,34 @@ bool LinearPBondModel::force_lanes(State* const (&s)[kLanes], const Shared* cons
                                    const KinematicsLanes& k, LanesResult& out) {
   const FrameTurnLanes turn(k);
   if (any(~turn.usable())) return false;
-  auto each = [&](auto f) { return D4{f(0), f(1), f(2), f(3)}; };
   const M4 bonded = M4{s[0]->pb_state, s[1]->pb_state, s[2]->pb_state, s[3]->pb_state} == std::int64_t(Bonded);
   // disc(), lane by lane
-  const D4 rmul = each([&](int l) { return p[l]->pb_rmul; });
+  const D4 rmul = per_lane([&](int l) { return p[l]->pb_rmul; });
   const D4 R = rmul * select(k.r2 < k.r1, k.r2, k.r1), R2 = R * R, A = kPi * R2;
   const D4 u = 1 / (A * R), I = A * R2 / 4, J = A * R2 / 2, per_A = u * R, R_per_I = 4 * u, R_per_J = 2 * u;
-  const D4 kn = each([&](int l) { return s[l]->pb_kn; }), ks = each([&](int l) { return s[l]->pb_ks; });
+  const D4 kn = per_lane([&](int l) { return s[l]->pb_kn; }), ks = per_lane([&](int l) { return s[l]->pb_ks; });
   const D4 vn = dot(k.vrel, k.n);
   const V4 vs = k.vrel - vn * k.n;
   const D4 wt = dot(k.wrel, k.n);
   const V4 wb = k.wrel - wt * k.n;
-  const D4 fn = each([&](int l) { return s[l]->pb_fn; }) - kn * A * vn * k.dt;
+  const D4 fn = per_lane([&](int l) { return s[l]->pb_fn; }) - kn * A * vn * k.dt;
   const V4 fs_old = gather(s[0]->pb_fs, s[1]->pb_fs, s[2]->pb_fs, s[3]->pb_fs);
   const V4 mb_old = gather(s[0]->pb_mb, s[1]->pb_mb, s[2]->pb_mb, s[3]->pb_mb);
   const V4 fs = select(dot(fs_old, fs_old) == 0, fs_old, turn(fs_old)) - ks * A * k.dt * vs;
-  const D4 mt = each([&](int l) { return s[l]->pb_mt; }) - ks * J * wt * k.dt;
+  const D4 mt = per_lane([&](int l) { return s[l]->pb_mt; }) - ks * J * wt * k.dt;
   const V4 mb = select(dot(mb_old, mb_old) == 0, mb_old, turn(mb_old)) - kn * I * k.dt * wb;
   // reaches(), for the tensile and the shear strength
-  const D4 mcf = each([&](int l) { return p[l]->pb_mcf; });
+  const D4 mcf = per_lane([&](int l) { return p[l]->pb_mcf; });
   const D4 axial = -fn * per_A;
   auto reaches = [](D4 a, const V4& v, D4 c, D4 limit) {
     const D4 rest = limit - a;
     return (rest <= 0) | (dot(v, v) * (c * c) >= rest * rest);
   };
-  const D4 strength = each([&](int l) {
+  const D4 strength = per_lane([&](int l) {
     return p[l]->pb_fa > 0 ? p[l]->pb_coh - axial[l] * std::tan(p[l]->pb_fa * kPi / 180) : p[l]->pb_coh;
   });
-  const M4 fails = reaches(axial, mb, mcf * R_per_I, each([&](int l) { return p[l]->pb_ten; })) |
-                   reaches(mcf * select(mt < 0, -mt, mt) * R_per_J, fs, per_A, strength);
+  const M4 fails = reaches(axial, mb, mcf * R_per_I, per_lane([&](int l) { return p[l]->pb_ten; })) |
+                   reaches(mcf * abs4(mt) * R_per_J, fs, per_A, strength);
   if (any(bonded & fails)) return false;
   LinearState* linear[kLanes] = {s[0], s[1], s[2], s[3]};
   const LinearShared* linear_sets[kLanes] = {p[0], p[1], p[2], p[3]};
