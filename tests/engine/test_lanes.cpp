@@ -54,6 +54,19 @@ void check_same_result(const ForceResult& out, const LanesResult& r, std::size_t
   CHECK(out.slip_changed == (r.slip_changed[l] != 0));
 }
 
+// A joint's whole state against another's, element by element.
+void check_same_joint(const FlatJointState& a, const FlatJointState& b) {
+  CHECK(same_bits(a.fj_gap, b.fj_gap));
+  CHECK(same_bits(a.fj_thetab, b.fj_thetab));
+  CHECK(same_bits(a.fj_t1_local, b.fj_t1_local));
+  REQUIRE(a.el.size() == b.el.size());
+  for (std::size_t e = 0; e < a.el.size(); ++e) {
+    CHECK(a.el.state(e) == b.el.state(e));
+    CHECK(a.el.slip(e) == b.el.slip(e));
+    CHECK(same_bits(a.el.fs(e), b.el.fs(e)));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("the linear law's lane form: the scalar law's bits in every branch") {
@@ -236,16 +249,7 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
     CAPTURE(trial);
     if (!ok) {
       ++declined;
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        CHECK(same_bits(s[l].fj_gap, t[l].fj_gap));
-        CHECK(same_bits(s[l].fj_thetab, t[l].fj_thetab));
-        CHECK(same_bits(s[l].fj_t1_local, t[l].fj_t1_local));
-        for (std::size_t e = 0; e < s[l].el.size(); ++e) {
-          CHECK(s[l].el.state(e) == t[l].el.state(e));
-          CHECK(s[l].el.slip(e) == t[l].el.slip(e));
-          CHECK(same_bits(s[l].el.fs(e), t[l].el.fs(e)));
-        }
-      }
+      for (std::size_t l = 0; l < kLanes; ++l) check_same_joint(s[l], t[l]);
       continue;
     }
     ++taken;
@@ -256,15 +260,8 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
       out.breaks = &breaks;
       for (std::size_t e = 0; e < s[l].el.size(); ++e) unbonded += s[l].el.state(e) != FlatJointModel::Bonded;
       FlatJointModel::force(s[l], p[l], k[l], out);
-      CHECK(same_bits(s[l].fj_gap, t[l].fj_gap));
-      CHECK(same_bits(s[l].fj_thetab, t[l].fj_thetab));
-      CHECK(same_bits(s[l].fj_t1_local, t[l].fj_t1_local));
-      for (std::size_t e = 0; e < s[l].el.size(); ++e) {
-        CHECK(s[l].el.state(e) == t[l].el.state(e));
-        CHECK(s[l].el.slip(e) == t[l].el.slip(e));
-        CHECK(same_bits(s[l].el.fs(e), t[l].el.fs(e)));
-        slid += s[l].el.slip(e);
-      }
+      check_same_joint(s[l], t[l]);
+      for (std::size_t e = 0; e < s[l].el.size(); ++e) slid += s[l].el.slip(e);
       CHECK(breaks.empty());  // (failures are declined)
       check_same_result(out, r, l);
     }
