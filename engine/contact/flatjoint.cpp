@@ -348,8 +348,7 @@ FrameLanes reference_frame_lanes(const V4& n) {
 // force() for four joints of an earlier step, all of one layout of at most kLanesElements
 // elements, lane by lane in force()'s order: the same bits. Declines (changing nothing)
 // joints whose layout changed or whose t1 is not yet set, normals that turned by more
-// than 120 degrees, and the rare step where an element fails or an unbonded one is partly
-// open (the sector integral): force() takes those.
+// than 120 degrees, and the rare step where an element fails: force() takes those.
 bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const (&p)[kLanes],
                                  const KinematicsLanes& k, LanesResult& out) {
   constexpr std::size_t kLanesElements = 8;
@@ -396,14 +395,22 @@ bool FlatJointModel::force_lanes(State* const (&s)[kLanes], const Shared* const 
     const M4 bonded = state == std::int64_t(Bonded);
     const D4 Ae = G.m.m0 * R2;
     const D4 xc1 = G.xc1 * R, xc2 = G.xc2 * R;
-    // element_normal: open, closed (or bonded) from the moments, or partly open (declined)
+    // element_normal: open, closed (or bonded) from the moments, or partly open: the
+    // sector integral, lane by lane (after cracking, a fifth of the batches have one)
     const D4 r2 = R * G.r2;
     const M4 open = ~bonded & (gap - beta * r2 >= 0);
     const M4 closed = bonded | (gap + beta * r2 <= 0);
-    if (any(~open & ~closed)) return false;
-    const D4 fn = select(open, zero, kn * (gap * Ae + (b1 * G.m.mx + b2 * G.m.my) * R3));
-    const D4 p1 = select(open, zero, kn * (gap * G.m.mx * R3 + (G.m.mxx * b1 + G.m.mxy * b2) * R4));
-    const D4 p2 = select(open, zero, kn * (gap * G.m.my * R3 + (G.m.mxy * b1 + G.m.myy * b2) * R4));
+    D4 fn = select(open, zero, kn * (gap * Ae + (b1 * G.m.mx + b2 * G.m.my) * R3));
+    D4 p1 = select(open, zero, kn * (gap * G.m.mx * R3 + (G.m.mxx * b1 + G.m.mxy * b2) * R4));
+    D4 p2 = select(open, zero, kn * (gap * G.m.my * R3 + (G.m.mxy * b1 + G.m.myy * b2) * R4));
+    const M4 partly = ~open & ~closed;
+    if (any(partly))
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        if (!partly[l]) continue;
+        const SectorIntegral q =
+            integrate_sector(R[l] * G.r1, r2[l], G.phi1, G.phi2, kn[l], gap[l], b1[l], b2[l], true);
+        fn[l] = q.force, p1[l] = q.p1, p2[l] = q.p2;
+      }
     const D4 du1 = (vs1 - wt * xc2) * dt, du2 = (vs2 + wt * xc1) * dt;
     const D4 o1 = per_lane([&](int l) { return s[l]->el.fs(ie)[0]; });
     const D4 o2 = per_lane([&](int l) { return s[l]->el.fs(ie)[1]; });

@@ -2,6 +2,8 @@
 // the scalar law: lane by lane on random contacts of every branch, and over a whole run.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -193,13 +195,14 @@ TEST_CASE("a frictional pile with the lane form: the same bits as the scalar law
 }
 
 TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with nothing changed") {
-  // Half the batches are the common case (one layout, no element failing or partly
-  // open), which the lane form must take; the others may be anything, and what it takes
-  // of those must match too.
+  // Half the batches are the common case (one layout, no element failing, the gap field
+  // nearly flat), which the lane form must take; the others may be anything, and what it
+  // takes of those must match too, partly open unbonded elements (the sector integral)
+  // among them.
   std::mt19937_64 g(11);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> z;
-  int taken = 0, declined = 0, unbonded = 0, slid = 0;
+  int taken = 0, declined = 0, unbonded = 0, slid = 0, partly = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const bool common = trial % 2 == 0;
     FlatJointState s[kLanes], t[kLanes];
@@ -258,8 +261,15 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
       std::vector<BondBreak> breaks;
       ForceResult out;
       out.breaks = &breaks;
-      for (std::size_t e = 0; e < s[l].el.size(); ++e) unbonded += s[l].el.state(e) != FlatJointModel::Bonded;
       FlatJointModel::force(s[l], p[l], k[l], out);
+      // an unbonded element whose outer circle the zero line of the gap field crosses
+      const double R = p[l].fj_rmul * std::min(k[l].r1, k[l].r2), beta = std::hypot(s[l].fj_thetab[0], s[l].fj_thetab[1]);
+      for (std::size_t e = 0; e < s[l].el.size(); ++e) {
+        if (s[l].el.state(e) == FlatJointModel::Bonded) continue;
+        ++unbonded;
+        const double r2 = R * double(std::int64_t(e) / p[l].fj_nal + 1) / double(p[l].fj_nr);
+        partly += std::abs(s[l].fj_gap) < beta * r2;
+      }
       check_same_joint(s[l], t[l]);
       for (std::size_t e = 0; e < s[l].el.size(); ++e) slid += s[l].el.slip(e);
       CHECK(breaks.empty());  // (failures are declined)
@@ -270,6 +280,7 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
   CHECK(declined > 1000);
   CHECK(slid > 500);
   CHECK(unbonded > 5000);
+  CHECK(partly > 500);
 }
 
 TEST_CASE("a flat-jointed bar pulled apart with the lane form: the same bits and cracks as the scalar law") {
