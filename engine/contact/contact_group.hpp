@@ -4,7 +4,6 @@
 // model per step, none per contact.
 #include <omp.h>
 
-#include <algorithm>
 #include <bitset>
 #include <functional>
 #include <limits>
@@ -472,9 +471,6 @@ class ContactGroup final : public ContactGroupBase {
   // The loop waits on the second ball's data (its slot is anywhere in the arrays; the
   // first ball's follow the contact order): start those loads kAhead contacts early.
   static constexpr std::size_t kAhead = 8;
-  // Batches a thread takes at once in the force loop: small beside a core's share (the
-  // CF 6 core has 33,000 batches of four joints), large beside the cost of taking one.
-  static constexpr std::size_t kChunkBatches = 64;
   static void prefetch_pieces(const ContactCommon& c, const ForceContext& x, bool masses) {
     if (c.type != ContactType::BallBall) return;
     const std::uint32_t b = x.bb.b[c.pair];
@@ -541,11 +537,9 @@ template <bool kEnergy>
   const bool masses = keep_dashpot;
   if (keep_dashpot) dashpot.resize(n);
   else dashpot = std::vector<Vec3>();  // (frees it: `= {}` would keep the capacity)
-  // Failures go to per-thread lists, then back into contact order (a contact's own in
-  // the order its law gave them): the same list whatever the thread count. Threads take
-  // chunks of batches as they come free, because a contact's cost varies by ten times
-  // (a flat joint in lanes, or alone with sector integrals where a sample cracks), and
-  // the cracks gather where the sample fails: in halves, one thread waited on the other.
+  // Failures go to per-thread lists, concatenated in thread order afterwards: with the
+  // static schedule each thread owns one ascending block, so the result is in contact
+  // order whatever the thread count.
   sink_.resize(std::size_t(omp_get_max_threads()));
   for (auto& v : sink_) v.clear();
   auto& sink = sink_;
@@ -557,7 +551,7 @@ template <bool kEnergy>
 #pragma omp parallel
   {
     auto& mine = sink[omp_get_thread_num()];
-#pragma omp for schedule(dynamic, kChunkBatches)
+#pragma omp for schedule(static)
     for (std::size_t g = 0; g < batches; ++g) {
       const std::size_t first = g * width, end = std::min(n, first + width);
       if constexpr (kHasLanes)
@@ -567,8 +561,6 @@ template <bool kEnergy>
   }
   breaks.clear();
   for (const auto& part : sink) breaks.insert(breaks.end(), part.begin(), part.end());
-  std::stable_sort(breaks.begin(), breaks.end(),
-                   [](const BondBreak& a, const BondBreak& b) { return a.contact < b.contact; });
 }
 
 template <class M>
