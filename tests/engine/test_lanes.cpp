@@ -263,7 +263,8 @@ TEST_CASE("the flat joint's lane form: the scalar law's bits, or declined with n
       out.breaks = &breaks;
       FlatJointModel::force(s[l], p[l], k[l], out);
       // an unbonded element whose outer circle the zero line of the gap field crosses
-      const double R = p[l].fj_rmul * std::min(k[l].r1, k[l].r2), beta = std::hypot(s[l].fj_thetab[0], s[l].fj_thetab[1]);
+      const double R = p[l].fj_rmul * std::min(k[l].r1, k[l].r2);
+      const double beta = std::hypot(s[l].fj_thetab[0], s[l].fj_thetab[1]);
       for (std::size_t e = 0; e < s[l].el.size(); ++e) {
         if (s[l].el.state(e) == FlatJointModel::Bonded) continue;
         ++unbonded;
